@@ -1,0 +1,163 @@
+/**
+ * @file fixed.h
+ * @brief Saturating fixed-point arithmetic for the mrseat controller.
+ *
+ * Formats are named by the number of fractional bits: `mrs_q31_t` is 1.31
+ * (range [-1, 1 - 2^-31]), `mrs_q15_t` is 1.15. Wider formats used by the
+ * controller (for example Q16.15 forces) are plain `int32_t` values whose
+ * format is named in the field comment and the function suffix.
+ *
+ * Scaling and overflow, for every function here:
+ * - Sums are formed in 64 bits and saturated to [INT32_MIN, INT32_MAX]; they
+ *   never wrap.
+ * - Products are exact 32x32->64 products, then shifted right by `shift`
+ *   bits with round-to-nearest, ties toward +infinity (add 2^(shift-1), then
+ *   arithmetic shift), then saturated to 32 bits.
+ * - Left shifts saturate.
+ * The arithmetic right shift of a negative value is implementation-defined in
+ * C99; this file refuses to compile where it is not arithmetic (all GCC,
+ * Clang and Arm compilers shift arithmetically).
+ *
+ * No floating point, no division, no allocation. Pure functions only.
+ */
+#ifndef MRS_FIXED_H
+#define MRS_FIXED_H
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** 1.31 signed fraction, range [-1, 1 - 2^-31], resolution 2^-31. */
+typedef int32_t mrs_q31_t;
+/** 1.15 signed fraction, range [-1, 1 - 2^-15], resolution 2^-15. */
+typedef int16_t mrs_q15_t;
+
+/** Number of fractional bits of mrs_q31_t. */
+#define MRS_Q31_FRAC_BITS 31
+/** Number of fractional bits of mrs_q15_t. */
+#define MRS_Q15_FRAC_BITS 15
+
+/* Compile-time check that >> on negative signed values is arithmetic. */
+typedef char mrs_fixed_asr_is_arithmetic[((-8 >> 1) == -4) ? 1 : -1];
+
+/** Saturate a 64-bit value to the int32_t range. */
+static inline int32_t mrs_sat_s32(int64_t x)
+{
+    if (x > (int64_t)INT32_MAX) {
+        return INT32_MAX;
+    }
+    if (x < (int64_t)INT32_MIN) {
+        return INT32_MIN;
+    }
+    return (int32_t)x;
+}
+
+/** Saturate a 32-bit value to the int16_t range. */
+static inline int16_t mrs_sat_s16(int32_t x)
+{
+    if (x > (int32_t)INT16_MAX) {
+        return INT16_MAX;
+    }
+    if (x < (int32_t)INT16_MIN) {
+        return INT16_MIN;
+    }
+    return (int16_t)x;
+}
+
+/** a + b, saturated to int32_t (any common Q format). */
+static inline int32_t mrs_add_sat_s32(int32_t a, int32_t b)
+{
+    return mrs_sat_s32((int64_t)a + (int64_t)b);
+}
+
+/** a - b, saturated to int32_t (any common Q format). */
+static inline int32_t mrs_sub_sat_s32(int32_t a, int32_t b)
+{
+    return mrs_sat_s32((int64_t)a - (int64_t)b);
+}
+
+/** -a, saturated (negating INT32_MIN gives INT32_MAX). */
+static inline int32_t mrs_neg_sat_s32(int32_t a)
+{
+    return mrs_sat_s32(-(int64_t)a);
+}
+
+/**
+ * Shift a 64-bit value right by `shift` (0..62) bits, round to nearest,
+ * ties toward +infinity. `shift == 0` returns x unchanged.
+ * |x| must be below 2^62 (true for any 32x32 product).
+ */
+static inline int64_t mrs_rshift_round_s64(int64_t x, uint32_t shift)
+{
+    if (shift == 0u) {
+        return x;
+    }
+    return (x + ((int64_t)1 << (shift - 1u))) >> shift;
+}
+
+/**
+ * (a * b) >> shift with round-to-nearest and saturation to int32_t.
+ * With a in Qm and b in Qn the result is in Q(m + n - shift).
+ * @param shift 0..62
+ */
+static inline int32_t mrs_mul_shift_s32(int32_t a, int32_t b, uint32_t shift)
+{
+    return mrs_sat_s32(mrs_rshift_round_s64((int64_t)a * (int64_t)b, shift));
+}
+
+/** Q31 x Q31 -> Q31, rounded, saturated ((-1) * (-1) gives 1 - 2^-31). */
+static inline mrs_q31_t mrs_mul_q31(mrs_q31_t a, mrs_q31_t b)
+{
+    return mrs_mul_shift_s32(a, b, 31u);
+}
+
+/** Q15 x Q15 -> Q15, rounded, saturated. */
+static inline mrs_q15_t mrs_mul_q15(mrs_q15_t a, mrs_q15_t b)
+{
+    return mrs_sat_s16(mrs_sat_s32(mrs_rshift_round_s64((int64_t)a * (int64_t)b, 15u)));
+}
+
+/** a << shift (0..31), saturated to int32_t. */
+static inline int32_t mrs_shl_sat_s32(int32_t a, uint32_t shift)
+{
+    return mrs_sat_s32((int64_t)a * ((int64_t)1 << shift));
+}
+
+/** a >> shift (0..31) with round-to-nearest, ties toward +infinity. */
+static inline int32_t mrs_shr_round_s32(int32_t a, uint32_t shift)
+{
+    return mrs_sat_s32(mrs_rshift_round_s64((int64_t)a, shift));
+}
+
+/** Clamp x to [lo, hi]; requires lo <= hi. */
+static inline int32_t mrs_clamp_s32(int32_t x, int32_t lo, int32_t hi)
+{
+    if (x < lo) {
+        return lo;
+    }
+    if (x > hi) {
+        return hi;
+    }
+    return x;
+}
+
+/**
+ * Multiply-accumulate: sat32(acc + round((a * b) >> shift)).
+ * The rounded product is added to acc at 64-bit width and saturated once, so
+ * an intermediate product beyond the int32_t range does not saturate early.
+ * It equals mrs_add_sat_s32(acc, mrs_mul_shift_s32(a, b, shift)) whenever the
+ * rounded product fits in int32_t.
+ * @param shift 0..62
+ */
+int32_t mrs_mac_shift_s32(int32_t acc, int32_t a, int32_t b, uint32_t shift);
+
+/** Version of this arithmetic's rounding and saturation rules. */
+#define MRS_FIXED_ABI_VERSION 1
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MRS_FIXED_H */

@@ -1,0 +1,1 @@
+"""CAN hardware-in-the-loop: frames, bus figures, nodes (ships as ``mrseat.hil``)."""

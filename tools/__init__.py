@@ -1,0 +1,1 @@
+"""Code generators and offline tools that ship in the ``mrseat`` distribution as ``mrseat.tools``."""
