@@ -1,0 +1,81 @@
+"""The controller interface that every float and firmware controller implements.
+
+A controller is reset with a :class:`ControlContext` and then called once per
+control period with the plant's :class:`~mrseat.plant.PlantOutput`; it returns
+a :class:`Command` that the loop holds over the next period::
+
+    ctrl.reset(ctx)
+    cmd = ctrl.step(sensors)          # -> Command(current=..., force=None, ...)
+    sensors = plant.step(cmd.current, ctx.dt, cmd.force)
+
+Semi-active controllers are built as a chain (see :mod:`.chain`): a force law
+gives the demanded damper force, the semi-active limiter makes it dissipative
+and clips it to the damper's envelope, and an inverse model turns it into a
+coil current.
+
+Sign convention everywhere: a damper force F [N] is positive when it opposes a
+positive relative velocity v_rel = zs' - z0' (it pushes the seat down), as in
+paper Eq. (14). An "active force" u on the seat (up positive, as in the ADRC
+and PID laws) is u = -F.
+"""
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+
+from ..bouc_wen import BoucWenParams
+from ..seat import SeatParams
+
+
+@dataclass(slots=True)
+class Command:
+    """What a controller asks of the plant for the next period.
+
+    Attributes
+    ----------
+    current : float  commanded coil current [A]
+    force : float or None  if set, the damper force [N] to apply exactly
+        (perfect inverse, ideal active actuator); the current is then recorded only
+    demand : float  the force law's demanded damper force [N] (nan if none)
+    desired : float  the force after the semi-active limiter [N] (nan if none)
+    """
+
+    current: float
+    force: float | None = None
+    demand: float = math.nan
+    desired: float = math.nan
+
+
+@dataclass(frozen=True)
+class ControlContext:
+    """What a controller may know about its installation.
+
+    Attributes
+    ----------
+    dt : float  control period [s]
+    damper : BoucWenParams  the damper model the controller is designed with
+    seat : SeatParams  nominal seat parameters
+    """
+
+    dt: float
+    damper: BoucWenParams
+    seat: SeatParams
+
+
+class Controller(ABC):
+    """A seat-damper controller: ``reset(ctx)`` then ``step(sensors) -> Command``."""
+
+    name: str = "controller"
+
+    @abstractmethod
+    def reset(self, ctx: ControlContext) -> None:
+        """Prepare for a run with control period ``ctx.dt``; clears all state."""
+
+    @abstractmethod
+    def step(self, s) -> Command:
+        """One control period: sensor readings -> command held over the next period."""
+
+    def describe(self) -> dict:
+        """Parameters for the report (JSON-serialisable)."""
+        return {}

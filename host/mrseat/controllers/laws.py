@@ -1,0 +1,205 @@
+"""Force laws: sensor readings -> demanded damper force [N].
+
+Each law has ``reset(ctx)``, ``demand(s) -> F`` and ``commit(F_applied)``: the
+chain calls ``commit`` with the force that the limiter let through, so laws
+with internal state (the ADRC observer, the PID integrator) see the *limited*
+control, as DOMAIN.md section 5 recommends.
+
+Units of the paper's Table 3 gains (not given in the paper; inferred): the
+controlled variable y is the absolute seat displacement zs in **m** and the
+control u is the active force on the seat in **kN** (equivalently y in mm and u
+in N). Then b = 1/ms = 100 (m/s^2)/kN for the 10 kg seat, so Table 3's
+b0 = 125 is a plausible nominal value, and the PID gains Kp = 127.5 kN/m
+(127.5 N/mm), Ki = 60.8 kN/(m s), Kd = 0.012 kN s/m give forces of the
+damper's order for centimetre motions. The damper force demand is F = -1000 u.
+"""
+from __future__ import annotations
+
+import math
+
+from .estimators import AbsoluteMotion
+
+
+class _AbsLaw:
+    """Common part of the laws that need the absolute seat motion."""
+
+    def __init__(self, sensing: str = "measured", f_corner: float = 0.2):
+        self.est = AbsoluteMotion(f_corner, sensing)
+
+    def _reset_est(self, ctx):
+        self.dt = ctx.dt
+        self.est.reset(ctx.dt)
+
+    def commit(self, f_applied: float) -> None:
+        pass
+
+
+class SkyhookLaw(_AbsLaw):
+    """Clipped continuous skyhook: F = c_sky * vs [N], c_sky in N s/m."""
+
+    def __init__(self, c_sky: float = 2000.0, **kw):
+        super().__init__(**kw)
+        self.c_sky = c_sky
+
+    def reset(self, ctx):
+        self._reset_est(ctx)
+
+    def demand(self, s) -> float:
+        _, vs = self.est.update(s)
+        return self.c_sky * vs
+
+    def describe(self):
+        return {"c_sky": self.c_sky, "sensing": self.est.sensing}
+
+
+class GroundhookLaw(_AbsLaw):
+    """Groundhook / hybrid: F = a c_sky vs - (1 - a) c_gnd v0 [N].
+
+    ``a = 1`` is skyhook, ``a = 0`` pure groundhook (damps the base motion:
+    the damper force on the base is +F, so F = -c_gnd v0 opposes it).
+    v0 = vs - v_rel from the estimated vs and the measured v_rel.
+    """
+
+    def __init__(self, c_sky: float = 2000.0, c_gnd: float = 2000.0, a: float = 0.0, **kw):
+        super().__init__(**kw)
+        if not 0.0 <= a <= 1.0:
+            raise ValueError("hybrid weight a must be in [0, 1]")
+        self.c_sky, self.c_gnd, self.a = c_sky, c_gnd, a
+
+    def reset(self, ctx):
+        self._reset_est(ctx)
+
+    def demand(self, s) -> float:
+        _, vs = self.est.update(s)
+        v0 = vs - s.v_rel
+        return self.a * self.c_sky * vs - (1.0 - self.a) * self.c_gnd * v0
+
+    def describe(self):
+        return {"c_sky": self.c_sky, "c_gnd": self.c_gnd, "a": self.a, "sensing": self.est.sensing}
+
+
+class PIDLaw(_AbsLaw):
+    """PID on y = zs (r = 0), u [kN] the active force, F = -1000 u.
+
+    Derivative on the measurement through a first-order filter (corner
+    ``f_d`` [Hz]); anti-windup by back-calculation with tracking time ``t_t``
+    [s] against the force the limiter actually let through.
+    """
+
+    def __init__(self, kp: float = 127.5, ki: float = 60.8, kd: float = 0.012,
+                 f_d: float = 50.0, t_t: float = 0.1, u_max: float = 5.0, **kw):
+        super().__init__(**kw)
+        self.kp, self.ki, self.kd = kp, ki, kd
+        self.f_d, self.t_t, self.u_max = f_d, t_t, u_max
+
+    def reset(self, ctx):
+        self._reset_est(ctx)
+        self._i = 0.0
+        self._y = None
+        self._d = 0.0
+        self._e = 0.0
+        self._u = 0.0
+        self._ad = math.exp(-2 * math.pi * self.f_d * ctx.dt)
+
+    def demand(self, s) -> float:
+        y, _ = self.est.update(s)
+        if self._y is None:
+            self._y = y
+        dy = (y - self._y) / self.dt
+        self._y = y
+        self._d = self._ad * self._d + (1.0 - self._ad) * dy
+        e = -y
+        u = self.kp * e + self._i - self.kd * self._d
+        u = max(-self.u_max, min(self.u_max, u))
+        self._e, self._u = e, u
+        return -1000.0 * u
+
+    def commit(self, f_applied: float) -> None:
+        u_lim = -f_applied / 1000.0
+        self._i += self.dt * (self.ki * self._e + (u_lim - self._u) / self.t_t)
+
+    def describe(self):
+        return {"kp": self.kp, "ki": self.ki, "kd": self.kd, "f_d": self.f_d, "t_t": self.t_t,
+                "sensing": self.est.sensing}
+
+
+class ADRCLaw(_AbsLaw):
+    """Linear ADRC (paper Sect. 4.2) as a ZOH-discrete current observer.
+
+    Plant model y'' = f + b0 u with y = zs [m], u the active force [kN]. Time-
+    scaled states xi1 = y, xi2 = T y', xi3 = T^2 f (T the control period) make
+    the observer gains dimensionless (DOMAIN.md section 5), beta = e^(-w0 T)::
+
+        l1 = 1 - beta^3, l2 = 1.5 (1 - beta)^2 (1 + beta), l3 = (1 - beta)^3
+
+    After a sample (short part): xi += l (y - xi1); U = kp' (r - xi1) - kd' xi2
+    - xi3 with kp' = (wc T)^2, kd' = 2 zeta wc T; u = U / (b0 T^2), clamped to
+    +-u_max. Before the next sample (``commit``, with the *limited* u):
+    xi1 += xi2 + xi3/2 + U/2, xi2 += xi3 + U. Bumpless start: xi = (y, 0, 0) at
+    the first sample (no control applied before it).
+
+    Parameters
+    ----------
+    b0 : float  nominal input gain [(m/s^2)/kN]
+    w0 : float  observer bandwidth [rad/s]
+    wc : float  controller bandwidth [rad/s]
+    zeta : float  closed-loop damping ratio
+    u_max : float  control magnitude limit [kN]
+    """
+
+    def __init__(self, b0: float = 125.0, w0: float = 8.5, wc: float = 42.5, zeta: float = 1.0,
+                 u_max: float = 5.0, **kw):
+        super().__init__(**kw)
+        if b0 == 0 or w0 <= 0 or wc <= 0:
+            raise ValueError("ADRC needs b0 != 0, w0 > 0 and wc > 0")
+        self.b0, self.w0, self.wc, self.zeta, self.u_max = b0, w0, wc, zeta, u_max
+
+    def reset(self, ctx):
+        self._reset_est(ctx)
+        T = ctx.dt
+        beta = math.exp(-self.w0 * T)
+        self.l1 = 1.0 - beta**3
+        self.l2 = 1.5 * (1.0 - beta) ** 2 * (1.0 + beta)
+        self.l3 = (1.0 - beta) ** 3
+        self.kp_s = (self.wc * T) ** 2
+        self.kd_s = 2.0 * self.zeta * self.wc * T
+        self.bT2 = self.b0 * T * T
+        self.xi = None
+        self.u = 0.0
+
+    def demand(self, s) -> float:
+        y, _ = self.est.update(s)
+        if self.xi is None:
+            self.xi = [y, 0.0, 0.0]
+        x1, x2, x3 = self.xi
+        e = y - x1
+        x1 += self.l1 * e
+        x2 += self.l2 * e
+        x3 += self.l3 * e
+        self.xi = [x1, x2, x3]
+        U = self.kp_s * (0.0 - x1) - self.kd_s * x2 - x3
+        u = U / self.bT2
+        self.u = max(-self.u_max, min(self.u_max, u))
+        return -1000.0 * self.u
+
+    def commit(self, f_applied: float) -> None:
+        U = self.bT2 * (-f_applied / 1000.0)
+        x1, x2, x3 = self.xi
+        self.xi = [x1 + x2 + 0.5 * x3 + 0.5 * U, x2 + x3 + U, x3]
+
+    @property
+    def disturbance(self) -> float:
+        """Estimated total disturbance f [m/s^2]."""
+        return self.xi[2] / (self.dt * self.dt) if self.xi else 0.0
+
+    def describe(self):
+        return {"b0": self.b0, "w0": self.w0, "wc": self.wc, "zeta": self.zeta, "u_max": self.u_max,
+                "sensing": self.est.sensing}
+
+
+#: Table 3 of the paper and this project's tuned ADRC preset
+ADRC_PRESETS = {
+    "table3": {"b0": 125.0, "w0": 8.5, "wc": 42.5},
+    "tuned": {"b0": 100.0, "w0": 100.0, "wc": 20.0},
+}
+PID_PRESETS = {"table3": {"kp": 127.5, "ki": 60.8, "kd": 0.012}}

@@ -1,0 +1,209 @@
+"""Ride-comfort and suspension metrics (ISO 2631-1, ISO 5007, EU 2002/44/EC).
+
+Frequency weighting Wk (vertical, seated), DOMAIN.md section 2:
+band limiting (0.4 Hz high-pass, 100 Hz low-pass, Butterworth, Q = 1/sqrt 2),
+acceleration-velocity transition (f3 = f4 = 12.5 Hz, Q4 = 0.63) and upward
+step (f5 = 2.37 Hz, Q5 = 0.91, f6 = 3.35 Hz, Q6 = 0.91).
+
+- :func:`wk_weighting` -- the magnitude |Wk(j 2 pi f)| of the analog weighting;
+- :func:`wk_filter` -- the time-domain filter: the same analog filter mapped by
+  the bilinear transform, each corner frequency pre-warped so that it lands
+  exactly where it should; accurate to better than 1 % up to fs/10 (the test
+  suite checks it against :func:`wk_weighting`). A sample rate below 400 Hz is
+  refused: Wk's 100 Hz band edge would not fit.
+
+Metrics (acceleration in m/s^2 unless stated):
+
+- ``aw`` weighted rms; ``vdv`` (int a_w^4 dt)^(1/4) [m/s^1.75];
+- ``mtvv`` maximum of the 1 s running rms of a_w (linear averaging, ISO 2631-1
+  Eq. 3 with tau = 1 s as a rectangular window);
+- ``crest_factor`` max|a_w| / a_w (the basic method is valid up to 9);
+- ``seat_factor`` SEAT = a_w,seat / a_w,floor (a ratio; x 100 for %);
+- ``band_rms`` unweighted rms inside a stated band (default 0.4-100 Hz, the Wk
+  band limits; 4th-order Butterworth, zero phase), so it does not grow with the
+  sample rate as a white-velocity base input would make the raw rms do;
+- suspension travel rms and peak, end-stop hits, damper force rms, mean
+  current, coil power (mean I^2 R).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import signal
+
+# (f [Hz], Q) of the Wk stages
+_F1, _Q1 = 0.4, 1 / math.sqrt(2)
+_F2, _Q2 = 100.0, 1 / math.sqrt(2)
+_F3 = 12.5
+_F4, _Q4 = 12.5, 0.63
+_F5, _Q5 = 2.37, 0.91
+_F6, _Q6 = 3.35, 0.91
+
+#: EU 2002/44/EC whole-body exposure values
+A8_ACTION, A8_LIMIT = 0.5, 1.15  # m/s^2
+VDV_ACTION, VDV_LIMIT = 9.1, 21.0  # m/s^1.75
+
+
+def _wk_stages(f1=_F1, f2=_F2, f3=_F3, f4=_F4, f5=_F5, f6=_F6):
+    """The four Wk stages as (numerator, denominator) polynomials in s."""
+    w1, w2, w3, w4, w5, w6 = (2 * math.pi * f for f in (f1, f2, f3, f4, f5, f6))
+    hp = ([1.0, 0.0, 0.0], [1.0, w1 / _Q1, w1**2])
+    lp = ([w2**2], [1.0, w2 / _Q2, w2**2])
+    # acceleration-velocity transition (1 + s/w3) / (1 + s/(Q4 w4) + s^2/w4^2)
+    av = ([1.0 / w3, 1.0], [1.0 / w4**2, 1.0 / (_Q4 * w4), 1.0])
+    # upward step (1 + s/(Q5 w5) + s^2/w5^2)/(1 + s/(Q6 w6) + s^2/w6^2) * (w5/w6)^2
+    k = (w5 / w6) ** 2
+    us = ([k / w5**2, k / (_Q5 * w5), k], [1.0 / w6**2, 1.0 / (_Q6 * w6), 1.0])
+    return hp, lp, av, us
+
+
+def wk_weighting(f_hz) -> np.ndarray:
+    """|Wk(j 2 pi f)|, the ISO 2631-1 vertical weighting magnitude at f [Hz] (gain 1)."""
+    f = np.atleast_1d(np.asarray(f_hz, dtype=float))
+    s = 2j * math.pi * f
+    h = np.ones_like(s)
+    for b, a in _wk_stages():
+        h = h * np.polyval(b, s) / np.polyval(a, s)
+    return np.abs(h)
+
+
+def _wk_zpk(f1=_F1, f2=_F2, f3=_F3, f4=_F4, f5=_F5, f6=_F6):
+    """Analog zeros, poles and gain of Wk, stage by stage (well conditioned)."""
+    zeros, poles, gain = [], [], 1.0
+    for b, a in _wk_stages(f1, f2, f3, f4, f5, f6):
+        z, p, k = signal.tf2zpk(b, a)
+        zeros.extend(z)
+        poles.extend(p)
+        gain *= k
+    return np.array(zeros), np.array(poles), gain
+
+
+def wk_sos(fs: float) -> np.ndarray:
+    """Digital Wk filter as second-order sections for sample rate ``fs`` [Hz].
+
+    Bilinear transform of the analog zeros and poles with every corner
+    frequency pre-warped.
+    """
+    if fs < 400.0:
+        raise ValueError(f"Wk weighting needs a sample rate of at least 400 Hz, got {fs:g} Hz")
+    warp = lambda f: fs / math.pi * math.tan(math.pi * f / fs)  # noqa: E731
+    z, p, k = _wk_zpk(*(warp(f) for f in (_F1, _F2, _F3, _F4, _F5, _F6)))
+    zd, pd, kd = signal.bilinear_zpk(z, p, k, fs)
+    return signal.zpk2sos(zd, pd, kd)
+
+
+def wk_filter(a, fs: float) -> np.ndarray:
+    """Wk-weighted acceleration (causal, as a measuring instrument would filter)."""
+    return signal.sosfilt(wk_sos(fs), np.asarray(a, dtype=float))
+
+
+def rms(x) -> float:
+    x = np.asarray(x, dtype=float)
+    return float(np.sqrt(np.mean(x * x))) if x.size else float("nan")
+
+
+def aw(a, fs: float) -> float:
+    """Weighted rms acceleration a_w [m/s^2]."""
+    return rms(wk_filter(a, fs))
+
+
+def vdv(a, fs: float, weighted: bool = True) -> float:
+    """Vibration dose value (int a_w^4 dt)^(1/4) [m/s^1.75]."""
+    x = wk_filter(a, fs) if weighted else np.asarray(a, dtype=float)
+    return float((np.sum(x**4) / fs) ** 0.25)
+
+
+def mtvv(a, fs: float, window: float = 1.0, weighted: bool = True) -> float:
+    """Maximum transient vibration value: max of the ``window``-second running rms."""
+    x = wk_filter(a, fs) if weighted else np.asarray(a, dtype=float)
+    n = max(1, int(round(window * fs)))
+    if len(x) < n:
+        return rms(x)
+    c = np.concatenate([[0.0], np.cumsum(x * x)])
+    run = (c[n:] - c[:-n]) / n
+    return float(np.sqrt(np.max(run)))
+
+
+def crest_factor(a, fs: float) -> float:
+    """max |a_w| / a_w [-]."""
+    x = wk_filter(a, fs)
+    r = rms(x)
+    return float(np.max(np.abs(x)) / r) if r > 0 else float("nan")
+
+
+def seat_factor(a_seat, a_floor, fs: float) -> float:
+    """SEAT = a_w,seat / a_w,floor [-]."""
+    d = aw(a_floor, fs)
+    return aw(a_seat, fs) / d if d > 0 else float("nan")
+
+
+def band_rms(x, fs: float, band: tuple[float, float] = (0.4, 100.0), order: int = 4) -> float:
+    """Unweighted rms inside ``band`` [Hz] (zero-phase Butterworth band-pass)."""
+    lo, hi = band
+    hi = min(hi, 0.45 * fs)
+    sos = signal.butter(order, [lo, hi], btype="bandpass", fs=fs, output="sos")
+    return rms(signal.sosfiltfilt(sos, np.asarray(x, dtype=float)))
+
+
+def a8(aw_value: float, exposure_hours: float) -> float:
+    """Daily exposure A(8) [m/s^2] for a_w held over ``exposure_hours``."""
+    return aw_value * math.sqrt(exposure_hours / 8.0)
+
+
+def stop_hits(x_rel, limit: float) -> int:
+    """Entries of |x_rel| into the region beyond ``limit`` [m]."""
+    out = np.abs(np.asarray(x_rel)) > limit
+    return int(np.count_nonzero(out[1:] & ~out[:-1]) + (1 if out.size and out[0] else 0))
+
+
+def coil_power(current, resistance: float) -> float:
+    """Mean electrical coil power I^2 R [W]."""
+    i = np.asarray(current, dtype=float)
+    return float(np.mean(i * i) * resistance)
+
+
+#: metric name -> unit, for results.json and the report table
+METRIC_UNITS = {
+    "a_rms_operator": "m/s^2", "aw_operator": "m/s^2", "vdv_operator": "m/s^1.75",
+    "mtvv_operator": "m/s^2", "crest_operator": "1",
+    "a_rms_seat": "m/s^2", "aw_seat": "m/s^2", "vdv_seat": "m/s^1.75", "aw_floor": "m/s^2",
+    "seat_factor": "1", "travel_rms": "m", "travel_peak": "m", "stop_hits": "1",
+    "force_rms": "N", "current_mean": "A", "coil_power": "W",
+}
+
+
+def evaluate(hist, fs: float, *, travel_limit: float, coil_resistance: float,
+             band: tuple[float, float] = (0.4, 100.0), settle: float = 0.0) -> dict[str, float]:
+    """All standard metrics of one closed-loop time history.
+
+    Parameters
+    ----------
+    hist : mapping with arrays ``a1`` (operator), ``a_seat``, ``a_floor``,
+        ``x_rel``, ``force``, ``current``, all sampled at ``fs``.
+    settle : float
+        Initial time [s] left out (start-up transient).
+    """
+    k = int(round(settle * fs))
+    g = {key: np.asarray(v)[k:] for key, v in hist.items()}
+    a1, a_s, a_f = g["a1"], g["a_seat"], g["a_floor"]
+    wa1, was, waf = wk_filter(a1, fs), wk_filter(a_s, fs), wk_filter(a_f, fs)
+    aw1, aws, awf = rms(wa1), rms(was), rms(waf)
+    return {
+        "a_rms_operator": band_rms(a1, fs, band),
+        "aw_operator": aw1,
+        "vdv_operator": float((np.sum(wa1**4) / fs) ** 0.25),
+        "mtvv_operator": mtvv(wa1, fs, weighted=False),
+        "crest_operator": float(np.max(np.abs(wa1)) / aw1) if aw1 > 0 else float("nan"),
+        "a_rms_seat": band_rms(a_s, fs, band),
+        "aw_seat": aws,
+        "vdv_seat": float((np.sum(was**4) / fs) ** 0.25),
+        "aw_floor": awf,
+        "seat_factor": aws / awf if awf > 0 else float("nan"),
+        "travel_rms": rms(g["x_rel"]),
+        "travel_peak": float(np.max(np.abs(g["x_rel"]))),
+        "stop_hits": float(stop_hits(g["x_rel"], travel_limit)),
+        "force_rms": rms(g["force"]),
+        "current_mean": float(np.mean(g["current"])),
+        "coil_power": coil_power(g["current"], coil_resistance),
+    }

@@ -1,0 +1,65 @@
+"""Loading of the preset data files shipped in ``mrseat/data/``.
+
+Presets are JSON files with a ``format`` tag (``mrseat-damper/1``,
+``mrseat-seat/1``); every numeric parameter is stored as
+``{"value": ..., "unit": ...}`` so the file states its units. A preset is named
+by its file stem (``table2``) or given as a path to a file of the same format.
+"""
+from __future__ import annotations
+
+import json
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+
+class PresetError(ValueError):
+    """A preset file is missing, unreadable or not of the expected format."""
+
+
+def _data_dir():
+    return resources.files("mrseat") / "data"
+
+
+def available(prefix: str) -> list[str]:
+    """Names of the shipped presets whose file names start with ``prefix + '_'``."""
+    out = []
+    for entry in _data_dir().iterdir():
+        name = entry.name
+        if name.startswith(prefix + "_") and name.endswith(".json"):
+            out.append(name[len(prefix) + 1 : -5])
+    return sorted(out)
+
+
+def load(prefix: str, name_or_path: str | Path, fmt: str) -> dict[str, Any]:
+    """Read a preset by shipped name or path and check its ``format`` tag."""
+    p = Path(name_or_path)
+    if p.suffix == ".json" or p.exists():
+        if not p.is_file():
+            raise PresetError(f"preset file not found: {p}")
+        text = p.read_text()
+        origin = str(p)
+    else:
+        entry = _data_dir() / f"{prefix}_{name_or_path}.json"
+        if not entry.is_file():
+            raise PresetError(
+                f"unknown {prefix} preset {name_or_path!r}; shipped: {', '.join(available(prefix))}"
+            )
+        text = entry.read_text()
+        origin = f"{prefix}_{name_or_path}.json"
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise PresetError(f"{origin}: not valid JSON ({exc})") from None
+    if data.get("format") != fmt:
+        raise PresetError(f"{origin}: format is {data.get('format')!r}, expected {fmt!r}")
+    return data
+
+
+def value(section: dict[str, Any], key: str, origin: str = "preset") -> Any:
+    """The ``value`` of ``section[key]``, with a clear error when it is missing."""
+    try:
+        item = section[key]
+    except KeyError:
+        raise PresetError(f"{origin}: missing parameter {key!r}") from None
+    return item["value"] if isinstance(item, dict) else item
