@@ -370,28 +370,21 @@ def force_envelope(p: BoucWenParams, x_mm: float, v_mm: float, z_mm: float) -> t
     return min(vals), max(vals)
 
 
-def integrate_reference(excitation: Excitation, seat: SeatParams, damper: BoucWenParams,
-                        current: float, t_end: float, rtol: float = 1e-9, atol: float = 1e-12):
-    """Reference solution by scipy's implicit Radau solver (for tests).
+def integrate_reference(base, seat: SeatParams, damper: BoucWenParams, current: float,
+                        t_eval, rtol: float = 1e-10, atol: float = 1e-13, method: str = "DOP853"):
+    """Reference solution of the full seat + damper + hysteresis ODE (for tests).
 
-    Solves the seat + damper + hysteresis ODE at a constant current with the
-    base displacement linear between samples. Returns ``(t, X, z)`` sampled at
-    the excitation's sample times up to ``t_end``.
+    ``base(t) -> (z0 [m], v0 [m/s])`` is a smooth base motion; the ODE (with
+    ``zdot = -gamma |v| z |z|^(n-1) - beta v |z|^n + A v`` in mm) is solved by
+    scipy's ``solve_ivp`` at tight tolerances at a constant current. Returns
+    ``(X, z)`` at ``t_eval``.
     """
     from scipy.integrate import solve_ivp
 
     A, B = seat.state_space()
-    fs = excitation.fs
-    zb = excitation.z0
     dp = damper
     c0 = dp.c0(current)
     al = dp.alpha(current)
-
-    def base(t):
-        u = t * fs
-        i = min(int(u), len(zb) - 2)
-        fr = u - i
-        return zb[i] + fr * (zb[i + 1] - zb[i]), (zb[i + 1] - zb[i]) * fs
 
     def rhs(t, y):
         X = y[:4]
@@ -405,9 +398,10 @@ def integrate_reference(excitation: Excitation, seat: SeatParams, damper: BoucWe
         dz = -dp.gamma * abs(vr) * z * az ** (dp.n - 1) - dp.beta * vr * az**dp.n + dp.A * vr
         return np.concatenate([dX, [dz]])
 
-    n = int(round(t_end * fs)) + 1
-    t_eval = np.arange(n) / fs
-    y0 = np.array([zb[0], zb[0], 0.0, 0.0, 0.0])
-    sol = solve_ivp(rhs, (0, t_eval[-1]), y0, method="Radau", t_eval=t_eval, rtol=rtol, atol=atol,
-                    max_step=1.0 / fs)
-    return sol.t, sol.y[:4].T, sol.y[4]
+    z00, _ = base(0.0)
+    y0 = np.array([z00, z00, 0.0, 0.0, 0.0])
+    t_eval = np.asarray(t_eval, dtype=float)
+    sol = solve_ivp(rhs, (0.0, t_eval[-1]), y0, method=method, t_eval=t_eval, rtol=rtol, atol=atol)
+    if not sol.success:
+        raise RuntimeError(f"reference solver failed: {sol.message}")
+    return sol.y[:4].T, sol.y[4]

@@ -63,7 +63,8 @@ class Scenario:
     damper : str  damper preset name or file
     tau : float or None  current-driver time constant [s] (None: the preset's)
     end_stops : bool
-    settle : float  start-up time left out of the metrics [s]
+    settle : float or None  start-up time left out of the metrics [s]
+        (None: min(1 s, duration / 4))
     """
 
     input: str = "iso8608"
@@ -82,7 +83,7 @@ class Scenario:
     seat: str = "table4"
     tau: float | None = None
     end_stops: bool = False
-    settle: float = 1.0
+    settle: float | None = None
     sweep: dict = field(default_factory=lambda: {"amplitude": 0.01, "f_start": 0.5, "f_end": 10.0})
     bump: dict = field(default_factory=lambda: {"height": 0.05, "length": 0.5, "speed": 2.0})
 
@@ -112,9 +113,14 @@ class Scenario:
             raise ScenarioError(f"sensing must be 'measured' or 'ideal', got {self.sensing!r}")
         if self.tau is not None and not (self.tau >= 0 and math.isfinite(self.tau)):
             raise ScenarioError(f"driver time constant must be >= 0, got {self.tau:g}")
-        if not 0 <= self.settle < self.duration:
+        if self.settle is not None and not 0 <= self.settle < self.duration:
             raise ScenarioError(f"settle time must be in [0, duration), got {self.settle:g}")
         return self
+
+    @property
+    def settle_time(self) -> float:
+        """Start-up time left out of the metrics [s]."""
+        return min(1.0, 0.25 * self.duration) if self.settle is None else self.settle
 
     @property
     def delay_periods(self) -> int:
@@ -127,6 +133,7 @@ class Scenario:
         d = asdict(self)
         d["road_fs_effective"] = self.road_fs or self.fs
         d["delay_periods"] = self.delay_periods
+        d["settle_time"] = self.settle_time
         return d
 
     # -- building blocks ---------------------------------------------------------
@@ -217,7 +224,7 @@ def evaluate_run(sc: Scenario, hist: dict) -> dict:
     """Metrics of one run (see :func:`mrseat.metrics.evaluate`)."""
     seat = sc.seat_params()
     return metrics.evaluate(hist, sc.fs, travel_limit=seat.travel_limit,
-                            coil_resistance=sc.damper_params().coil_resistance, settle=sc.settle)
+                            coil_resistance=sc.damper_params().coil_resistance, settle=sc.settle_time)
 
 
 def best_constant_current(sc: Scenario, step: float = 0.1, duration: float = 20.0,
@@ -225,8 +232,7 @@ def best_constant_current(sc: Scenario, step: float = 0.1, duration: float = 20.
     """Sweep constant currents on the first seed; returns (best current, [(I, metric)])."""
     from .controllers.chain import Passive
 
-    short = Scenario(**{**asdict(sc), "duration": min(sc.duration, duration)})
-    short.settle = min(short.settle, 0.5 * short.duration)
+    short = Scenario(**{**asdict(sc), "duration": min(sc.duration, duration), "settle": None})
     imax = sc.damper_params().current_max
     currents = [round(k * step, 10) for k in range(int(math.floor(imax / step + 1e-9)) + 1)]
     sweep = []

@@ -31,7 +31,8 @@ def add_scenario_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--damper", default="table2", help="damper preset name or JSON file [table2]")
     g.add_argument("--tau", type=float, default=None, help="current-driver time constant [s] [preset: 0]")
     g.add_argument("--end-stops", action="store_true", help="enable the seat's end stops")
-    g.add_argument("--settle", type=float, default=1.0, help="start-up time left out of the metrics [s] [1]")
+    g.add_argument("--settle", type=float, default=None,
+                   help="start-up time left out of the metrics [s] [min(1, duration/4)]")
 
 
 def scenario_from_args(a):

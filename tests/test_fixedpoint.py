@@ -1,0 +1,99 @@
+"""The C arithmetic (through cffi) and its Python twin agree bit for bit."""
+import csv
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+from hypothesis import given, strategies as st
+
+from mrseat import fixedpoint as fx
+from mrseat.firmware import lib
+from mrseat.tools import vectors
+
+VEC = Path(__file__).parent / "vectors" / "fixed_ops.csv"
+I32 = st.integers(fx.INT32_MIN, fx.INT32_MAX)
+
+C_OPS = {
+    "add": lambda a, b, c, d: lib.mrs_add_sat_s32(a, b),
+    "sub": lambda a, b, c, d: lib.mrs_sub_sat_s32(a, b),
+    "neg": lambda a, b, c, d: lib.mrs_neg_sat_s32(a),
+    "mul_shift": lambda a, b, c, d: lib.mrs_mul_shift_s32(a, b, c),
+    "mul_q31": lambda a, b, c, d: lib.mrs_mul_q31(a, b),
+    "mul_q15": lambda a, b, c, d: lib.mrs_mul_q15(a, b),
+    "shl": lambda a, b, c, d: lib.mrs_shl_sat_s32(a, b),
+    "shr_round": lambda a, b, c, d: lib.mrs_shr_round_s32(a, b),
+    "clamp": lambda a, b, c, d: lib.mrs_clamp_s32(a, b, c),
+    "mac_shift": lambda a, b, c, d: lib.mrs_mac_shift_s32(a, b, c, d),
+}
+
+
+def _rows():
+    with VEC.open() as f:
+        lines = [ln for ln in f if not ln.startswith("#")]
+    return list(csv.DictReader(lines))
+
+
+def test_vector_file_is_fresh():
+    assert VEC.read_text() == vectors.render(), "stale: run python -m mrseat.tools.vectors"
+
+
+def test_vectors_through_cffi():
+    rows = _rows()
+    assert len(rows) > 20000
+    bad = []
+    for r in rows:
+        a, b, c, d, e = (int(r[k]) for k in ("a", "b", "c", "d", "expected"))
+        got = C_OPS[r["op"]](a, b, c, d)
+        if got != e:
+            bad.append((r, got))
+    assert not bad, bad[:5]
+
+
+@given(a=I32, b=I32, sh=st.integers(0, 62))
+def test_products_never_wrap(a, b, sh):
+    got = lib.mrs_mul_shift_s32(a, b, sh)
+    assert got == fx.mul_shift_s32(a, b, sh)
+    exact = (a * b) / 2**sh
+    if exact > fx.INT32_MAX:
+        assert got == fx.INT32_MAX
+    elif exact < fx.INT32_MIN:
+        assert got == fx.INT32_MIN
+    else:
+        assert abs(got - exact) <= 0.5
+
+
+@given(a=I32, b=I32)
+def test_sums_saturate(a, b):
+    assert lib.mrs_add_sat_s32(a, b) == max(fx.INT32_MIN, min(fx.INT32_MAX, a + b))
+    assert lib.mrs_sub_sat_s32(a, b) == max(fx.INT32_MIN, min(fx.INT32_MAX, a - b))
+
+
+def _cmake_build(tmp, *defs):
+    repo = Path(__file__).resolve().parents[1]
+    build = tmp / "build"
+    subprocess.run(["cmake", "-S", str(repo), "-B", str(build), "-DCMAKE_BUILD_TYPE=Debug", *defs],
+                   check=True, capture_output=True)
+    subprocess.run(["cmake", "--build", str(build), "-j2"], check=True, capture_output=True)
+    return build
+
+
+@pytest.mark.skipif(shutil.which("cmake") is None, reason="cmake is not installed (.ci/run installs it)")
+def test_c_test_program_reads_the_same_vectors(tmp_path):
+    build = _cmake_build(tmp_path)
+    r = subprocess.run(["ctest", "--test-dir", str(build), "--output-on-failure"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr
+    out = subprocess.run([str(build / "firmware" / "tests" / "test_vectors"), str(VEC)],
+                         capture_output=True, text=True)
+    assert out.returncode == 0 and out.stdout.strip() == f"{len(_rows())} passed, 0 failed"
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(shutil.which("cmake") is None, reason="cmake is not installed (.ci/run installs it)")
+def test_c_tests_under_sanitizers(tmp_path):
+    build = _cmake_build(tmp_path, "-DMRS_SANITIZE=ON")
+    env = dict(os.environ, UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1", ASAN_OPTIONS="detect_leaks=1")
+    r = subprocess.run(["ctest", "--test-dir", str(build), "--output-on-failure"], capture_output=True,
+                       text=True, env=env)
+    assert r.returncode == 0, r.stdout + r.stderr

@@ -1,0 +1,105 @@
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from mrseat.controllers import make
+from mrseat.simulate import Scenario, ScenarioError, compare, evaluate_run, run_closed_loop
+
+REQUIRED = ("a_rms_operator", "aw_operator", "vdv_operator", "a_rms_seat", "aw_seat", "seat_factor",
+            "travel_rms", "travel_peak", "force_rms", "current_mean")
+
+
+def test_deterministic_for_a_seed():
+    sc = Scenario(duration=1.0).validate()
+    a = run_closed_loop(sc, make("adrc"), seed=4)
+    b = run_closed_loop(sc, make("adrc"), seed=4)
+    for k in a:
+        assert np.array_equal(a[k], b[k], equal_nan=True)
+
+
+def test_delay_shifts_the_command():
+    sc0 = Scenario(duration=0.5, seeds=1).validate()
+    sc1 = Scenario(duration=0.5, delay=0.001).validate()
+    assert sc1.delay_periods == 2
+    h0 = run_closed_loop(sc0, make("passive-0.5"), 0)
+    h1 = run_closed_loop(sc1, make("passive-0.5"), 0)
+    assert h1["current"][0] == 0.0 and h1["current"][2] == 0.5 and h0["current"][0] == 0.5
+
+
+def test_scenario_validation():
+    with pytest.raises(ScenarioError, match="road class"):
+        Scenario(road="Z").validate()
+    with pytest.raises(ScenarioError, match="speed"):
+        Scenario(speed=-1).validate()
+    with pytest.raises(ScenarioError, match="400 Hz"):
+        Scenario(fs=100).validate()
+
+
+def test_compare_statistics_and_best_current():
+    sc = Scenario(duration=2.0, seeds=2)
+    res, hist, info = compare(sc, ["passive", "passive-best"], progress=False)
+    for n in res:
+        for m in REQUIRED:
+            assert len(res[n][m]["values"]) == 2
+            assert res[n][m]["mean"] == pytest.approx(np.mean(res[n][m]["values"]))
+    assert 0.0 <= info["passive-best"]["current"] <= 1.5
+    assert set(hist) == {"passive", "passive-best"}
+
+
+def _cli(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "mrseat", *args], capture_output=True, text=True, cwd=cwd)
+
+
+def test_cli_writes_schema(tmp_path):
+    out = tmp_path / "res"
+    r = _cli("simulate", "--duration", "2", "--seeds", "2", "--controllers", "passive,pid,adrc",
+             "--out", str(out), "--no-plots", "--jobs", "1")
+    assert r.returncode == 0, r.stderr
+    doc = json.loads((out / "results.json").read_text())
+    assert doc["scenario"]["road"] == "C" and doc["scenario"]["speed"] == 10.0
+    for c in ("passive", "pid", "adrc"):
+        for m in REQUIRED:
+            assert set(doc["results"][c][m]) >= {"mean", "sd"}
+    assert "vs passive" in r.stdout and "vs pid" in r.stdout
+    header = (out / "timeseries.csv").read_text().splitlines()[0]
+    assert header.startswith("t,z0,passive.a1")
+
+
+@pytest.mark.parametrize("args, msg", [
+    (["--road", "Q"], "unknown road class"),
+    (["--speed", "-3"], "speed must be positive"),
+    (["--controllers", "passive,warp-drive"], "unknown controller 'warp-drive'"),
+    (["--speed", "fast"], "invalid float value"),
+    (["--mass", "0"], "operator mass"),
+])
+def test_cli_bad_options(args, msg):
+    r = _cli("simulate", *args)
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and msg in lines[0], r.stderr
+    assert "Traceback" not in r.stderr
+
+
+def test_cli_unwritable_output(tmp_path):
+    f = tmp_path / "file"
+    f.write_text("x")
+    r = _cli("simulate", "--duration", "1", "--controllers", "passive", "--out", str(f / "sub"))
+    assert r.returncode == 2 and "cannot write" in r.stderr
+
+
+@pytest.mark.slow
+def test_paper_scenario_ordering():
+    """Table 5 ordering: passive > PID > ADRC in operator acceleration.
+
+    The paper's chain with a perfect inverse (see README: with the analytic
+    inverse the white base velocity makes every semi-active law chatter).
+    """
+    sc = Scenario(duration=30.0, seeds=1, seed=0)
+    res, _, _ = compare(sc, ["passive", "pid-perfect", "adrc-tuned-perfect"], progress=False, jobs=2)
+    a = {n: res[n]["a_rms_operator"]["mean"] for n in res}
+    assert a["passive"] > a["pid-perfect"] > a["adrc-tuned-perfect"]
+    t = {n: res[n]["travel_rms"]["mean"] for n in res}
+    assert t["adrc-tuned-perfect"] < t["passive"]
