@@ -185,29 +185,38 @@ def hysteresis_step(p: BoucWenParams, z: float, dx: float) -> float:
 
 
 def _hyst_exact_n1(A: float, beta: float, gamma: float, z: float, dx: float) -> float:
+    """Exact n = 1 update over a monotonic ``dx``; at most one zero crossing.
+
+    On each side of z = 0, dz/dx = A - k z with k = gamma sgn(dx) + beta sgn(z),
+    so z(u) = A/k + (z - A/k) e^(-k u). Moving against the sign of z, z reaches
+    0 after u0 = ln(1 - k z / A) / k (k = gamma - beta > 0 there, times the
+    direction) and then continues on the other branch, which leads away from 0
+    and cannot cross again.
+    """
+    if dx == 0.0:
+        return z
     s = 1.0 if dx > 0.0 else -1.0
-    remaining = dx
-    for _ in range(3):  # at most one zero crossing, plus slack
-        zs = (1.0 if z > 0.0 else -1.0) if z != 0.0 else s
-        k = gamma * s + beta * zs  # dz/dx = A - k z on this side of zero
-        if abs(k) < 1e-12:
-            z_new = z + A * remaining
-        else:
-            z_eq = A / k
-            z_new = z_eq + (z - z_eq) * math.exp(-k * remaining)
-        if z != 0.0 and (z_new > 0.0) != (z > 0.0) and z_new != 0.0:
-            # crossed zero: find where, then continue on the other branch
-            if abs(k) < 1e-12:
-                u0 = -z / A
-            else:
-                u0 = -math.log(z_eq / (z_eq - z)) / k
-            remaining -= u0
-            z = 0.0
-            if remaining * s <= 0.0:
-                return 0.0
-            continue
-        return z_new
-    return z_new
+    if z == 0.0 or (z > 0.0) == (s > 0.0):
+        # moving with the sign of z (or from 0): no crossing possible
+        k = (gamma + beta) * s
+        z_eq = A / k
+        return z_eq + (z - z_eq) * math.exp(-k * dx)
+    # moving against z: branch k1 = (gamma - beta) s until z = 0
+    k1 = (gamma - beta) * s
+    if abs(k1) < 1e-12:
+        u0 = -z / A
+    else:
+        arg = 1.0 - k1 * z / A  # > 1 for a real crossing
+        u0 = math.log(arg) / k1
+    if (dx - u0) * s <= 0.0:  # no crossing within dx
+        if abs(k1) < 1e-12:
+            return z + A * dx
+        z_eq = A / k1
+        return z_eq + (z - z_eq) * math.exp(-k1 * dx)
+    rest = dx - u0
+    k2 = (gamma + beta) * s
+    z_eq = A / k2
+    return z_eq * (1.0 - math.exp(-k2 * rest))
 
 
 def _hyst_rk4(p: BoucWenParams, z: float, dx: float) -> float:

@@ -110,6 +110,7 @@ class Plant:
             raise ValueError("max_substep must be positive")
         self.max_substep = float(max_substep)
         self._disc_cache: dict[float, tuple] = {}
+        self._last_h, self._last_disc = None, None
         self._zl = self.exc.z0.tolist()  # Python floats index ~10x faster than numpy scalars
         self._fs_in = float(self.exc.fs)
         self.reset()
@@ -134,12 +135,15 @@ class Plant:
         return self.exc.duration
 
     def _disc(self, h: float):
+        if h == self._last_h:
+            return self._last_disc
         key = round(h, 15)
         d = self._disc_cache.get(key)
         if d is None:
             Phi, Gz, Gv, Gf = self.seat.discretize(h)
             d = (tuple(map(tuple, Phi.tolist())), tuple(Gz.tolist()), tuple(Gv.tolist()), tuple(Gf.tolist()))
             self._disc_cache[key] = d
+        self._last_h, self._last_disc = h, d
         return d
 
     def _base(self, t: float) -> float:
@@ -239,7 +243,7 @@ class Plant:
                 # sub-step and apply the mean (the model is linear in F)
                 xr1 = n2 - zb_next
                 dx1 = 1000.0 * (xr1 - xr)
-                z1 = hyst(dp, z, dx1) if nonlinear_z else _hyst_n1(A_, beta_, gamma_, z, dx1)
+                z1 = hyst(dp, z, dx1) if nonlinear_z else _hyst_exact_n1(A_, beta_, gamma_, z, dx1)
                 f1 = c0i * (1000.0 * (n4 - v0)) + k0 * (1000.0 * xr1 - xoff) + ali * z1
                 df = 0.5 * (f1 - f)
                 n1 += gf0 * df
@@ -250,7 +254,7 @@ class Plant:
             f_applied = f
             x1, xs, v1, vs = n1, n2, n3, n4
             dx_mm = 1000.0 * ((xs - zb_next) - xr)
-            z = hyst(dp, z, dx_mm) if nonlinear_z else _hyst_n1(A_, beta_, gamma_, z, dx_mm)
+            z = hyst(dp, z, dx_mm) if nonlinear_z else _hyst_exact_n1(A_, beta_, gamma_, z, dx_mm)
             if stops:
                 inside = abs(xs - zb_next) > lim
                 if inside and not self._in_stop:
@@ -302,19 +306,6 @@ class Plant:
         x1, xs, v1, vs = self._x
         zb = self._base(self.t)
         return current_for_force(self.damper, force, 1000.0 * (xs - zb), 1000.0 * (vs - self._v0), self._z)
-
-
-def _hyst_n1(A: float, beta: float, gamma: float, z: float, dx: float) -> float:
-    """Exact n = 1 hysteresis update (fast path of :func:`bouc_wen.hysteresis_step`)."""
-    if dx == 0.0:
-        return z
-    s = 1.0 if dx > 0.0 else -1.0
-    k = gamma * s + beta * ((1.0 if z > 0.0 else -1.0) if z != 0.0 else s)
-    z_eq = A / k
-    z_new = z_eq + (z - z_eq) * math.exp(-k * dx)
-    if z != 0.0 and (z_new > 0.0) != (z > 0.0):
-        return _hyst_exact_n1(A, beta, gamma, z, dx)
-    return z_new
 
 
 def current_for_force(p: BoucWenParams, force: float, x_mm: float, v_mm: float, z_mm: float) -> float:

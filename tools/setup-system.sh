@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Install the system packages mrseat needs, only those that are missing.
+# Debian/Ubuntu (apt-get); needs root or sudo when something is missing.
+#   cmake, gcc     build the firmware and the cffi extension during pip install
+#   python3-venv   the project's virtual environment (.venv)
+set -euo pipefail
+
+need=()
+command -v cmake >/dev/null 2>&1 || need+=(cmake)
+command -v gcc >/dev/null 2>&1 || need+=(gcc)
+command -v make >/dev/null 2>&1 || need+=(make)
+python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need+=(python3-venv)
+python3 -c 'import sysconfig, os, sys; sys.exit(0 if os.path.exists(os.path.join(sysconfig.get_paths()["include"], "Python.h")) else 1)' \
+  >/dev/null 2>&1 || need+=(python3-dev)
+
+if [ ${#need[@]} -eq 0 ]; then
+  exit 0
+fi
+echo "setup-system: installing ${need[*]}" >&2
+if ! command -v apt-get >/dev/null 2>&1; then
+  echo "setup-system: missing ${need[*]} and no apt-get here; install them with your package manager" >&2
+  exit 1
+fi
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${need[@]}"
