@@ -40,7 +40,7 @@ def test_adrc_observer_tracks_double_integrator_with_disturbance():
     f_true = 3.0  # m/s^2
     y, v = 0.0, 0.0
     for _ in range(4000):
-        law.demand(_S(zs=y, vs=v, a_seat=0.0))
+        law.demand(_S(zs=y, vs=v))
         law.commit(0.0)  # no control reaches the plant
         y += v * T + 0.5 * f_true * T * T
         v += f_true * T
@@ -54,7 +54,7 @@ def test_adrc_closed_loop_regulates_ideal_plant():
     law.reset(ControlContext(T, DP, SeatParams()))
     y, v = 0.01, 0.0
     for k in range(8000):
-        F = law.demand(_S(zs=y, vs=v, a_seat=0.0))
+        F = law.demand(_S(zs=y, vs=v))
         law.commit(F)
         u = -F / 1000.0
         acc = 2.0 + 100.0 * u  # disturbance 2 m/s^2, true b = 100
@@ -64,12 +64,17 @@ def test_adrc_closed_loop_regulates_ideal_plant():
 
 
 def test_pid_antiwindup_keeps_integrator_bounded():
-    law = make("pid").law
+    from mrseat.controllers.laws import PIDLaw
+
+    law = PIDLaw(sensing="ideal")
     law.reset(ControlContext(5e-4, DP, SeatParams()))
-    for _ in range(20000):  # constant offset, the limiter lets nothing through
-        law.demand(_S(zs=0.02, vs=0.0, a_seat=0.0) if law.est.sensing == "ideal" else _S(a_seat=0.0, zs=0, vs=0))
+    for _ in range(20000):  # constant offset for 10 s, the limiter lets nothing through
+        law.demand(_S(zs=0.02, vs=0.0))
         law.commit(0.0)
-    assert abs(law._i) < 5.0
+    # without anti-windup the integrator would hold ki * 0.02 * 10 = 12 kN; back-calculation
+    # settles where ki e = (u - u_applied) / Tt, i.e. the unsaturated output u = Tt ki e
+    assert law._u == pytest.approx(law.t_t * law.ki * -0.02, rel=1e-3)
+    assert abs(law._i) < 3.0
 
 
 @pytest.mark.parametrize("name", [n for n in names() if n not in ("passive-<I>", "passive-best")] + ["passive-0.7"])

@@ -1,11 +1,12 @@
 """Estimates of what a real seat does not measure (DOMAIN.md section 4).
 
 A seat measures the suspension deflection x_rel (linkage potentiometer), its
-derivative v_rel, and the seat acceleration a_seat (accelerometer under the
-cushion). Absolute seat velocity and displacement -- needed by skyhook and by
-the paper's ADRC with y = zs -- are estimated here by band-limited integration
-of a_seat; the Bouc-Wen hysteresis state by running the hysteresis equation
-on the measured deflection (it does not depend on the current).
+derivative v_rel, the seat acceleration a_seat (accelerometer under the
+cushion) and the cab-floor acceleration a_floor. Absolute seat velocity and
+displacement -- needed by skyhook and by the paper's ADRC with y = zs -- are
+estimated here from a_floor and v_rel by band-limited integration; the
+Bouc-Wen hysteresis state by running the hysteresis equation on the measured
+deflection (it does not depend on the current).
 
 ``sensing="ideal"`` uses the simulation's true absolute motion instead (what
 the paper's Simulink model feeds its controllers); it exists for comparison
@@ -21,16 +22,25 @@ SENSING_MODES = ("measured", "ideal")
 
 
 class AbsoluteMotion:
-    """Absolute seat velocity and displacement from the seat accelerometer.
+    """Absolute seat velocity and displacement from the floor accelerometer.
 
-    Two cascaded leaky integrators, each 1/(s + wb) with wb = 2 pi f_corner,
-    discretised exactly for a sample-held input::
+    vs = v_rel + v0: the base velocity v0 comes from a leaky integration of
+    the cab-floor accelerometer, 1/(s + wb), and the measured relative velocity
+    is added; zs is a second leaky integration of that velocity::
 
-        vs_hat' = a_seat - wb vs_hat,  zs_hat' = vs_hat - wb zs_hat
+        v0_hat' = a_floor - wb v0_hat,  vs_hat = v_rel + v0_hat,
+        zs_hat' = vs_hat - wb zs_hat
+
+    (wb = 2 pi f_corner, exact discretisation for a held input). The floor
+    accelerometer does not see the damper's own force, so the estimate cannot
+    feed the damper's force back into itself; integrating the seat
+    accelerometer instead does exactly that and, with this friction-like
+    damper, locks the loop into chatter (measured: operator a rms 2.28 instead
+    of 1.28 m/s^2 for clipped skyhook on the paper's road).
 
     Below ``f_corner`` [Hz] the estimate is high-passed away: this keeps the
     sub-1 Hz road (which the seat must follow) out of the controlled variable.
-    At the 1.9 Hz seat mode and f_corner = 0.2 Hz the phase error is 6 degrees.
+    At the 1.8 Hz seat mode and f_corner = 0.2 Hz the phase error is 6 degrees.
 
     Parameters
     ----------
@@ -47,6 +57,7 @@ class AbsoluteMotion:
         self.sensing = sensing
         self.vs = 0.0
         self.zs = 0.0
+        self.v0 = 0.0
 
     def reset(self, dt: float):
         wb = 2 * math.pi * self.f_corner
@@ -54,14 +65,16 @@ class AbsoluteMotion:
         self._g = (1.0 - self._e) / wb
         self.vs = 0.0
         self.zs = 0.0
+        self.v0 = 0.0
 
     def update(self, s) -> tuple[float, float]:
         """Returns (zs_hat [m], vs_hat [m/s]) after the sample ``s``."""
         if self.sensing == "ideal":
             self.zs, self.vs = s.zs, s.vs
             return self.zs, self.vs
+        self.v0 = self._e * self.v0 + self._g * s.a_floor
         self.zs = self._e * self.zs + self._g * self.vs
-        self.vs = self._e * self.vs + self._g * s.a_seat
+        self.vs = s.v_rel + self.v0
         return self.zs, self.vs
 
 

@@ -200,7 +200,8 @@ class ADRCLaw(_AbsLaw):
 #: Table 3 of the paper and this project's tuned ADRC preset
 ADRC_PRESETS = {
     "table3": {"b0": 125.0, "w0": 8.5, "wc": 42.5},
-    # tuned on seed 1 of the paper scenario with the perfect inverse (grid b0 x w0 x wc)
-    "tuned": {"b0": 60.0, "w0": 250.0, "wc": 45.0},
+    # tuned by `python -m mrseat.tools.tune_adrc` (seed 1 of the paper's scenario, 10 s,
+    # analytic inverse, measured sensing): the best operator a rms with travel below passive
+    "tuned": {"b0": 40.0, "w0": 250.0, "wc": 45.0},
 }
 PID_PRESETS = {"table3": {"kp": 127.5, "ki": 60.8, "kd": 0.012}}
