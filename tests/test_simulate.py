@@ -92,14 +92,14 @@ def test_cli_unwritable_output(tmp_path):
 
 @pytest.mark.slow
 def test_paper_scenario_ordering():
-    """Table 5 ordering: passive > PID > ADRC in operator acceleration.
+    """Table 5 ordering on the paper's scenario, the full chain with the analytic inverse.
 
-    The paper's chain with a perfect inverse (see README: with the analytic
-    inverse the white base velocity makes every semi-active law chatter).
+    Operator acceleration: passive > PID > ADRC (tuned); travel: both below
+    passive. (PID and tuned ADRC tie on travel over 3 x 60 s; see README.)
     """
     sc = Scenario(duration=30.0, seeds=1, seed=0)
-    res, _, _ = compare(sc, ["passive", "pid-perfect", "adrc-tuned-perfect"], progress=False, jobs=2)
+    res, _, _ = compare(sc, ["passive", "pid", "adrc-tuned"], progress=False, jobs=2)
     a = {n: res[n]["a_rms_operator"]["mean"] for n in res}
-    assert a["passive"] > a["pid-perfect"] > a["adrc-tuned-perfect"]
+    assert a["passive"] > a["pid"] > a["adrc-tuned"]
     t = {n: res[n]["travel_rms"]["mean"] for n in res}
-    assert t["adrc-tuned-perfect"] < t["passive"]
+    assert t["pid"] < t["passive"] and t["adrc-tuned"] < t["passive"]

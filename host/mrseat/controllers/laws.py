@@ -202,6 +202,6 @@ ADRC_PRESETS = {
     "table3": {"b0": 125.0, "w0": 8.5, "wc": 42.5},
     # tuned by `python -m mrseat.tools.tune_adrc` (seed 1 of the paper's scenario, 10 s,
     # analytic inverse, measured sensing): the best operator a rms with travel below passive
-    "tuned": {"b0": 40.0, "w0": 250.0, "wc": 45.0},
+    "tuned": {"b0": 60.0, "w0": 400.0, "wc": 45.0},
 }
 PID_PRESETS = {"table3": {"kp": 127.5, "ki": 60.8, "kd": 0.012}}
