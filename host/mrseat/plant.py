@@ -323,26 +323,29 @@ def current_for_force(p: BoucWenParams, force: float, x_mm: float, v_mm: float, 
     b = c0b * v_mm + alb * z_mm
     c = c0a * v_mm + ala * z_mm + p.k0 * (x_mm - p.x0) - force
     imax = p.current_max
-    roots = []
+    best = None
     if abs(a) < 1e-12 * (abs(b) + 1e-12):
         if abs(b) > 1e-15:
-            roots.append(-c / b)
+            r = -c / b
+            if 0.0 <= r <= imax:
+                best = r
     else:
-        disc = b * b - 4 * a * c
+        disc = b * b - 4.0 * a * c
         if disc >= 0.0:
             sq = math.sqrt(disc)
-            # numerically stable pair
-            q = -0.5 * (b + (sq if b >= 0 else -sq))
+            q = -0.5 * (b + (sq if b >= 0 else -sq))  # numerically stable pair q/a, c/q
             if q != 0.0:
-                roots.extend((q / a, c / q))
-            else:
-                roots.append(0.0)
-    inside = [r for r in roots if 0.0 <= r <= imax]
-    if inside:
-        return min(inside)
-    f_lo = c  # F(0) - F
-    f_hi = a * imax * imax + b * imax + c
-    return 0.0 if abs(f_lo) <= abs(f_hi) else imax
+                r1, r2 = q / a, c / q
+                if 0.0 <= r1 <= imax:
+                    best = r1
+                if 0.0 <= r2 <= imax and (best is None or r2 < best):
+                    best = r2
+            elif 0.0 <= imax:
+                best = 0.0
+    if best is not None:
+        return best
+    f_hi = (a * imax + b) * imax + c
+    return 0.0 if abs(c) <= abs(f_hi) else imax
 
 
 def force_envelope(p: BoucWenParams, x_mm: float, v_mm: float, z_mm: float) -> tuple[float, float]:
@@ -353,12 +356,17 @@ def force_envelope(p: BoucWenParams, x_mm: float, v_mm: float, z_mm: float) -> t
     b = c0b * v_mm + alb * z_mm
     c = c0a * v_mm + ala * z_mm + p.k0 * (x_mm - p.x0)
     imax = p.current_max
-    vals = [c, a * imax * imax + b * imax + c]
+    f1 = (a * imax + b) * imax + c
+    lo, hi = (c, f1) if c <= f1 else (f1, c)
     if a != 0.0:
-        iv = -b / (2 * a)
+        iv = -b / (2.0 * a)
         if 0.0 < iv < imax:
-            vals.append(a * iv * iv + b * iv + c)
-    return min(vals), max(vals)
+            fv = (a * iv + b) * iv + c
+            if fv < lo:
+                lo = fv
+            elif fv > hi:
+                hi = fv
+    return lo, hi
 
 
 def integrate_reference(base, seat: SeatParams, damper: BoucWenParams, current: float,

@@ -21,6 +21,7 @@ road_fs/2, which matters here: see the README's "Results" section.
 """
 from __future__ import annotations
 
+import gc
 import math
 from collections import deque
 from dataclasses import asdict, dataclass, field
@@ -185,26 +186,41 @@ def run_closed_loop(sc: Scenario, controller: Controller, seed: int, plant: Plan
     cmds = [None] * n
     nd = sc.delay_periods
     pending = deque()
-    step = controller.step
-    pstep = plant.step
+    # The loop keeps 2n small objects alive; the cyclic garbage collector would
+    # rescan them over and over as they accumulate (measured: +40-60 % wall time).
+    # They hold no reference cycles, so it is paused for the loop.
+    gc_was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        _loop(n, nd, pending, controller.step, plant.step, dt, s, outs, cmds)
+    finally:
+        if gc_was_enabled:
+            gc.enable()
+    return _history(outs, cmds, n)
+
+
+def _loop(n, nd, pending, step, pstep, dt, s, outs, cmds):
     if nd == 0:
         for k in range(n):
             cmd = step(s)
             s = pstep(cmd.current, dt, cmd.force)
             outs[k] = s
             cmds[k] = cmd
-    else:
-        from .controllers import Command
+        return
+    from .controllers import Command
 
-        for _ in range(nd):
-            pending.append(Command(0.0))
-        for k in range(n):
-            pending.append(step(s))
-            cmd = pending.popleft()
-            s = pstep(cmd.current, dt, cmd.force)
-            outs[k] = s
-            cmds[k] = cmd
-    h = {
+    for _ in range(nd):
+        pending.append(Command(0.0))
+    for k in range(n):
+        pending.append(step(s))
+        cmd = pending.popleft()
+        s = pstep(cmd.current, dt, cmd.force)
+        outs[k] = s
+        cmds[k] = cmd
+
+
+def _history(outs, cmds, n) -> dict:
+    return {
         "t": np.fromiter((o.t for o in outs), float, n),
         "z0": np.fromiter((o.z0 for o in outs), float, n),
         "x_rel": np.fromiter((o.x_rel for o in outs), float, n),
@@ -217,7 +233,6 @@ def run_closed_loop(sc: Scenario, controller: Controller, seed: int, plant: Plan
         "demand": np.fromiter((c.demand for c in cmds), float, n),
         "desired": np.fromiter((c.desired for c in cmds), float, n),
     }
-    return h
 
 
 def evaluate_run(sc: Scenario, hist: dict) -> dict:

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 
-from ..bouc_wen import BoucWenParams, hysteresis_step
+from ..bouc_wen import BoucWenParams, _hyst_exact_n1, hysteresis_step
 
 SENSING_MODES = ("measured", "ideal")
 
@@ -99,6 +99,10 @@ class HysteresisObserver:
     def update(self, x_rel_m: float) -> float:
         x_mm = 1000.0 * x_rel_m
         if self._x is not None:
-            self.z = hysteresis_step(self.p, self.z, x_mm - self._x)
+            p = self.p
+            if p.n == 1.0:
+                self.z = _hyst_exact_n1(p.A, p.beta, p.gamma, self.z, x_mm - self._x)
+            else:
+                self.z = hysteresis_step(p, self.z, x_mm - self._x)
         self._x = x_mm
         return self.z
