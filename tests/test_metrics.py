@@ -15,11 +15,11 @@ def test_wk_weighting_matches_iso_table(f, w):
     assert metrics.wk_weighting(f)[0] == pytest.approx(w / 1000, rel=0.01)
 
 
-@pytest.mark.parametrize("fs", [1000.0, 2000.0])
-@pytest.mark.parametrize("f", [0.5, 1.0, 2.0, 5.0, 8.0, 16.0, 31.5, 63.0])
+# the claim: within 1 % over the whole Wk band (0.5-100 Hz) at fs >= 2 kHz, to 63 Hz at 1 kHz
+@pytest.mark.parametrize("fs, f", [(fs, f) for fs in (1000.0, 2000.0)
+                                   for f in (0.5, 1.0, 2.0, 5.0, 8.0, 16.0, 31.5, 63.0, 100.0)
+                                   if f <= (100.0 if fs >= 2000 else 63.0)])
 def test_time_domain_filter_matches_weighting(fs, f):
-    if f > fs / 10:
-        pytest.skip("beyond fs/10 the bilinear filter is not claimed to match")
     t = np.arange(int(fs * max(30, 60 / f))) / fs
     y = metrics.wk_filter(np.sin(2 * np.pi * f * t), fs)
     tail = y[len(y) // 2:]

@@ -8,8 +8,8 @@ step (f5 = 2.37 Hz, Q5 = 0.91, f6 = 3.35 Hz, Q6 = 0.91).
 - :func:`wk_weighting` -- the magnitude |Wk(j 2 pi f)| of the analog weighting;
 - :func:`wk_filter` -- the time-domain filter: the same analog filter mapped by
   the bilinear transform, each corner frequency pre-warped so that it lands
-  exactly where it should; accurate to better than 1 % up to fs/10 (the test
-  suite checks it against :func:`wk_weighting`). A sample rate below 400 Hz is
+  exactly where it should; within 1 % of :func:`wk_weighting` over the whole
+  Wk band (0.5-100 Hz) at fs >= 2 kHz, and up to 63 Hz at 1 kHz (tested). A sample rate below 400 Hz is
   refused: Wk's 100 Hz band edge would not fit.
 
 Metrics (acceleration in m/s^2 unless stated):
