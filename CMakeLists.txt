@@ -38,13 +38,14 @@ add_subdirectory(firmware)
 if(MRS_BUILD_PYTHON)
   find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
   set(_ffi_c ${CMAKE_CURRENT_BINARY_DIR}/_firmware_ffi.c)
-  file(GLOB _mrs_public_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/firmware/include/mrs/*.h)
+  file(GLOB _mrs_public_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/firmware/include/mrs/*.h
+       ${CMAKE_CURRENT_SOURCE_DIR}/firmware/port/host/*.h)
   add_custom_command(
     OUTPUT ${_ffi_c}
     COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/host/mrseat/_ffi_build.py ${_ffi_c}
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/mrseat/_ffi_build.py ${_mrs_public_headers}
     COMMENT "Generating the cffi wrapper for mrseat._firmware")
   Python_add_library(_firmware MODULE WITH_SOABI ${_ffi_c})
-  target_link_libraries(_firmware PRIVATE mrs::firmware)
+  target_link_libraries(_firmware PRIVATE mrs::port_host mrs::firmware)
   install(TARGETS _firmware LIBRARY DESTINATION mrseat)
 endif()

@@ -35,8 +35,10 @@ def _rows():
     return list(csv.DictReader(lines))
 
 
-def test_vector_file_is_fresh():
-    assert VEC.read_text() == vectors.render(), "stale: run python -m mrseat.tools.vectors"
+@pytest.mark.parametrize("name", sorted(vectors.all_files()))
+def test_vector_files_are_fresh(name):
+    path = VEC.parent / name
+    assert path.read_text() == vectors.all_files()[name](), "stale: run python -m mrseat.tools.vectors"
 
 
 def test_vectors_through_cffi():

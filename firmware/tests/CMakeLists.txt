@@ -13,3 +13,9 @@ endfunction()
 
 mrs_add_c_test(test_vectors)
 add_test(NAME fixed_ops_vectors COMMAND test_vectors ${MRS_VECTOR_DIR}/fixed_ops.csv)
+
+mrs_add_c_test(test_controllers)
+add_test(NAME adrc_table3_vectors COMMAND test_controllers adrc ${MRS_VECTOR_DIR}/adrc_table3.csv)
+add_test(NAME adrc_tuned_vectors COMMAND test_controllers adrc ${MRS_VECTOR_DIR}/adrc_tuned.csv)
+add_test(NAME pid_table3_vectors COMMAND test_controllers pid ${MRS_VECTOR_DIR}/pid_table3.csv)
+add_test(NAME absmotion_vectors COMMAND test_controllers absmotion ${MRS_VECTOR_DIR}/absmotion.csv)

@@ -1,10 +1,18 @@
 """cffi binding of the C firmware (extension ``mrseat._firmware``, built by CMake at install).
 
 ``ffi`` and ``lib`` are the raw cffi objects; the declarations live in one
-place, ``mrseat/_ffi_build.py``, mirroring ``firmware/include/mrs/``. Sizes and
-format constants are read from C here (``FIXED_ABI_VERSION``), never copied.
+place, ``mrseat/_ffi_build.py``, mirroring ``firmware/include/mrs/``. Formats
+are read from C here, never copied; :mod:`mrseat.coefdesign` checks that its
+own copies agree at import.
+
+The classes below are the thin checked layer: they own the C state and
+coefficient structs, take coefficient dicts from :mod:`mrseat.coefdesign`,
+and offer per-sample calls (``update``/``predict``) and batch calls over numpy
+int32 arrays (one C call for a whole sequence).
 """
 from __future__ import annotations
+
+import numpy as np
 
 try:
     from ._firmware import ffi, lib
@@ -14,4 +22,139 @@ except ImportError as exc:  # pragma: no cover - only on a broken install
         f"(it is built by CMake during the install) [{exc}]"
     ) from None
 
+from . import coefdesign
+
 FIXED_ABI_VERSION = lib.MRS_FIXED_ABI_VERSION
+FORMATS = {
+    "POS": lib.MRS_POS_FRAC_BITS, "VEL": lib.MRS_VEL_FRAC_BITS, "ACC": lib.MRS_ACC_FRAC_BITS,
+    "FORCE": lib.MRS_FORCE_FRAC_BITS, "CUR": lib.MRS_CUR_FRAC_BITS, "STATE": lib.MRS_STATE_FRAC_BITS,
+    "V0": lib.MRS_V0_FRAC_BITS,
+}
+for _k, _v in FORMATS.items():
+    if getattr(coefdesign, f"{_k}_FRAC") != _v:  # pragma: no cover - a build/source mismatch
+        raise ImportError(f"mrseat.coefdesign {_k}_FRAC disagrees with formats.h ({_v}); rebuild")
+
+
+class FirmwareError(ValueError):
+    """Bad arguments to a firmware call (caught before C sees them)."""
+
+
+def _fill(struct, coeffs: dict):
+    for name in ffi.typeof(struct[0]).fields:
+        fname = name[0]
+        if fname not in coeffs:
+            raise FirmwareError(f"coefficient {fname!r} missing")
+        v = coeffs[fname]
+        if isinstance(v, coefdesign.Coef):
+            if not (-(2**31) < v.m < 2**31 and 0 <= v.sh <= 62):
+                raise FirmwareError(f"coefficient {fname!r} out of range: {v}")
+            getattr(struct, fname).m = v.m
+            getattr(struct, fname).sh = v.sh
+        else:
+            setattr(struct, fname, int(v))
+    return struct
+
+
+def _i32(a, name: str, n: int | None = None) -> np.ndarray:
+    arr = np.asarray(a)
+    if arr.ndim != 1:
+        raise FirmwareError(f"{name} must be one-dimensional")
+    if arr.dtype != np.int32:
+        if not np.issubdtype(arr.dtype, np.integer):
+            raise FirmwareError(f"{name} must hold integers (fixed-point values), got {arr.dtype}")
+        if arr.size and (arr.min() < -(2**31) or arr.max() > 2**31 - 1):
+            raise FirmwareError(f"{name} has values outside int32")
+        arr = arr.astype(np.int32)
+    if n is not None and len(arr) != n:
+        raise FirmwareError(f"{name} has {len(arr)} samples, expected {n}")
+    return np.ascontiguousarray(arr)
+
+
+def _ptr(a):
+    return ffi.cast("int32_t *", ffi.from_buffer(a)) if a is not None else ffi.NULL
+
+
+class ADRC:
+    """The C ADRC (``adrc.h``): ``update(y, r) -> F``, ``predict(F_applied)``; Q formats as there."""
+
+    def __init__(self, coeffs: dict):
+        self._c = _fill(ffi.new("mrs_adrc_coeffs_t *"), coeffs)
+        self._s = ffi.new("mrs_adrc_t *")
+        lib.mrs_adrc_reset(self._s)
+
+    def reset(self):
+        lib.mrs_adrc_reset(self._s)
+
+    def update(self, y: int, r: int = 0) -> int:
+        return lib.mrs_adrc_update(self._s, self._c, y, r)
+
+    def predict(self, f_applied: int) -> None:
+        lib.mrs_adrc_predict(self._s, self._c, f_applied)
+
+    @property
+    def state(self) -> tuple[int, int, int]:
+        """(xi1, xi2, xi3), int64 Q0.63 m."""
+        return (self._s.xi1, self._s.xi2, self._s.xi3)
+
+    def run(self, y, f_applied=None, r=None):
+        """Batch: returns (F [n] int32 Q15.16 N, xi [n, 3] int64 Q0.63 m)."""
+        y = _i32(y, "y")
+        n = len(y)
+        fa = None if f_applied is None else _i32(f_applied, "f_applied", n)
+        rr = None if r is None else _i32(r, "r", n)
+        f = np.empty(n, np.int32)
+        xi = np.empty((n, 3), np.int64)
+        lib.mrs_adrc_run(self._s, self._c, _ptr(y), _ptr(rr), _ptr(fa), n, _ptr(f),
+                         ffi.cast("int64_t *", ffi.from_buffer(xi)))
+        return f, xi
+
+
+class PID:
+    """The C PID (``pid.h``)."""
+
+    def __init__(self, coeffs: dict):
+        self._c = _fill(ffi.new("mrs_pid_coeffs_t *"), coeffs)
+        self._s = ffi.new("mrs_pid_t *")
+        lib.mrs_pid_reset(self._s)
+
+    def reset(self):
+        lib.mrs_pid_reset(self._s)
+
+    def update(self, y: int) -> int:
+        return lib.mrs_pid_update(self._s, self._c, y)
+
+    def commit(self, f_applied: int) -> None:
+        lib.mrs_pid_commit(self._s, self._c, f_applied)
+
+    def run(self, y, f_applied=None):
+        y = _i32(y, "y")
+        n = len(y)
+        fa = None if f_applied is None else _i32(f_applied, "f_applied", n)
+        f = np.empty(n, np.int32)
+        st = np.empty((n, 2), np.int32)
+        lib.mrs_pid_run(self._s, self._c, _ptr(y), _ptr(fa), n, _ptr(f), _ptr(st.reshape(-1)))
+        return f, st
+
+
+class AbsMotion:
+    """The C absolute-motion estimator (``absmotion.h``)."""
+
+    def __init__(self, coeffs: dict):
+        self._c = _fill(ffi.new("mrs_absmotion_coeffs_t *"), coeffs)
+        self._s = ffi.new("mrs_absmotion_t *")
+        lib.mrs_absmotion_reset(self._s)
+
+    def reset(self):
+        lib.mrs_absmotion_reset(self._s)
+
+    def update(self, v_rel: int, a_floor: int) -> tuple[int, int]:
+        """One sample; returns (zs Q0.31 m, vs Q3.28 m/s)."""
+        lib.mrs_absmotion_update(self._s, self._c, v_rel, a_floor)
+        return self._s.zs, self._s.vs
+
+    def run(self, v_rel, a_floor):
+        v = _i32(v_rel, "v_rel")
+        a = _i32(a_floor, "a_floor", len(v))
+        st = np.empty((len(v), 3), np.int32)
+        lib.mrs_absmotion_run(self._s, self._c, _ptr(v), _ptr(a), len(v), _ptr(st.reshape(-1)))
+        return st

@@ -94,3 +94,40 @@ def to_fixed(value: float, frac_bits: int) -> int:
 def from_fixed(q: int, frac_bits: int) -> float:
     """The real value of an integer with ``frac_bits`` fraction bits."""
     return q / float(1 << frac_bits)
+
+
+INT64_MIN = -(2**63)
+INT64_MAX = 2**63 - 1
+
+
+def sat_s64(x: int) -> int:
+    return INT64_MAX if x > INT64_MAX else INT64_MIN if x < INT64_MIN else x
+
+
+def add_sat_s64(a: int, b: int) -> int:
+    return sat_s64(a + b)
+
+
+def sub_sat_s64(a: int, b: int) -> int:
+    return sat_s64(a - b)
+
+
+def scale_s64(x: int, n: int) -> int:
+    """x * 2^-n: rounding right shift for n > 0, saturating left shift for n < 0."""
+    if n > 0:
+        return rshift_round_s64(x, n)
+    if n < 0:
+        return sat_s64(x << (-n))
+    return x
+
+
+def hi_s64(x: int) -> int:
+    """round(x / 2^32) saturated to int32 (the Q31 view of a Q63 value)."""
+    if x > INT64_MAX - (1 << 31):
+        return INT32_MAX
+    return sat_s32((x + (1 << 31)) >> 32)
+
+
+def half_round_s64(x: int) -> int:
+    """x / 2 rounded to nearest, ties toward +inf (``(x >> 1) + (x & 1)``)."""
+    return (x >> 1) + (x & 1)

@@ -153,6 +153,85 @@ static inline int32_t mrs_clamp_s32(int32_t x, int32_t lo, int32_t hi)
  */
 int32_t mrs_mac_shift_s32(int32_t acc, int32_t a, int32_t b, uint32_t shift);
 
+/**
+ * A real multiplier c held as a mantissa and a right shift: c = m * 2^-sh.
+ * Designed in Python (mrseat.coefdesign) so that |m| is as large as fits in
+ * 31 bits, which keeps ~31 significant bits for any magnitude of c.
+ */
+typedef struct {
+    int32_t m;   /**< mantissa, |m| < 2^31 */
+    uint32_t sh; /**< right shift, 0..62 */
+} mrs_coef_t;
+
+/** x * c with c = m 2^-sh: 32x32->64 product, round to nearest, saturate. */
+static inline int32_t mrs_mul_coef(int32_t x, mrs_coef_t c)
+{
+    return mrs_mul_shift_s32(x, c.m, c.sh);
+}
+
+/** a + b, saturated to int64_t. */
+static inline int64_t mrs_add_sat_s64(int64_t a, int64_t b)
+{
+    if ((b > 0) && (a > INT64_MAX - b)) {
+        return INT64_MAX;
+    }
+    if ((b < 0) && (a < INT64_MIN - b)) {
+        return INT64_MIN;
+    }
+    return a + b;
+}
+
+/** a - b, saturated to int64_t. */
+static inline int64_t mrs_sub_sat_s64(int64_t a, int64_t b)
+{
+    if ((b < 0) && (a > INT64_MAX + b)) {
+        return INT64_MAX;
+    }
+    if ((b > 0) && (a < INT64_MIN + b)) {
+        return INT64_MIN;
+    }
+    return a - b;
+}
+
+/**
+ * x * 2^-n for n = 1..62 (rounding right shift) or x * 2^(-n) for n = -1..-31
+ * (saturating left shift); n = 0 returns x. |x| must be below 2^62 for a
+ * right shift (true for any 32x32 product).
+ */
+static inline int64_t mrs_scale_s64(int64_t x, int32_t n)
+{
+    if (n > 0) {
+        return mrs_rshift_round_s64(x, (uint32_t)n);
+    }
+    if (n < 0) {
+        const uint32_t l = (uint32_t)(-n);
+        if (x > (INT64_MAX >> l)) {
+            return INT64_MAX;
+        }
+        if (x < (INT64_MIN >> l)) {
+            return INT64_MIN;
+        }
+        return x * ((int64_t)1 << l);
+    }
+    return x;
+}
+
+/** x / 2 rounded to nearest, ties toward +infinity; never overflows. */
+static inline int64_t mrs_half_round_s64(int64_t x)
+{
+    return (x >> 1) + (x & 1);
+}
+
+/** The Q31 view of a Q63 value: round(x / 2^32), saturated to int32_t. */
+static inline int32_t mrs_hi_s64(int64_t x)
+{
+    /* x + 2^31 may overflow only within 2^31 of INT64_MAX: saturate first */
+    if (x > INT64_MAX - ((int64_t)1 << 31)) {
+        return INT32_MAX;
+    }
+    return mrs_sat_s32((x + ((int64_t)1 << 31)) >> 32);
+}
+
 /** Version of this arithmetic's rounding and saturation rules. */
 #define MRS_FIXED_ABI_VERSION 1
 

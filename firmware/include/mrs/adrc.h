@@ -1,0 +1,89 @@
+/**
+ * @file adrc.h
+ * @brief Linear ADRC: ZOH-discrete current extended-state observer + PD, in fixed point.
+ *
+ * Plant model y'' = f + b0 u, y the absolute seat displacement [m], u the
+ * active force on the seat [kN]; the damper force demand is F = -1000 u [N].
+ * Discretisation as DOMAIN.md section 5 recommends (Herbst): a *current*
+ * observer (the correction uses y(k) before u(k) is computed), time-scaled
+ * states xi1 = y, xi2 = T y', xi3 = T^2 f (all lengths, one format), dimensionless
+ * gains with beta = exp(-w0 T):
+ *
+ *     l1 = 1 - beta^3, l2 = 1.5 (1 - beta)^2 (1 + beta), l3 = (1 - beta)^3
+ *
+ * Split API, so that the work between a sensor sample and the command is short:
+ *
+ *     F = mrs_adrc_update(&s, &c, y, r);   // after the sample: correct + control law
+ *     ... limiter, inverse, output ...
+ *     mrs_adrc_predict(&s, &c, f_applied); // before the next sample, with the LIMITED force
+ *
+ * update: e = y - xi1; xi += l e; U = kp (r - xi1) - kd xi2 - xi3 (U = b0 T^2 u, m);
+ *         F = clamp(U * u_to_force, +-f_max).
+ * predict: U = F_applied * force_to_u; xi1 += xi2 + xi3/2 + U/2; xi2 += xi3 + U.
+ * Bumpless start: the first update after reset sets xi = (y, 0, 0).
+ *
+ * Scaling and overflow: the observer states are int64 in Q0.63 m (range
+ * +-1 m, LSB 1.1e-19 m); the output error e, U and the control law use their
+ * Q0.31 views (round(x / 2^32), saturated). Why 64 bits: with the paper's
+ * Table 3 observer (w0 T = 0.00425 at 2 kHz) l3 = 7.6e-8, and a correction
+ * l3 e falls below one Q0.31 LSB unless |e| > 3 mm: 32-bit states round the
+ * observer's integration away (measured: 35 N output error against the float
+ * law, 9 N typical; with Q0.63 states below 0.01 %). Corrections are exact
+ * 32x32->64 products of e and the gain mantissa, shifted into Q0.63 with
+ * rounding (or a saturating left shift for gains >= 0.5); sums saturate at
+ * 64 bits; /2 rounds (ties to +inf). Forces are Q15.16 N. Nothing wraps.
+ */
+#ifndef MRS_ADRC_H
+#define MRS_ADRC_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "mrs/fixed.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** ADRC coefficients (const-able; designed by mrseat.coefdesign). */
+typedef struct {
+    mrs_coef_t l1;         /**< observer gain 1 - beta^3 [-] */
+    mrs_coef_t l2;         /**< observer gain 1.5 (1-beta)^2 (1+beta) [-] */
+    mrs_coef_t l3;         /**< observer gain (1-beta)^3 [-] */
+    mrs_coef_t kp;         /**< (wc T)^2 [-] */
+    mrs_coef_t kd;         /**< 2 zeta wc T [-] */
+    mrs_coef_t u_to_force; /**< Q0.31 m of U -> Q15.16 N: -1000 / (b0 T^2) scaled */
+    mrs_coef_t force_to_u; /**< Q15.16 N -> Q0.31 m of U: -b0 T^2 / 1000 scaled */
+    int32_t f_max;         /**< force demand limit, Q15.16 N, > 0 */
+} mrs_adrc_coeffs_t;
+
+/** ADRC state (caller-owned). */
+typedef struct {
+    int64_t xi1;  /**< y estimate, Q0.63 m */
+    int64_t xi2;  /**< T y' estimate, Q0.63 m */
+    int64_t xi3;  /**< T^2 f estimate, Q0.63 m */
+    bool started; /**< false until the first update (bumpless start) */
+} mrs_adrc_t;
+
+/** Clear the state; the next update starts bumplessly. */
+void mrs_adrc_reset(mrs_adrc_t *s);
+
+/**
+ * After a sample: observer correction and control law.
+ * @param y measured output, Q0.31 m
+ * @param r reference, Q0.31 m
+ * @return damper force demand, Q15.16 N, within +-f_max
+ */
+int32_t mrs_adrc_update(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, int32_t y, int32_t r);
+
+/**
+ * Before the next sample: observer prediction with the force actually applied.
+ * @param f_applied the limited damper force, Q15.16 N
+ */
+void mrs_adrc_predict(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, int32_t f_applied);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MRS_ADRC_H */

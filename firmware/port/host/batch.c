@@ -1,0 +1,51 @@
+/**
+ * @file batch.c
+ * @brief Host-port batch calls; see batch.h.
+ */
+#include "batch.h"
+
+void mrs_adrc_run(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, const int32_t *y, const int32_t *r,
+                  const int32_t *f_applied, size_t n, int32_t *f_out, int64_t *xi_out)
+{
+    for (size_t k = 0; k < n; k++) {
+        const int32_t f = mrs_adrc_update(s, c, y[k], (r != NULL) ? r[k] : 0);
+        if (f_out != NULL) {
+            f_out[k] = f;
+        }
+        mrs_adrc_predict(s, c, (f_applied != NULL) ? f_applied[k] : f);
+        if (xi_out != NULL) {
+            xi_out[3u * k] = s->xi1;
+            xi_out[3u * k + 1u] = s->xi2;
+            xi_out[3u * k + 2u] = s->xi3;
+        }
+    }
+}
+
+void mrs_pid_run(mrs_pid_t *s, const mrs_pid_coeffs_t *c, const int32_t *y, const int32_t *f_applied,
+                 size_t n, int32_t *f_out, int32_t *st_out)
+{
+    for (size_t k = 0; k < n; k++) {
+        const int32_t f = mrs_pid_update(s, c, y[k]);
+        if (f_out != NULL) {
+            f_out[k] = f;
+        }
+        mrs_pid_commit(s, c, (f_applied != NULL) ? f_applied[k] : f);
+        if (st_out != NULL) {
+            st_out[2u * k] = s->f_i;
+            st_out[2u * k + 1u] = s->dq;
+        }
+    }
+}
+
+void mrs_absmotion_run(mrs_absmotion_t *s, const mrs_absmotion_coeffs_t *c, const int32_t *v_rel,
+                       const int32_t *a_floor, size_t n, int32_t *st_out)
+{
+    for (size_t k = 0; k < n; k++) {
+        mrs_absmotion_update(s, c, v_rel[k], a_floor[k]);
+        if (st_out != NULL) {
+            st_out[3u * k] = s->v0;
+            st_out[3u * k + 1u] = s->vs;
+            st_out[3u * k + 2u] = s->zs;
+        }
+    }
+}

@@ -1,0 +1,44 @@
+/**
+ * @file batch.h
+ * @brief Host-port batch calls: run a controller block over whole input arrays.
+ *
+ * Used by the Python binding and the C test program so that an open-loop
+ * sequence costs one call, not one per sample. Each call does exactly what a
+ * loop of the block's own update/predict calls does; output pointers may be
+ * NULL where a trace is not wanted. ADRC states are traced as int64 (Q0.63 m).
+ */
+#ifndef MRS_PORT_HOST_BATCH_H
+#define MRS_PORT_HOST_BATCH_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "mrs/absmotion.h"
+#include "mrs/adrc.h"
+#include "mrs/pid.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/**
+ * ADRC over n samples: f_out[k] = update(y[k], r[k]); predict(f_applied[k]).
+ * If f_applied is NULL the demand itself is applied. xi_out holds 3 values a
+ * sample (xi1, xi2, xi3 after predict) when not NULL.
+ */
+void mrs_adrc_run(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, const int32_t *y, const int32_t *r,
+                  const int32_t *f_applied, size_t n, int32_t *f_out, int64_t *xi_out);
+
+/** PID over n samples; st_out holds (f_i, dq) after commit when not NULL. */
+void mrs_pid_run(mrs_pid_t *s, const mrs_pid_coeffs_t *c, const int32_t *y, const int32_t *f_applied,
+                 size_t n, int32_t *f_out, int32_t *st_out);
+
+/** Estimator over n samples; st_out holds (v0, vs, zs) after each update when not NULL. */
+void mrs_absmotion_run(mrs_absmotion_t *s, const mrs_absmotion_coeffs_t *c, const int32_t *v_rel,
+                       const int32_t *a_floor, size_t n, int32_t *st_out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MRS_PORT_HOST_BATCH_H */

@@ -1,0 +1,19 @@
+/**
+ * @file absmotion.c
+ * @brief Absolute-motion estimator; see absmotion.h.
+ */
+#include "mrs/absmotion.h"
+
+void mrs_absmotion_reset(mrs_absmotion_t *s)
+{
+    s->v0 = 0;
+    s->vs = 0;
+    s->zs = 0;
+}
+
+void mrs_absmotion_update(mrs_absmotion_t *s, const mrs_absmotion_coeffs_t *c, int32_t v_rel, int32_t a_floor)
+{
+    s->v0 = mrs_add_sat_s32(mrs_mul_coef(s->v0, c->e), mrs_mul_coef(a_floor, c->g_a));
+    s->zs = mrs_add_sat_s32(mrs_mul_coef(s->zs, c->e), mrs_mul_coef(s->vs, c->g_v));
+    s->vs = mrs_add_sat_s32(mrs_shl_sat_s32(v_rel, 8u), s->v0);
+}

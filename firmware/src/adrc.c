@@ -1,0 +1,49 @@
+/**
+ * @file adrc.c
+ * @brief Linear ADRC in fixed point; see adrc.h for the equations and scaling.
+ */
+#include "mrs/adrc.h"
+
+void mrs_adrc_reset(mrs_adrc_t *s)
+{
+    s->xi1 = 0;
+    s->xi2 = 0;
+    s->xi3 = 0;
+    s->started = false;
+}
+
+/* l * e in Q0.63: the exact product e * m has 31 + sh fraction bits. */
+static int64_t gain_q63(int32_t e, mrs_coef_t l)
+{
+    return mrs_scale_s64((int64_t)e * (int64_t)l.m, (int32_t)l.sh - 32);
+}
+
+int32_t mrs_adrc_update(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, int32_t y, int32_t r)
+{
+    const int64_t y63 = (int64_t)y * ((int64_t)1 << 32);
+    if (!s->started) {
+        s->xi1 = y63;
+        s->xi2 = 0;
+        s->xi3 = 0;
+        s->started = true;
+    }
+    const int32_t e = mrs_hi_s64(mrs_sub_sat_s64(y63, s->xi1));
+    s->xi1 = mrs_add_sat_s64(s->xi1, gain_q63(e, c->l1));
+    s->xi2 = mrs_add_sat_s64(s->xi2, gain_q63(e, c->l2));
+    s->xi3 = mrs_add_sat_s64(s->xi3, gain_q63(e, c->l3));
+    const int32_t ep = mrs_sub_sat_s32(r, mrs_hi_s64(s->xi1));
+    int32_t u = mrs_sub_sat_s32(mrs_mul_coef(ep, c->kp), mrs_mul_coef(mrs_hi_s64(s->xi2), c->kd));
+    u = mrs_sub_sat_s32(u, mrs_hi_s64(s->xi3));
+    const int32_t f = mrs_mul_coef(u, c->u_to_force);
+    return mrs_clamp_s32(f, -c->f_max, c->f_max);
+}
+
+void mrs_adrc_predict(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, int32_t f_applied)
+{
+    const int64_t u63 = (int64_t)mrs_mul_coef(f_applied, c->force_to_u) * ((int64_t)1 << 32);
+    int64_t x1 = mrs_add_sat_s64(s->xi1, s->xi2);
+    x1 = mrs_add_sat_s64(x1, mrs_half_round_s64(s->xi3));
+    x1 = mrs_add_sat_s64(x1, mrs_half_round_s64(u63));
+    s->xi2 = mrs_add_sat_s64(mrs_add_sat_s64(s->xi2, s->xi3), u63);
+    s->xi1 = x1;
+}

@@ -1,0 +1,161 @@
+"""Fixed-point coefficient design for the firmware controllers.
+
+From physical parameters (b0, w0, wc, T, signal ranges) this computes the
+integer coefficients that ``firmware/include/mrs/*.h`` use, each a
+:class:`Coef` ``(m, sh)`` with value ``m * 2**-sh``: the largest shift that
+keeps ``|m| < 2**31`` (31 significant bits whatever the magnitude), so a
+coefficient as small as ADRC's l3 = 7.6e-8 (Table 3 at 2 kHz) keeps its
+precision. Signal formats are those of ``firmware/include/mrs/formats.h``.
+
+:func:`quantisation_report` lists each coefficient's relative rounding error;
+:func:`headroom_report` says how close each fixed-point state came to
+saturation on a run (see :mod:`mrseat.fxcontrol`).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+# signal formats (fraction bits), mirrored from firmware/include/mrs/formats.h
+POS_FRAC = 24
+VEL_FRAC = 20
+ACC_FRAC = 16
+FORCE_FRAC = 16
+CUR_FRAC = 16
+STATE_FRAC = 31
+V0_FRAC = 28
+
+MAX_SHIFT = 62
+
+
+class DesignError(ValueError):
+    """A coefficient cannot be represented (too large, or not finite)."""
+
+
+@dataclass(frozen=True)
+class Coef:
+    """A real multiplier as mantissa and right shift: value = m * 2**-sh."""
+
+    m: int
+    sh: int
+
+    @property
+    def value(self) -> float:
+        return self.m / 2.0**self.sh
+
+    def as_tuple(self) -> tuple[int, int]:
+        return (self.m, self.sh)
+
+
+def coef(value: float, name: str = "coefficient") -> Coef:
+    """Quantise ``value`` with the most fraction bits that fit 31 bits of mantissa."""
+    if not math.isfinite(value):
+        raise DesignError(f"{name} is not finite ({value})")
+    if value == 0.0:
+        return Coef(0, 0)
+    a = abs(value)
+    if a >= 2.0**31:
+        raise DesignError(f"{name} = {value:g} is too large for a 31-bit mantissa with a right shift")
+    # largest sh with |round(value * 2^sh)| <= 2^31 - 1
+    sh = min(MAX_SHIFT, 30 - math.floor(math.log2(a)))
+    while sh > 0 and abs(round(value * 2.0**sh)) > 2**31 - 1:
+        sh -= 1
+    m = int(round(value * 2.0**sh))
+    if abs(m) > 2**31 - 1:
+        raise DesignError(f"{name} = {value:g} cannot be represented")
+    if sh == MAX_SHIFT and abs(m) < 2**16:
+        raise DesignError(f"{name} = {value:g} is too small to keep 16 significant bits")
+    return Coef(m, sh)
+
+
+def q(value: float, frac_bits: int) -> int:
+    """Round a physical value to an int32 with ``frac_bits`` fraction bits (saturated)."""
+    x = int(round(value * 2.0**frac_bits))
+    return max(-(2**31), min(2**31 - 1, x))
+
+
+def adrc_coeffs(b0: float, w0: float, wc: float, T: float, zeta: float = 1.0, f_max: float = 5000.0) -> dict:
+    """Coefficients of ``mrs_adrc_coeffs_t`` (see firmware/include/mrs/adrc.h).
+
+    Parameters: b0 [(m/s^2)/kN], w0 and wc [rad/s], T [s], zeta [-],
+    f_max [N] the demand limit (the float law's u_max = 5 kN).
+    """
+    if b0 == 0 or w0 <= 0 or wc <= 0 or T <= 0:
+        raise DesignError("ADRC needs b0 != 0, w0 > 0, wc > 0 and T > 0")
+    beta = math.exp(-w0 * T)
+    bT2 = b0 * T * T  # U = b0 T^2 u, u in kN
+    # U [m] in Q0.31 -> F [N] in Q15.16: F = -1000 U / bT2
+    u_to_force = -1000.0 / bT2 * 2.0 ** (FORCE_FRAC - STATE_FRAC)
+    force_to_u = -bT2 / 1000.0 * 2.0 ** (STATE_FRAC - FORCE_FRAC)
+    return {
+        "l1": coef(1.0 - beta**3, "l1"),
+        "l2": coef(1.5 * (1.0 - beta) ** 2 * (1.0 + beta), "l2"),
+        "l3": coef((1.0 - beta) ** 3, "l3"),
+        "kp": coef((wc * T) ** 2, "kp"),
+        "kd": coef(2.0 * zeta * wc * T, "kd"),
+        "u_to_force": coef(u_to_force, "u_to_force"),
+        "force_to_u": coef(force_to_u, "force_to_u"),
+        "f_max": q(f_max, FORCE_FRAC),
+    }
+
+
+def absmotion_coeffs(f_corner: float, T: float) -> dict:
+    """Coefficients of ``mrs_absmotion_coeffs_t``."""
+    if f_corner <= 0 or T <= 0:
+        raise DesignError("f_corner and T must be positive")
+    wb = 2.0 * math.pi * f_corner
+    e = math.exp(-wb * T)
+    g = (1.0 - e) / wb
+    return {
+        "e": coef(e, "e"),
+        "g_a": coef(g * 2.0 ** (V0_FRAC - ACC_FRAC), "g_a"),
+        "g_v": coef(g * 2.0 ** (STATE_FRAC - V0_FRAC), "g_v"),
+    }
+
+
+def pid_coeffs(kp: float, ki: float, kd: float, T: float, f_d: float = 50.0, t_t: float = 0.1,
+               f_max: float = 5000.0) -> dict:
+    """Coefficients of ``mrs_pid_coeffs_t``; gains in kN/m, kN/(m s), kN s/m (Table 3 units)."""
+    if T <= 0 or f_d <= 0 or t_t <= 0:
+        raise DesignError("T, f_d and t_t must be positive")
+    s = 2.0 ** (FORCE_FRAC - STATE_FRAC)
+    ad = math.exp(-2.0 * math.pi * f_d * T)
+    return {
+        "c_p": coef(1000.0 * kp * s, "c_p"),
+        "c_i": coef(1000.0 * ki * T * s, "c_i"),
+        "c_d": coef(1000.0 * kd / T * s, "c_d"),
+        "c_filt": coef(1.0 - ad, "c_filt"),
+        "c_aw": coef(T / t_t, "c_aw"),
+        "f_max": q(f_max, FORCE_FRAC),
+    }
+
+
+def quantisation_report(coeffs: dict) -> list[tuple[str, float, float]]:
+    """(name, value, relative rounding error) for every Coef in a design."""
+    out = []
+    for k, c in coeffs.items():
+        if isinstance(c, Coef) and c.m != 0:
+            out.append((k, c.value, 0.5 / abs(c.m)))
+    return out
+
+
+def headroom_report(peaks: dict[str, int]) -> list[tuple[str, int, float, float]]:
+    """(state, peak |value| in LSB, fraction of full scale, headroom in bits) per state.
+
+    ``peaks`` maps a state name to the largest |value| it took on a run.
+    A state at its limit has 0 bits of headroom; saturation is reported as such.
+    """
+    out = []
+    for k, v in peaks.items():
+        frac = abs(v) / float(2**31 - 1)
+        bits = -math.log2(frac) if frac > 0 else float("inf")
+        out.append((k, abs(v), frac, bits))
+    return out
+
+
+def format_headroom(rows) -> str:
+    lines = [f"{'state':14s} {'peak [LSB]':>12s} {'of full scale':>14s} {'headroom [bit]':>15s}"]
+    for k, v, frac, bits in rows:
+        flag = "  SATURATED" if frac >= 1.0 else ("  < 2 bits" if bits < 2 else "")
+        lines.append(f"{k:14s} {v:12d} {100 * frac:13.4f}% {bits:15.1f}{flag}")
+    return "\n".join(lines)
