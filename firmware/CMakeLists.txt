@@ -1,10 +1,13 @@
 # The firmware core: C99, no heap, no floating point, only the freestanding
 # headers stdint.h, stdbool.h, stddef.h and string.h.
-file(GLOB MRS_FIRMWARE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
+# generated/ holds the committed output of the code generators in tools/ (banner, staleness-checked).
+file(GLOB MRS_FIRMWARE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c
+     ${CMAKE_CURRENT_SOURCE_DIR}/generated/*.c)
 
 add_library(mrs_firmware STATIC ${MRS_FIRMWARE_SOURCES})
 add_library(mrs::firmware ALIAS mrs_firmware)
-target_include_directories(mrs_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(mrs_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/generated)
 target_compile_options(mrs_firmware PRIVATE ${MRS_FIRMWARE_C_FLAGS})
 set_target_properties(mrs_firmware PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(MRS_SANITIZE)

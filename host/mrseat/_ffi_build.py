@@ -74,6 +74,76 @@ void mrs_pid_reset(mrs_pid_t *s);
 int32_t mrs_pid_update(mrs_pid_t *s, const mrs_pid_coeffs_t *c, int32_t y);
 void mrs_pid_commit(mrs_pid_t *s, const mrs_pid_coeffs_t *c, int32_t f_applied);
 
+/* expln.h */
+int32_t mrs_exp_neg_q30(int32_t x_q24);
+int32_t mrs_log1p_q30(int32_t t_q30);
+
+/* hysteresis.h */
+typedef struct {
+    mrs_coef_t k_with; mrs_coef_t k_against; int32_t rho; mrs_coef_t inv_rho; mrs_coef_t u_per_log;
+} mrs_hyst_coeffs_t;
+typedef struct { int32_t zeta; int32_t x_prev; bool started; } mrs_hyst_t;
+void mrs_hyst_reset(mrs_hyst_t *s);
+int32_t mrs_hyst_update(mrs_hyst_t *s, const mrs_hyst_coeffs_t *c, int32_t x);
+
+/* damper.h */
+typedef struct {
+    mrs_coef_t c0_v[3]; mrs_coef_t alpha_z[3]; mrs_coef_t k0_x; int32_t k0_x0; int32_t i_max;
+} mrs_damper_coeffs_t;
+typedef struct { int32_t a; int32_t b; int32_t c; } mrs_damper_quad_t;
+mrs_damper_quad_t mrs_damper_motion(const mrs_damper_coeffs_t *c, int32_t x, int32_t v, int32_t zeta);
+int32_t mrs_damper_force(const mrs_damper_quad_t *q, int32_t current);
+void mrs_damper_envelope(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t *lo, int32_t *hi);
+int32_t mrs_damper_limit(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t v, int32_t f_demand);
+int32_t mrs_damper_inverse(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t f_desired);
+
+/* supervisor.h */
+#define MRS_FAULT_X_RANGE ...
+#define MRS_FAULT_V_RANGE ...
+#define MRS_FAULT_A_RANGE ...
+#define MRS_FAULT_F_RANGE ...
+#define MRS_FAULT_X_RATE ...
+#define MRS_FAULT_STALE ...
+#define MRS_FAULT_CMD_TIMEOUT ...
+#define MRS_FAULT_SENSOR_MASK ...
+#define MRS_STATE_INIT ...
+#define MRS_STATE_RUN ...
+#define MRS_STATE_FAILSAFE ...
+typedef struct {
+    int32_t x_min; int32_t x_max; int32_t v_max; int32_t a_max; int32_t f_max; int32_t dx_max;
+    uint16_t stale_limit; uint16_t cmd_timeout; uint16_t recover_count;
+    int32_t i_max; int32_t i_failsafe; int32_t slew;
+} mrs_supervisor_cfg_t;
+typedef struct {
+    uint16_t faults; uint16_t good; uint8_t state; bool have_prev; int32_t x_prev; int32_t i_out;
+} mrs_supervisor_t;
+
+/* controller.h */
+typedef enum { MRS_OK = 0, MRS_ERR_NULL = 1, MRS_ERR_CONFIG = 2 } mrs_status_t;
+#define MRS_LAW_PASSIVE ...
+#define MRS_LAW_ADRC ...
+#define MRS_LAW_PID ...
+#define MRS_INVERSE_ANALYTIC ...
+typedef struct {
+    int32_t x_rel; int32_t v_rel; int32_t a_seat; int32_t a_floor; int32_t force;
+    uint16_t sample_age; uint16_t cmd_age; bool enable;
+} mrs_sensors_t;
+typedef struct { int32_t current; int32_t f_demand; int32_t f_desired; uint16_t faults; uint8_t state; } mrs_output_t;
+typedef struct {
+    uint8_t law; uint8_t inverse; int32_t passive_current;
+    mrs_adrc_coeffs_t adrc; mrs_pid_coeffs_t pid; mrs_absmotion_coeffs_t est; mrs_hyst_coeffs_t hyst;
+    mrs_damper_coeffs_t damper; mrs_supervisor_cfg_t sup;
+} mrs_controller_cfg_t;
+typedef struct {
+    const mrs_controller_cfg_t *cfg; mrs_adrc_t adrc; mrs_pid_t pid; mrs_absmotion_t est; mrs_hyst_t hyst;
+    mrs_supervisor_t sup; int32_t f_desired; bool pending;
+} mrs_controller_t;
+mrs_status_t mrs_controller_init(mrs_controller_t *c, const mrs_controller_cfg_t *cfg);
+mrs_status_t mrs_controller_reset(mrs_controller_t *c);
+mrs_status_t mrs_controller_sample(mrs_controller_t *c, const mrs_sensors_t *in, mrs_output_t *out);
+mrs_status_t mrs_controller_background(mrs_controller_t *c);
+mrs_status_t mrs_controller_step(mrs_controller_t *c, const mrs_sensors_t *in, mrs_output_t *out);
+
 /* port/host/batch.h */
 void mrs_adrc_run(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, const int32_t *y, const int32_t *r,
                   const int32_t *f_applied, size_t n, int32_t *f_out, int64_t *xi_out);
@@ -81,6 +151,7 @@ void mrs_pid_run(mrs_pid_t *s, const mrs_pid_coeffs_t *c, const int32_t *y, cons
                  size_t n, int32_t *f_out, int32_t *st_out);
 void mrs_absmotion_run(mrs_absmotion_t *s, const mrs_absmotion_coeffs_t *c, const int32_t *v_rel,
                        const int32_t *a_floor, size_t n, int32_t *st_out);
+mrs_status_t mrs_controller_run(mrs_controller_t *c, const mrs_sensors_t *in, size_t n, mrs_output_t *out);
 """
 
 SOURCE = r"""
@@ -89,6 +160,11 @@ SOURCE = r"""
 #include "mrs/adrc.h"
 #include "mrs/absmotion.h"
 #include "mrs/pid.h"
+#include "mrs/expln.h"
+#include "mrs/hysteresis.h"
+#include "mrs/damper.h"
+#include "mrs/supervisor.h"
+#include "mrs/controller.h"
 #include "batch.h"
 """
 

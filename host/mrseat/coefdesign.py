@@ -159,3 +159,110 @@ def format_headroom(rows) -> str:
         flag = "  SATURATED" if frac >= 1.0 else ("  < 2 bits" if bits < 2 else "")
         lines.append(f"{k:14s} {v:12d} {100 * frac:13.4f}% {bits:15.1f}{flag}")
     return "\n".join(lines)
+
+
+def hysteresis_coeffs(p) -> dict:
+    """Coefficients of ``mrs_hyst_coeffs_t`` from BoucWenParams ``p`` (needs n = 1, gamma > beta)."""
+    if p.n != 1.0:
+        raise DesignError(f"the firmware hysteresis observer needs n = 1 (damper has n = {p.n:g})")
+    if not p.gamma > p.beta:
+        raise DesignError("the firmware hysteresis observer needs gamma > beta")
+    k_with = (p.gamma + p.beta) * 1000.0  # 1/m
+    k_against = (p.gamma - p.beta) * 1000.0
+    rho = k_with / k_against
+    return {
+        "k_with": coef(k_with, "k_with"),
+        "k_against": coef(k_against, "k_against"),
+        "rho": q(rho, 30),
+        "inv_rho": coef(1.0 / rho, "inv_rho"),
+        "u_per_log": coef(2.0 ** (POS_FRAC - 30) / k_against, "u_per_log"),
+    }
+
+
+def damper_coeffs(p) -> dict:
+    """Coefficients of ``mrs_damper_coeffs_t`` from BoucWenParams ``p`` (Table 2 units: mm, N)."""
+    zsat = p.z_sat
+    return {
+        "c0_v": [coef(c * 1000.0 * 2.0 ** (FORCE_FRAC - VEL_FRAC), f"c0_{k}") for k, c in enumerate(p.c0_poly)],
+        "alpha_z": [coef(a * zsat * 2.0 ** (FORCE_FRAC - 30), f"alpha_{k}") for k, a in enumerate(p.alpha_poly)],
+        "k0_x": coef(p.k0 * 1000.0 * 2.0 ** (FORCE_FRAC - POS_FRAC), "k0_x"),
+        "k0_x0": q(p.k0 * p.x0, FORCE_FRAC),
+        "i_max": q(p.current_max, CUR_FRAC),
+    }
+
+
+#: supervisor defaults (SI); see firmware/include/mrs/supervisor.h and the README
+SUPERVISOR_DEFAULTS = {
+    "x_limit": 0.10,      # m: deflection range +-
+    "v_max": 10.0,        # m/s: the paper's white base velocity peaks near 5 m/s at 2 kHz
+    "a_max": 30000.0,     # m/s^2: likewise its floor acceleration reaches ~1e4 m/s^2
+    "f_max": 20000.0,     # N
+    "dx_max": 0.005,      # m per period (10 m/s at 2 kHz)
+    "stale_limit": 2,     # periods
+    "cmd_timeout": 100,   # periods
+    "recover_count": 10,  # periods
+    "i_failsafe": 0.3,    # A
+    "slew": None,         # A per period; None: i_max (the driver's own bandwidth)
+}
+
+
+def supervisor_cfg(i_max: float, T: float, **overrides) -> dict:
+    s = {**SUPERVISOR_DEFAULTS, **overrides}
+    unknown = set(overrides) - set(SUPERVISOR_DEFAULTS)
+    if unknown:
+        raise DesignError(f"unknown supervisor settings: {', '.join(sorted(unknown))}")
+    if not 0.0 <= s["i_failsafe"] <= i_max:
+        raise DesignError(f"fail-safe current {s['i_failsafe']} A outside [0, {i_max}] A")
+    slew = i_max if s["slew"] is None else s["slew"]
+    if slew <= 0:
+        raise DesignError("slew must be positive")
+    for k in ("stale_limit", "cmd_timeout", "recover_count"):
+        if not 0 <= int(s[k]) <= 65535:
+            raise DesignError(f"{k} must be 0..65535 periods")
+    return {
+        "x_min": q(-s["x_limit"], POS_FRAC), "x_max": q(s["x_limit"], POS_FRAC),
+        "v_max": q(s["v_max"], VEL_FRAC), "a_max": q(s["a_max"], ACC_FRAC), "f_max": q(s["f_max"], FORCE_FRAC),
+        "dx_max": q(s["dx_max"], POS_FRAC),
+        "stale_limit": int(s["stale_limit"]), "cmd_timeout": int(s["cmd_timeout"]),
+        "recover_count": int(s["recover_count"]),
+        "i_max": q(i_max, CUR_FRAC), "i_failsafe": q(s["i_failsafe"], CUR_FRAC), "slew": q(slew, CUR_FRAC),
+    }
+
+
+LAWS = {"passive": 0, "adrc": 1, "pid": 2}
+INVERSES = {"analytic": 0}
+
+
+def controller_config(law: str, damper, T: float, adrc: dict | None = None, pid: dict | None = None,
+                      f_corner: float = 0.2, passive_current: float = 0.0, inverse: str = "analytic",
+                      **supervisor) -> dict:
+    """The whole ``mrs_controller_cfg_t`` as a nested dict.
+
+    Parameters
+    ----------
+    law : {"passive", "adrc", "pid"}
+    damper : BoucWenParams  the damper model (limiter, inverse, hysteresis observer)
+    T : float  control period [s]
+    adrc : dict  b0, w0, wc (default: the tuned preset)
+    pid : dict  kp, ki, kd (default: Table 3)
+    supervisor : overrides of SUPERVISOR_DEFAULTS
+    """
+    from .controllers.laws import ADRC_PRESETS, PID_PRESETS
+
+    if law not in LAWS:
+        raise DesignError(f"unknown law {law!r}; use one of {', '.join(LAWS)}")
+    if inverse not in INVERSES:
+        raise DesignError(f"unknown inverse {inverse!r}; use one of {', '.join(INVERSES)}")
+    a = adrc or ADRC_PRESETS["tuned"]
+    p = pid or PID_PRESETS["table3"]
+    return {
+        "law": LAWS[law],
+        "inverse": INVERSES[inverse],
+        "passive_current": q(passive_current, CUR_FRAC),
+        "adrc": adrc_coeffs(a["b0"], a["w0"], a["wc"], T),
+        "pid": pid_coeffs(p["kp"], p["ki"], p["kd"], T),
+        "est": absmotion_coeffs(f_corner, T),
+        "hyst": hysteresis_coeffs(damper),
+        "damper": damper_coeffs(damper),
+        "sup": supervisor_cfg(damper.current_max, T, **supervisor),
+    }

@@ -39,20 +39,51 @@ class FirmwareError(ValueError):
     """Bad arguments to a firmware call (caught before C sees them)."""
 
 
-def _fill(struct, coeffs: dict):
-    for name in ffi.typeof(struct[0]).fields:
-        fname = name[0]
-        if fname not in coeffs:
-            raise FirmwareError(f"coefficient {fname!r} missing")
-        v = coeffs[fname]
-        if isinstance(v, coefdesign.Coef):
-            if not (-(2**31) < v.m < 2**31 and 0 <= v.sh <= 62):
-                raise FirmwareError(f"coefficient {fname!r} out of range: {v}")
-            getattr(struct, fname).m = v.m
-            getattr(struct, fname).sh = v.sh
+def _set_coef(dst, v, name: str):
+    if not isinstance(v, coefdesign.Coef):
+        raise FirmwareError(f"{name} must be a Coef, got {type(v).__name__}")
+    if not (-(2**31) < v.m < 2**31 and 0 <= v.sh <= 62):
+        raise FirmwareError(f"coefficient {name} out of range: {v}")
+    dst.m = v.m
+    dst.sh = v.sh
+
+
+def _fill_into(cdata, spec: dict, ctype, path: str = ""):
+    for fname, fld in ctype.fields:
+        name = path + fname
+        if fname not in spec:
+            raise FirmwareError(f"coefficient {name!r} missing")
+        v = spec[fname]
+        t = fld.type
+        if t.kind == "struct" and t.cname == "mrs_coef_t":
+            _set_coef(getattr(cdata, fname), v, name)
+        elif t.kind == "struct":
+            _fill_into(getattr(cdata, fname), v, t, name + ".")
+        elif t.kind == "array":
+            arr = getattr(cdata, fname)
+            if len(v) != t.length:
+                raise FirmwareError(f"{name} needs {t.length} entries, got {len(v)}")
+            for i, item in enumerate(v):
+                _set_coef(arr[i], item, f"{name}[{i}]")
         else:
-            setattr(struct, fname, int(v))
-    return struct
+            try:
+                setattr(cdata, fname, int(v))
+            except OverflowError:
+                raise FirmwareError(f"{name} = {v} does not fit its C type") from None
+    return cdata
+
+
+def _fill(struct, coeffs: dict):
+    """Fill a new C struct (pointer from ffi.new) from a coefdesign dict, checking every field."""
+    return _fill_into(struct, coeffs, ffi.typeof(struct[0]))
+
+
+_STATUS = {0: "ok", 1: "a NULL pointer was passed", 2: "the configuration is invalid"}
+
+
+def _check(st) -> None:
+    if st != lib.MRS_OK:
+        raise FirmwareError(f"firmware call failed: {_STATUS.get(int(st), f'status {int(st)}')}")
 
 
 def _i32(a, name: str, n: int | None = None) -> np.ndarray:
@@ -158,3 +189,60 @@ class AbsMotion:
         st = np.empty((len(v), 3), np.int32)
         lib.mrs_absmotion_run(self._s, self._c, _ptr(v), _ptr(a), len(v), _ptr(st.reshape(-1)))
         return st
+
+
+class Controller:
+    """The whole C controller (``controller.h``) with a configuration from
+    :func:`mrseat.coefdesign.controller_config`.
+
+    ``step(...)`` takes one sensor sample in the Q formats of ``formats.h`` and
+    returns ``(current, f_demand, f_desired, faults, state)``; ``run(...)`` does
+    a whole array of samples in one C call.
+    """
+
+    def __init__(self, cfg: dict):
+        self._cfg = _fill(ffi.new("mrs_controller_cfg_t *"), cfg)
+        self._c = ffi.new("mrs_controller_t *")
+        _check(lib.mrs_controller_init(self._c, self._cfg))
+        self._in = ffi.new("mrs_sensors_t *")
+        self._out = ffi.new("mrs_output_t *")
+
+    def reset(self):
+        _check(lib.mrs_controller_reset(self._c))
+
+    def step(self, x_rel: int, v_rel: int, a_seat: int, a_floor: int, force: int,
+             sample_age: int = 0, cmd_age: int = 0, enable: bool = True):
+        i = self._in
+        try:
+            i.x_rel, i.v_rel, i.a_seat, i.a_floor, i.force = x_rel, v_rel, a_seat, a_floor, force
+            i.sample_age, i.cmd_age, i.enable = sample_age, cmd_age, enable
+        except OverflowError as exc:
+            raise FirmwareError(f"sensor value does not fit its fixed-point field: {exc}") from None
+        _check(lib.mrs_controller_step(self._c, i, self._out))
+        o = self._out
+        return o.current, o.f_demand, o.f_desired, o.faults, o.state
+
+    @property
+    def supervisor(self):
+        return self._c.sup
+
+    def run(self, x_rel, v_rel, a_seat, a_floor, force, sample_age=None, cmd_age=None, enable=None):
+        """Batch over arrays; returns a dict of int arrays (current, f_demand, f_desired, faults, state)."""
+        cols = [_i32(a, n) for a, n in ((x_rel, "x_rel"), (v_rel, "v_rel"), (a_seat, "a_seat"),
+                                        (a_floor, "a_floor"), (force, "force"))]
+        n = len(cols[0])
+        for c_ in cols[1:]:
+            if len(c_) != n:
+                raise FirmwareError("all sensor arrays need the same length")
+        ins = ffi.new("mrs_sensors_t[]", n)
+        sa = np.zeros(n, int) if sample_age is None else np.asarray(sample_age)
+        ca = np.zeros(n, int) if cmd_age is None else np.asarray(cmd_age)
+        en = np.ones(n, bool) if enable is None else np.asarray(enable, bool)
+        for k in range(n):
+            s = ins[k]
+            s.x_rel, s.v_rel, s.a_seat, s.a_floor, s.force = (int(c_[k]) for c_ in cols)
+            s.sample_age, s.cmd_age, s.enable = int(sa[k]), int(ca[k]), bool(en[k])
+        outs = ffi.new("mrs_output_t[]", n)
+        _check(lib.mrs_controller_run(self._c, ins, n, outs))
+        return {f: np.array([getattr(outs[k], f) for k in range(n)], np.int64)
+                for f in ("current", "f_demand", "f_desired", "faults", "state")}

@@ -104,3 +104,304 @@ class FxPID:
         c = self.c
         aw = mul_coef(fx.sub_sat_s32(f_applied, self.f_cmd), c["c_aw"])
         self.f_i = fx.add_sat_s32(self.f_i, fx.add_sat_s32(mul_coef(self.y, c["c_i"]), aw))
+
+
+# -- exp / log tables (expln.c) --------------------------------------------------
+def _tables():
+    from .tools import gen_tables
+
+    return gen_tables.tables()
+
+
+_T = None
+
+
+def _tab(name):
+    global _T
+    if _T is None:
+        _T = _tables()
+    return _T[name]
+
+
+def _interp(tab, i: int, w: int, wbits: int) -> int:
+    y0 = tab[i]
+    return y0 + fx.rshift_round_s64((tab[i + 1] - y0) * w, wbits)
+
+
+def exp_neg_q30(x: int) -> int:
+    if x <= 0:
+        return _tab("mrs_tab_exp_int_q30")[0]
+    n = x >> 24
+    if n >= len(_tab("mrs_tab_exp_int_q30")):
+        return 0
+    f = x & 0xFFFFFF
+    fr = _interp(_tab("mrs_tab_exp_frac_q30"), f >> 16, f & 0xFFFF, 16)
+    return fx.rshift_round_s64(_tab("mrs_tab_exp_int_q30")[n] * fr, 30)
+
+
+def log1p_q30(t: int) -> int:
+    one = 1 << 30
+    if t <= 0:
+        return 0
+    tab = _tab("mrs_tab_log1p_q30")
+    if t >= one:
+        return tab[-1]
+    return _interp(tab, t >> 22, t & 0x3FFFFF, 22)
+
+
+def cdiv(a: int, b: int) -> int:
+    """C integer division (truncation toward zero)."""
+    q = abs(a) // abs(b)
+    return q if (a >= 0) == (b > 0) else -q
+
+
+# -- hysteresis observer (hysteresis.c) ----------------------------------------------
+ONE_Q30 = 1 << 30
+
+
+def _relax(z: int, target: int, e: int) -> int:
+    return fx.sat_s32(target + fx.rshift_round_s64((z - target) * e, 30))
+
+
+class FxHyst:
+    def __init__(self, c: dict):
+        self.c = c
+        self.reset()
+
+    def reset(self):
+        self.zeta = 0
+        self.x_prev = 0
+        self.started = False
+
+    def update(self, x: int) -> int:
+        c = self.c
+        if not self.started:
+            self.x_prev = x
+            self.started = True
+            return self.zeta
+        dx = fx.sub_sat_s32(x, self.x_prev)
+        self.x_prev = x
+        if dx == 0:
+            return self.zeta
+        up = dx > 0
+        u = dx if up else fx.neg_sat_s32(dx)
+        sgn_one = ONE_Q30 if up else -ONE_Q30
+        z = self.zeta
+        if z == 0 or (z > 0) == up:
+            self.zeta = _relax(z, sgn_one, exp_neg_q30(mul_coef(u, c["k_with"])))
+            return self.zeta
+        target = c["rho"] if up else -c["rho"]
+        z1 = _relax(z, target, exp_neg_q30(mul_coef(u, c["k_against"])))
+        if z1 == 0 or (z1 > 0) != up:
+            self.zeta = z1
+            return self.zeta
+        az = z if z > 0 else fx.neg_sat_s32(z)
+        t = fx.clamp_s32(mul_coef(az, c["inv_rho"]), 0, ONE_Q30)
+        u0 = mul_coef(log1p_q30(t), c["u_per_log"])
+        rest = u - u0 if u > u0 else 0
+        mag = ONE_Q30 - exp_neg_q30(mul_coef(rest, c["k_with"]))
+        self.zeta = mag if up else -mag
+        return self.zeta
+
+
+# -- damper model (damper.c) ----------------------------------------------------------
+QUAD_LIM = 1 << 30
+
+
+def damper_motion(c: dict, x: int, v: int, zeta: int) -> tuple[int, int, int]:
+    a = fx.add_sat_s32(mul_coef(v, c["c0_v"][2]), mul_coef(zeta, c["alpha_z"][2]))
+    b = fx.add_sat_s32(mul_coef(v, c["c0_v"][1]), mul_coef(zeta, c["alpha_z"][1]))
+    k = fx.add_sat_s32(mul_coef(v, c["c0_v"][0]), mul_coef(zeta, c["alpha_z"][0]))
+    k = fx.add_sat_s32(k, fx.sub_sat_s32(mul_coef(x, c["k0_x"]), c["k0_x0"]))
+    cl = lambda w: fx.clamp_s32(w, -QUAD_LIM, QUAD_LIM)  # noqa: E731
+    return cl(a), cl(b), cl(k)
+
+
+def damper_force(q, current: int) -> int:
+    a, b, k = q
+    t = fx.add_sat_s32(fx.mul_shift_s32(a, current, 16), b)
+    return fx.add_sat_s32(fx.mul_shift_s32(t, current, 16), k)
+
+
+def damper_envelope(c: dict, q) -> tuple[int, int]:
+    a, b, _ = q
+    f0 = q[2]
+    f1 = damper_force(q, c["i_max"])
+    lo, hi = (f0, f1) if f0 <= f1 else (f1, f0)
+    if a != 0:
+        iv = cdiv(-b * 65536, 2 * a)
+        if 0 < iv < c["i_max"]:
+            fv = damper_force(q, iv)
+            lo, hi = min(lo, fv), max(hi, fv)
+    return lo, hi
+
+
+def damper_limit(c: dict, q, v: int, f_demand: int) -> int:
+    f = f_demand if (f_demand > 0 and v > 0) or (f_demand < 0 and v < 0) else 0
+    lo, hi = damper_envelope(c, q)
+    return fx.clamp_s32(f, lo, hi)
+
+
+def damper_inverse(c: dict, q, f_desired: int) -> int:
+    import math
+
+    a, b, qc = q
+    k = qc - f_desired
+    imax = c["i_max"]
+    best = -1
+    if abs(a) * 4096 <= abs(b):
+        if b != 0:
+            r = cdiv(-k * 65536, b)
+            if 0 <= r <= imax:
+                best = r
+    else:
+        disc = b * b - 4 * a * k
+        if disc >= 0:
+            sq = math.isqrt(disc)
+            qq = cdiv(-(b + sq), 2) if b >= 0 else cdiv(-(b - sq), 2)
+            if qq != 0:
+                r1 = cdiv(qq * 65536, a)
+                r2 = cdiv(k * 65536, qq)
+                if 0 <= r1 <= imax:
+                    best = r1
+                if 0 <= r2 <= imax and (best < 0 or r2 < best):
+                    best = r2
+            else:
+                best = 0
+    if best >= 0:
+        return best
+    f_hi = damper_force(q, imax) - f_desired
+    return 0 if abs(k) <= abs(f_hi) else imax
+
+
+# -- supervisor (supervisor.c) ----------------------------------------------------------
+FAULT_X_RANGE, FAULT_V_RANGE, FAULT_A_RANGE, FAULT_F_RANGE = 0x1, 0x2, 0x4, 0x8
+FAULT_X_RATE, FAULT_STALE, FAULT_CMD_TIMEOUT = 0x10, 0x20, 0x40
+FAULT_SENSOR_MASK = 0x3F
+STATE_INIT, STATE_RUN, STATE_FAILSAFE = 0, 1, 2
+
+
+class FxSupervisor:
+    def __init__(self, cfg: dict):
+        self.cfg = cfg
+        self.reset()
+
+    def reset(self):
+        cfg = self.cfg
+        self.faults = 0
+        self.good = 0
+        self.state = STATE_INIT
+        self.have_prev = False
+        self.x_prev = 0
+        self.i_out = fx.clamp_s32(cfg["i_failsafe"], 0, cfg["i_max"])
+
+    def check(self, x, v, a_seat, a_floor, force, sample_age, cmd_age, enable):
+        cfg = self.cfg
+        out = lambda w, lim: w > lim or w < -lim  # noqa: E731
+        f = 0
+        if x < cfg["x_min"] or x > cfg["x_max"]:
+            f |= FAULT_X_RANGE
+        if out(v, cfg["v_max"]):
+            f |= FAULT_V_RANGE
+        if out(a_seat, cfg["a_max"]) or out(a_floor, cfg["a_max"]):
+            f |= FAULT_A_RANGE
+        if out(force, cfg["f_max"]):
+            f |= FAULT_F_RANGE
+        if sample_age > cfg["stale_limit"]:
+            f |= FAULT_STALE
+        if not f & (FAULT_X_RANGE | FAULT_STALE):
+            if self.have_prev and out(fx.sub_sat_s32(x, self.x_prev), cfg["dx_max"]):
+                f |= FAULT_X_RATE
+            else:
+                self.x_prev = x
+                self.have_prev = True
+        if cmd_age > cfg["cmd_timeout"]:
+            f |= FAULT_CMD_TIMEOUT
+        restart = False
+        if f:
+            self.faults |= f
+            self.good = 0
+            if f & FAULT_X_RATE:
+                self.have_prev = False
+        elif self.faults:
+            self.good += 1
+            if self.good >= cfg["recover_count"]:
+                self.faults = 0
+                self.good = 0
+        prev = self.state
+        if self.faults or not enable:
+            self.state = STATE_INIT if (self.faults == 0 and prev == STATE_INIT) else STATE_FAILSAFE
+        else:
+            self.state = STATE_RUN
+            restart = prev != STATE_RUN
+        return f, restart
+
+    def output(self, i_request: int) -> int:
+        cfg = self.cfg
+        target = i_request if self.state == STATE_RUN else cfg["i_failsafe"]
+        t = fx.clamp_s32(target, 0, cfg["i_max"])
+        lo = fx.sub_sat_s32(self.i_out, cfg["slew"])
+        hi = fx.add_sat_s32(self.i_out, cfg["slew"])
+        self.i_out = fx.clamp_s32(fx.clamp_s32(t, lo, hi), 0, cfg["i_max"])
+        return self.i_out
+
+
+# -- the controller (controller.c) ------------------------------------------------------
+LAW_PASSIVE, LAW_ADRC, LAW_PID = 0, 1, 2
+
+
+class FxController:
+    """Twin of ``mrs_controller_step``; cfg from :func:`mrseat.coefdesign.controller_config`."""
+
+    def __init__(self, cfg: dict):
+        self.cfg = cfg
+        self.adrc = FxADRC(cfg["adrc"])
+        self.pid = FxPID(cfg["pid"])
+        self.est = FxAbsMotion(cfg["est"])
+        self.hyst = FxHyst(cfg["hyst"])
+        self.sup = FxSupervisor(cfg["sup"])
+        self.reset()
+
+    def reset(self):
+        for b in (self.adrc, self.pid, self.est, self.hyst, self.sup):
+            b.reset()
+        self.f_desired = 0
+        self.pending = False
+
+    def sample(self, x, v, a_seat, a_floor, force, sample_age=0, cmd_age=0, enable=True):
+        cfg = self.cfg
+        raised, restart = self.sup.check(x, v, a_seat, a_floor, force, sample_age, cmd_age, enable)
+        f_dem = f_des = 0
+        i_req = cfg["sup"]["i_failsafe"]
+        self.pending = False
+        if not raised & FAULT_SENSOR_MASK:
+            self.est.update(v, a_floor)
+            zeta = self.hyst.update(x)
+            if self.sup.state == STATE_RUN:
+                if restart:
+                    self.adrc.reset()
+                    self.pid.reset()
+                if cfg["law"] == LAW_PASSIVE:
+                    i_req = cfg["passive_current"]
+                else:
+                    q = damper_motion(cfg["damper"], x, v, zeta)
+                    f_dem = self.adrc.update(self.est.zs, 0) if cfg["law"] == LAW_ADRC else self.pid.update(self.est.zs)
+                    f_des = damper_limit(cfg["damper"], q, v, f_dem)
+                    i_req = damper_inverse(cfg["damper"], q, f_des)
+                    self.pending = True
+        self.f_desired = f_des
+        current = self.sup.output(i_req)
+        return current, f_dem, f_des, self.sup.faults, self.sup.state
+
+    def background(self):
+        if self.pending:
+            if self.cfg["law"] == LAW_ADRC:
+                self.adrc.predict(self.f_desired)
+            elif self.cfg["law"] == LAW_PID:
+                self.pid.commit(self.f_desired)
+            self.pending = False
+
+    def step(self, *args, **kw):
+        out = self.sample(*args, **kw)
+        self.background()
+        return out

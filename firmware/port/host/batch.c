@@ -49,3 +49,14 @@ void mrs_absmotion_run(mrs_absmotion_t *s, const mrs_absmotion_coeffs_t *c, cons
         }
     }
 }
+
+mrs_status_t mrs_controller_run(mrs_controller_t *c, const mrs_sensors_t *in, size_t n, mrs_output_t *out)
+{
+    for (size_t k = 0; k < n; k++) {
+        const mrs_status_t st = mrs_controller_step(c, &in[k], &out[k]);
+        if (st != MRS_OK) {
+            return st;
+        }
+    }
+    return MRS_OK;
+}

@@ -15,6 +15,7 @@
 
 #include "mrs/absmotion.h"
 #include "mrs/adrc.h"
+#include "mrs/controller.h"
 #include "mrs/pid.h"
 
 #ifdef __cplusplus
@@ -36,6 +37,9 @@ void mrs_pid_run(mrs_pid_t *s, const mrs_pid_coeffs_t *c, const int32_t *y, cons
 /** Estimator over n samples; st_out holds (v0, vs, zs) after each update when not NULL. */
 void mrs_absmotion_run(mrs_absmotion_t *s, const mrs_absmotion_coeffs_t *c, const int32_t *v_rel,
                        const int32_t *a_floor, size_t n, int32_t *st_out);
+
+/** The whole controller over n sensor samples (mrs_controller_step each); stops at the first error. */
+mrs_status_t mrs_controller_run(mrs_controller_t *c, const mrs_sensors_t *in, size_t n, mrs_output_t *out);
 
 #ifdef __cplusplus
 }

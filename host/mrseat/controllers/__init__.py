@@ -16,6 +16,10 @@ Names accepted by :func:`make` (and ``mrseat simulate --controllers``):
 ``hybrid``             50/50 skyhook-groundhook
 ``onoff-skyhook``      on-off skyhook (0 or I_max)
 ``active-skyhook``     ideal active skyhook, no force limits (the physical bound)
+``fw-adrc``            the C firmware chain (fixed point), ADRC tuned preset
+``fw-adrc-table3``     the C firmware chain, ADRC Table 3 preset
+``fw-pid``             the C firmware chain, PID Table 3
+``fw-passive``         the C firmware chain at a constant 0 A (supervisor and limits only)
 =====================  ===========================================================
 
 The semi-active chains (pid, adrc, adrc-tuned, skyhook, groundhook, hybrid) use
@@ -48,12 +52,13 @@ def _laws(sensing: str):
 
 CHAIN_NAMES = tuple(_laws("measured"))
 OTHER_NAMES = ("passive", "passive-max", "passive-best", "onoff-skyhook", "active-skyhook")
+FW_CONTROLLERS = ("fw-adrc", "fw-adrc-table3", "fw-pid", "fw-passive")
 
 
 def names() -> list[str]:
     """The fixed controller names (``passive-<I>`` is accepted besides)."""
     return list(OTHER_NAMES[:2]) + ["passive-<I>", OTHER_NAMES[2]] + [
-        n for c in CHAIN_NAMES for n in (c, c + "-perfect")] + list(OTHER_NAMES[3:])
+        n for c in CHAIN_NAMES for n in (c, c + "-perfect")] + list(OTHER_NAMES[3:]) + list(FW_CONTROLLERS)
 
 
 def make(name: str, sensing: str = "measured", current_max: float = 1.5) -> Controller:
@@ -70,6 +75,10 @@ def make(name: str, sensing: str = "measured", current_max: float = 1.5) -> Cont
         if not 0.0 <= i <= current_max:
             raise UnknownControllerError(f"{name}: current must be in [0, {current_max:g}] A")
         return Passive(i, name=name)
+    if name in FW_CONTROLLERS:
+        from .firmware import FirmwareController
+
+        return FirmwareController(name)
     if name == "onoff-skyhook":
         return OnOffSkyhook(sensing=sensing)
     if name == "active-skyhook":

@@ -1,0 +1,128 @@
+/**
+ * @file controller.h
+ * @brief The controller a port calls at the control rate.
+ *
+ *     mrs_controller_init(&ctrl, &cfg);           // cfg may live in flash
+ *     every period:
+ *         mrs_controller_step(&ctrl, &sensors, &out);   // or the split form:
+ *         mrs_controller_sample(&ctrl, &sensors, &out); // short: sample -> current
+ *         ... write out.current to the driver ...
+ *         mrs_controller_background(&ctrl);            // observer prediction, before the next sample
+ *
+ * Chain (paper Fig. 11, DOMAIN.md sections 4-5): supervisor check ->
+ * absolute-motion estimator (floor accelerometer + v_rel) and hysteresis
+ * observer (deflection) -> force law (ADRC or PID on the estimated absolute
+ * seat displacement, or a constant current) -> semi-active limiter ->
+ * inverse (analytic Bouc-Wen; the ANFIS tables of issue 8 will be a second
+ * MRS_INVERSE_*) -> supervisor output (fail-safe, [0, I_max], slew limit).
+ * The law sees the LIMITED force (mrs_controller_background).
+ *
+ * How each input is obtained: x_rel from the linkage potentiometer, v_rel its
+ * filtered derivative, a_floor from the cab-floor accelerometer, a_seat and the
+ * force are checked for plausibility only; the absolute seat motion the laws
+ * need is estimated (absmotion.h); nothing absolute is measured.
+ */
+#ifndef MRS_CONTROLLER_H
+#define MRS_CONTROLLER_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "mrs/absmotion.h"
+#include "mrs/adrc.h"
+#include "mrs/damper.h"
+#include "mrs/hysteresis.h"
+#include "mrs/pid.h"
+#include "mrs/supervisor.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Status of a call; bad arguments are reported, not asserted. */
+typedef enum {
+    MRS_OK = 0,
+    MRS_ERR_NULL = 1,   /**< a NULL pointer was passed */
+    MRS_ERR_CONFIG = 2, /**< the configuration is invalid (law, inverse or limits) */
+} mrs_status_t;
+
+#if defined(__GNUC__)
+#define MRS_MUST_CHECK __attribute__((warn_unused_result))
+#else
+#define MRS_MUST_CHECK
+#endif
+
+/** Force laws. */
+#define MRS_LAW_PASSIVE 0u /**< constant current passive_current */
+#define MRS_LAW_ADRC 1u
+#define MRS_LAW_PID 2u
+
+/** Inverse models. */
+#define MRS_INVERSE_ANALYTIC 0u
+
+/** One sensor sample, as the sensor frame delivers it. */
+typedef struct {
+    int32_t x_rel;       /**< deflection zs - z0, Q7.24 m */
+    int32_t v_rel;       /**< relative velocity, Q11.20 m/s */
+    int32_t a_seat;      /**< seat acceleration, Q15.16 m/s^2 */
+    int32_t a_floor;     /**< cab-floor acceleration, Q15.16 m/s^2 */
+    int32_t force;       /**< measured damper force, Q15.16 N */
+    uint16_t sample_age; /**< periods since this sample was taken (0: fresh) */
+    uint16_t cmd_age;    /**< periods since the last valid enable command */
+    bool enable;         /**< the vehicle enables semi-active control */
+} mrs_sensors_t;
+
+/** What the controller gives each period. */
+typedef struct {
+    int32_t current;   /**< commanded coil current, Q15.16 A, in [0, I_max] */
+    int32_t f_demand;  /**< the law's force demand, Q15.16 N */
+    int32_t f_desired; /**< after the semi-active limiter, Q15.16 N */
+    uint16_t faults;   /**< active MRS_FAULT_* flags */
+    uint8_t state;     /**< MRS_STATE_* */
+} mrs_output_t;
+
+/** Full configuration (const-able; designed by mrseat.coefdesign.controller_config). */
+typedef struct {
+    uint8_t law;             /**< MRS_LAW_* */
+    uint8_t inverse;         /**< MRS_INVERSE_* */
+    int32_t passive_current; /**< for MRS_LAW_PASSIVE, Q15.16 A */
+    mrs_adrc_coeffs_t adrc;
+    mrs_pid_coeffs_t pid;
+    mrs_absmotion_coeffs_t est;
+    mrs_hyst_coeffs_t hyst;
+    mrs_damper_coeffs_t damper;
+    mrs_supervisor_cfg_t sup;
+} mrs_controller_cfg_t;
+
+/** Controller instance (caller-owned; no allocation). */
+typedef struct {
+    const mrs_controller_cfg_t *cfg;
+    mrs_adrc_t adrc;
+    mrs_pid_t pid;
+    mrs_absmotion_t est;
+    mrs_hyst_t hyst;
+    mrs_supervisor_t sup;
+    int32_t f_desired; /**< limited force of the last sample, for the background part */
+    bool pending;      /**< a background part is due */
+} mrs_controller_t;
+
+/** Bind a configuration and reset. */
+MRS_MUST_CHECK mrs_status_t mrs_controller_init(mrs_controller_t *c, const mrs_controller_cfg_t *cfg);
+
+/** Back to the state after init. */
+MRS_MUST_CHECK mrs_status_t mrs_controller_reset(mrs_controller_t *c);
+
+/** After a sensor sample: the current to command now (short path). */
+MRS_MUST_CHECK mrs_status_t mrs_controller_sample(mrs_controller_t *c, const mrs_sensors_t *in, mrs_output_t *out);
+
+/** Before the next sample: the law's prediction with the limited force. */
+MRS_MUST_CHECK mrs_status_t mrs_controller_background(mrs_controller_t *c);
+
+/** sample + background. */
+MRS_MUST_CHECK mrs_status_t mrs_controller_step(mrs_controller_t *c, const mrs_sensors_t *in, mrs_output_t *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MRS_CONTROLLER_H */

@@ -1,0 +1,71 @@
+/**
+ * @file damper.h
+ * @brief Bouc-Wen damper model in fixed point: force envelope, semi-active limiter, analytic inverse.
+ *
+ * At the present motion (deflection x, velocity v, hysteresis zeta) the paper's
+ * Eq. (1) with Table 2's quadratic c0(I) and alpha(I) is a quadratic in the
+ * coil current:
+ *
+ *     F(I) = a I^2 + b I + c,   a = c0_2 v + alpha_2 z_sat zeta,
+ *                               b = c0_1 v + alpha_1 z_sat zeta,
+ *                               c = c0_0 v + alpha_0 z_sat zeta + k0 (x - x0)
+ *
+ * mrs_damper_motion() forms (a, b, c); the envelope is F over I in [0, I_max]
+ * (its ends and, inside, the vertex); the limiter makes a demand dissipative
+ * (F v > 0, else 0) and clips it to the envelope; the analytic inverse solves
+ * F(I) = F_desired for the smallest root in range, else the nearer end.
+ *
+ * Scaling and overflow: x Q7.24 m, v Q11.20 m/s, zeta Q2.30, forces and
+ * a, b, c Q15.16 (N, N/A, N/A^2), currents Q15.16 A. a, b, c are clamped to
+ * +-2^30 (16 kN, far beyond any damper force) so that the discriminant
+ * b^2 - 4ac fits int64. Square root: exact floor of the 64-bit integer root.
+ * Divisions are C integer divisions (truncation toward zero) of int64 values;
+ * on Cortex-M0+ they call the integer helper __aeabi_ldivmod (no floating point).
+ */
+#ifndef MRS_DAMPER_H
+#define MRS_DAMPER_H
+
+#include <stdint.h>
+
+#include "mrs/fixed.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Damper model coefficients (mrseat.coefdesign.damper_coeffs). */
+typedef struct {
+    mrs_coef_t c0_v[3];    /**< c0_k [N s/mm] * 1000: Q11.20 m/s -> Q15.16 N/A^k */
+    mrs_coef_t alpha_z[3]; /**< alpha_k [N/mm] * z_sat [mm]: Q2.30 zeta -> Q15.16 N/A^k */
+    mrs_coef_t k0_x;       /**< k0 [N/mm] * 1000: Q7.24 m -> Q15.16 N */
+    int32_t k0_x0;         /**< k0 * x0, Q15.16 N */
+    int32_t i_max;         /**< largest current, Q15.16 A */
+} mrs_damper_coeffs_t;
+
+/** The damper force as a quadratic in the current at the present motion. */
+typedef struct {
+    int32_t a; /**< Q15.16 N/A^2 */
+    int32_t b; /**< Q15.16 N/A */
+    int32_t c; /**< Q15.16 N (the force at 0 A) */
+} mrs_damper_quad_t;
+
+/** Form F(I) at deflection x (Q7.24 m), velocity v (Q11.20 m/s), hysteresis zeta (Q2.30). */
+mrs_damper_quad_t mrs_damper_motion(const mrs_damper_coeffs_t *c, int32_t x, int32_t v, int32_t zeta);
+
+/** F(I) in Q15.16 N for a current in Q15.16 A. */
+int32_t mrs_damper_force(const mrs_damper_quad_t *q, int32_t current);
+
+/** Smallest and largest force over I in [0, i_max], Q15.16 N. */
+void mrs_damper_envelope(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t *lo, int32_t *hi);
+
+/** Semi-active limiter: the achievable, dissipative force nearest to the demand (Q15.16 N). */
+int32_t mrs_damper_limit(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t v, int32_t f_demand);
+
+/** Analytic inverse: the current (Q15.16 A, in [0, i_max]) that makes F(I) = f_desired. */
+int32_t mrs_damper_inverse(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t f_desired);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MRS_DAMPER_H */

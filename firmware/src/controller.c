@@ -1,0 +1,115 @@
+/**
+ * @file controller.c
+ * @brief The controller step; see controller.h.
+ */
+#include "mrs/controller.h"
+
+#include <stddef.h>
+
+static bool config_ok(const mrs_controller_cfg_t *cfg)
+{
+    const bool law_ok = (cfg->law == MRS_LAW_PASSIVE) || (cfg->law == MRS_LAW_ADRC) || (cfg->law == MRS_LAW_PID);
+    const bool inv_ok = (cfg->inverse == MRS_INVERSE_ANALYTIC);
+    const bool lim_ok = (cfg->sup.i_max > 0) && (cfg->sup.i_failsafe >= 0) &&
+                        (cfg->sup.i_failsafe <= cfg->sup.i_max) && (cfg->sup.slew > 0) &&
+                        (cfg->damper.i_max == cfg->sup.i_max);
+    return law_ok && inv_ok && lim_ok;
+}
+
+mrs_status_t mrs_controller_reset(mrs_controller_t *c)
+{
+    if ((c == NULL) || (c->cfg == NULL)) {
+        return MRS_ERR_NULL;
+    }
+    mrs_adrc_reset(&c->adrc);
+    mrs_pid_reset(&c->pid);
+    mrs_absmotion_reset(&c->est);
+    mrs_hyst_reset(&c->hyst);
+    mrs_supervisor_reset(&c->sup, &c->cfg->sup);
+    c->f_desired = 0;
+    c->pending = false;
+    return MRS_OK;
+}
+
+mrs_status_t mrs_controller_init(mrs_controller_t *c, const mrs_controller_cfg_t *cfg)
+{
+    if ((c == NULL) || (cfg == NULL)) {
+        return MRS_ERR_NULL;
+    }
+    if (!config_ok(cfg)) {
+        return MRS_ERR_CONFIG;
+    }
+    c->cfg = cfg;
+    return mrs_controller_reset(c);
+}
+
+mrs_status_t mrs_controller_sample(mrs_controller_t *c, const mrs_sensors_t *in, mrs_output_t *out)
+{
+    if ((c == NULL) || (c->cfg == NULL) || (in == NULL) || (out == NULL)) {
+        return MRS_ERR_NULL;
+    }
+    const mrs_controller_cfg_t *cfg = c->cfg;
+    bool restart = false;
+    const uint16_t raised = mrs_supervisor_check(&c->sup, &cfg->sup, in->x_rel, in->v_rel, in->a_seat,
+                                                 in->a_floor, in->force, in->sample_age, in->cmd_age,
+                                                 in->enable, &restart);
+    int32_t f_dem = 0;
+    int32_t f_des = 0;
+    int32_t i_req = cfg->sup.i_failsafe;
+    c->pending = false;
+    if ((raised & MRS_FAULT_SENSOR_MASK) == 0u) {
+        /* the sample is usable: keep the estimators tracking even while not in RUN */
+        mrs_absmotion_update(&c->est, &cfg->est, in->v_rel, in->a_floor);
+        const int32_t zeta = mrs_hyst_update(&c->hyst, &cfg->hyst, in->x_rel);
+        if (c->sup.state == MRS_STATE_RUN) {
+            if (restart) {
+                mrs_adrc_reset(&c->adrc); /* bumpless (re)start */
+                mrs_pid_reset(&c->pid);
+            }
+            if (cfg->law == MRS_LAW_PASSIVE) {
+                i_req = cfg->passive_current;
+            } else {
+                const mrs_damper_quad_t q = mrs_damper_motion(&cfg->damper, in->x_rel, in->v_rel, zeta);
+                f_dem = (cfg->law == MRS_LAW_ADRC) ? mrs_adrc_update(&c->adrc, &cfg->adrc, c->est.zs, 0)
+                                                   : mrs_pid_update(&c->pid, &cfg->pid, c->est.zs);
+                f_des = mrs_damper_limit(&cfg->damper, &q, in->v_rel, f_dem);
+                i_req = mrs_damper_inverse(&cfg->damper, &q, f_des);
+                c->pending = true;
+            }
+        }
+    }
+    c->f_desired = f_des;
+    out->current = mrs_supervisor_output(&c->sup, &cfg->sup, i_req);
+    out->f_demand = f_dem;
+    out->f_desired = f_des;
+    out->faults = c->sup.faults;
+    out->state = c->sup.state;
+    return MRS_OK;
+}
+
+mrs_status_t mrs_controller_background(mrs_controller_t *c)
+{
+    if ((c == NULL) || (c->cfg == NULL)) {
+        return MRS_ERR_NULL;
+    }
+    if (c->pending) {
+        if (c->cfg->law == MRS_LAW_ADRC) {
+            mrs_adrc_predict(&c->adrc, &c->cfg->adrc, c->f_desired);
+        } else if (c->cfg->law == MRS_LAW_PID) {
+            mrs_pid_commit(&c->pid, &c->cfg->pid, c->f_desired);
+        } else {
+            /* passive: nothing to predict */
+        }
+        c->pending = false;
+    }
+    return MRS_OK;
+}
+
+mrs_status_t mrs_controller_step(mrs_controller_t *c, const mrs_sensors_t *in, mrs_output_t *out)
+{
+    const mrs_status_t st = mrs_controller_sample(c, in, out);
+    if (st != MRS_OK) {
+        return st;
+    }
+    return mrs_controller_background(c);
+}

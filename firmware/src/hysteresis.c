@@ -1,0 +1,60 @@
+/**
+ * @file hysteresis.c
+ * @brief Bouc-Wen hysteresis observer; see hysteresis.h.
+ */
+#include "mrs/hysteresis.h"
+
+#include "mrs/expln.h"
+
+#define MRS_ONE_Q30 ((int32_t)1 << 30)
+
+void mrs_hyst_reset(mrs_hyst_t *s)
+{
+    s->zeta = 0;
+    s->x_prev = 0;
+    s->started = false;
+}
+
+/* target + (zeta - target) * e, e in Q2.30 */
+static int32_t relax(int32_t zeta, int32_t target, int32_t e)
+{
+    const int64_t d = (int64_t)zeta - (int64_t)target;
+    return mrs_sat_s32((int64_t)target + mrs_rshift_round_s64(d * (int64_t)e, 30u));
+}
+
+int32_t mrs_hyst_update(mrs_hyst_t *s, const mrs_hyst_coeffs_t *c, int32_t x)
+{
+    if (!s->started) {
+        s->x_prev = x;
+        s->started = true;
+        return s->zeta;
+    }
+    const int32_t dx = mrs_sub_sat_s32(x, s->x_prev);
+    s->x_prev = x;
+    if (dx == 0) {
+        return s->zeta;
+    }
+    const bool up = dx > 0;
+    const int32_t u = up ? dx : mrs_neg_sat_s32(dx);
+    const int32_t sgn_one = up ? MRS_ONE_Q30 : -MRS_ONE_Q30;
+    const int32_t z = s->zeta;
+    if ((z == 0) || ((z > 0) == up)) {
+        s->zeta = relax(z, sgn_one, mrs_exp_neg_q30(mrs_mul_coef(u, c->k_with)));
+        return s->zeta;
+    }
+    const int32_t target = up ? c->rho : -c->rho;
+    const int32_t z1 = relax(z, target, mrs_exp_neg_q30(mrs_mul_coef(u, c->k_against)));
+    if ((z1 == 0) || ((z1 > 0) != up)) {
+        s->zeta = z1; /* still on the old side of zero */
+        return s->zeta;
+    }
+    /* crossed zero after u0; continue on the other branch */
+    const int32_t az = (z > 0) ? z : mrs_neg_sat_s32(z);
+    const int32_t t = mrs_clamp_s32(mrs_mul_coef(az, c->inv_rho), 0, MRS_ONE_Q30);
+    const int32_t u0 = mrs_mul_coef(mrs_log1p_q30(t), c->u_per_log);
+    const int32_t rest = (u > u0) ? (u - u0) : 0;
+    const int32_t e2 = mrs_exp_neg_q30(mrs_mul_coef(rest, c->k_with));
+    const int32_t mag = MRS_ONE_Q30 - e2;
+    s->zeta = up ? mag : -mag;
+    return s->zeta;
+}

@@ -1,0 +1,73 @@
+"""Check and measure the cross-compiled firmware core.
+
+    python -m mrseat.tools.firmware_size BUILD_DIR [--nm arm-none-eabi-nm] [--size arm-none-eabi-size]
+
+For every object of the ``mrs_firmware`` library in BUILD_DIR:
+
+- fails (exit 1) if any object references a soft-float or soft-double helper
+  (``__aeabi_f*``, ``__aeabi_d*``, or the libgcc ``__*sf*``/``__*df*`` family):
+  the core must contain no floating point;
+- prints text / data / bss bytes per module (the object's file name) and the total.
+"""
+from __future__ import annotations
+
+import argparse
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+SOFT_FLOAT = re.compile(r"^(__aeabi_[fd]\w*|__\w*(sf|df)\w*\d?)$")
+
+
+def objects(build: Path) -> list[Path]:
+    """The object files of the mrs_firmware library target (``.o`` or ``.obj``)."""
+    return sorted(p for p in build.rglob("*") if p.suffix in (".o", ".obj") and "mrs_firmware.dir" in p.as_posix())
+
+
+def undefined_symbols(nm: str, obj: Path) -> list[str]:
+    out = subprocess.run([nm, "-u", str(obj)], capture_output=True, text=True, check=True).stdout
+    return [ln.split()[-1] for ln in out.splitlines() if ln.strip()]
+
+
+def sizes(size: str, objs: list[Path]) -> list[tuple[str, int, int, int]]:
+    out = subprocess.run([size, "-B", *map(str, objs)], capture_output=True, text=True, check=True).stdout
+    rows = []
+    for ln in out.splitlines()[1:]:
+        parts = ln.split()
+        text, data, bss = int(parts[0]), int(parts[1]), int(parts[2])
+        name = Path(parts[-1]).name.split(".")[0]
+        rows.append((name, text, data, bss))
+    return rows
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("build", type=Path)
+    ap.add_argument("--nm", default="arm-none-eabi-nm")
+    ap.add_argument("--size", default="arm-none-eabi-size")
+    a = ap.parse_args(argv)
+    objs = objects(a.build)
+    if not objs:
+        print(f"error: no firmware objects under {a.build}", file=sys.stderr)
+        return 2
+    bad = []
+    for o in objs:
+        for sym in undefined_symbols(a.nm, o):
+            if SOFT_FLOAT.match(sym):
+                bad.append(f"{o.name}: {sym}")
+    rows = sizes(a.size, objs)
+    print(f"{'module':16s} {'text':>7s} {'data':>6s} {'bss':>6s}")
+    for name, t, d, b in rows:
+        print(f"{name:16s} {t:7d} {d:6d} {b:6d}")
+    print(f"{'total':16s} {sum(r[1] for r in rows):7d} {sum(r[2] for r in rows):6d} {sum(r[3] for r in rows):6d}")
+    if bad:
+        print("error: soft-float helpers referenced (the core must be integer-only):\n  " + "\n  ".join(bad),
+              file=sys.stderr)
+        return 1
+    print("no soft-float or soft-double helpers referenced")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
