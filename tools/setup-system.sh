@@ -3,12 +3,15 @@
 # Debian/Ubuntu (apt-get); needs root or sudo when something is missing.
 #   cmake, gcc     build the firmware and the cffi extension during pip install
 #   python3-venv   the project's virtual environment (.venv)
+#   gcc-arm-none-eabi, libnewlib-arm-none-eabi
+#                  the cross-compile gate for Cortex-M4/M0+ (tests/test_cross.py)
 set -euo pipefail
 
 need=()
 command -v cmake >/dev/null 2>&1 || need+=(cmake)
 command -v gcc >/dev/null 2>&1 || need+=(gcc)
 command -v make >/dev/null 2>&1 || need+=(make)
+command -v arm-none-eabi-gcc >/dev/null 2>&1 || need+=(gcc-arm-none-eabi libnewlib-arm-none-eabi)
 python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need+=(python3-venv)
 python3 -c 'import sysconfig, os, sys; sys.exit(0 if os.path.exists(os.path.join(sysconfig.get_paths()["include"], "Python.h")) else 1)' \
   >/dev/null 2>&1 || need+=(python3-dev)

@@ -10,7 +10,10 @@
   sequences. Lines ``#coef NAME M SH`` and ``#int NAME V`` give the
   coefficients; then a header row and one row a sample: the inputs, then the
   expected outputs of the bit-exact integer model (:mod:`mrseat.fxcontrol`).
-  Read by ``firmware/tests/test_controllers.c`` and ``tests/test_fxcontrol.py``.
+  Read by ``firmware/tests/test_controllers.c`` and ``tests/test_fxcontrol.py``;
+- ``controller_<law>.csv``: the whole ``mrs_controller_step`` with injected faults
+  (stale samples, implausible values, a command timeout, a disabled spell); the
+  nested configuration as ``#coef adrc.l1 M SH`` lines.
 
 Inputs come from Python's seeded Mersenne Twister with integer arithmetic
 only, so every file regenerates byte-identically; CI fails on a stale file.
@@ -208,6 +211,71 @@ def render_absmotion() -> str:
     return _banner("absmotion", f"f_corner = 0.2 Hz, T = {T_VEC} s, {N_SEQ} samples") + _coef_lines(c) + "\n".join(rows) + "\n"
 
 
+def render_controller(law: str) -> str:
+    """The whole mrs_controller_step: sensor walks with injected faults."""
+    from mrseat import coefdesign, fxcontrol
+    from mrseat.bouc_wen import BoucWenParams
+
+    cfg = coefdesign.controller_config(law, BoucWenParams.preset("table2"), T_VEC, slew=0.25)
+    rng = random.Random(SEED + hash_name("controller-" + law))
+    n = N_SEQ
+    v = _walk(rng, n, 11, 1 << 21, spikes=False)  # Q11.20 m/s, up to 2 m/s
+    x, xs = 0, []
+    for k in range(n):  # deflection follows the velocity (Q7.24 = Q11.20 << 4, times T)
+        x = max(-(1 << 20), min(1 << 20, x + ((v[k] << 4) >> 11)))
+        xs.append(x)
+    af = _walk(rng, n, 14, 1 << 24, spikes=False)
+    aseat = _walk(rng, n, 13, 1 << 23, spikes=False)
+    rows = ["x_rel,v_rel,a_seat,a_floor,force,sample_age,cmd_age,enable,current,f_demand,f_desired,faults,state"]
+    m = fxcontrol.FxController(cfg)
+    age = cmd = 0
+    for k in range(n):
+        xr, vr, a1, a0, fm = xs[k], v[k], aseat[k], af[k], rng.randint(-(1 << 26), 1 << 26)
+        ev = rng.random()
+        if ev < 0.01:  # a burst of stale samples
+            age = rng.randint(1, 6)
+        age = max(0, age - 1) if ev >= 0.01 else age
+        if ev > 0.995:  # an implausible value
+            which = rng.randrange(4)
+            if which == 0:
+                xr = 1 << 30
+            elif which == 1:
+                vr = -(1 << 31)
+            elif which == 2:
+                a0 = (1 << 31) - 1
+            else:
+                xr = xs[k] + (1 << 23)  # a 0.5 m jump
+        cmd = cmd + 1 if 1500 <= k < 1700 else 0  # a command timeout spell
+        enable = not (k < 5 or 2500 <= k < 2600)  # starts disabled: the INIT state
+        out = m.step(xr, vr, a1, a0, fm, age, cmd, enable)
+        rows.append(",".join(str(int(w)) for w in (xr, vr, a1, a0, fm, age, cmd, int(enable)) + out))
+    return (_banner("controller", f"law {law}, T = {T_VEC} s, {n} samples, faults injected")
+            + _config_lines(cfg) + "\n".join(rows) + "\n")
+
+
+def _config_lines(cfg: dict) -> str:
+    """The nested configuration as '#coef a.b.c M SH' and '#int a.b V' lines."""
+    from mrseat.coefdesign import Coef
+
+    lines = []
+
+    def walk(prefix, d):
+        for k, v in d.items():
+            name = f"{prefix}{k}"
+            if isinstance(v, dict):
+                walk(name + ".", v)
+            elif isinstance(v, list):
+                for i, c in enumerate(v):
+                    lines.append(f"#coef {name}.{i} {c.m} {c.sh}")
+            elif isinstance(v, Coef):
+                lines.append(f"#coef {name} {v.m} {v.sh}")
+            else:
+                lines.append(f"#int {name} {int(v)}")
+
+    walk("", cfg)
+    return "\n".join(lines) + "\n"
+
+
 def hash_name(name: str) -> int:
     """A platform-independent small integer from a name (Python's hash() is salted)."""
     return int(hashlib.sha256(name.encode()).hexdigest()[:6], 16)
@@ -220,6 +288,8 @@ def all_files() -> dict[str, "callable"]:
         "adrc_tuned.csv": lambda: render_adrc("tuned"),
         "pid_table3.csv": render_pid,
         "absmotion.csv": render_absmotion,
+        "controller_adrc.csv": lambda: render_controller("adrc"),
+        "controller_pid.csv": lambda: render_controller("pid"),
     }
 
 

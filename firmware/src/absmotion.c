@@ -4,6 +4,8 @@
  */
 #include "mrs/absmotion.h"
 
+#include "mrs/formats.h"
+
 void mrs_absmotion_reset(mrs_absmotion_t *s)
 {
     s->v0 = 0;
@@ -15,5 +17,5 @@ void mrs_absmotion_update(mrs_absmotion_t *s, const mrs_absmotion_coeffs_t *c, i
 {
     s->v0 = mrs_add_sat_s32(mrs_mul_coef(s->v0, c->e), mrs_mul_coef(a_floor, c->g_a));
     s->zs = mrs_add_sat_s32(mrs_mul_coef(s->zs, c->e), mrs_mul_coef(s->vs, c->g_v));
-    s->vs = mrs_add_sat_s32(mrs_shl_sat_s32(v_rel, 8u), s->v0);
+    s->vs = mrs_add_sat_s32(mrs_shl_sat_s32(v_rel, (uint32_t)(MRS_V0_FRAC_BITS - MRS_VEL_FRAC_BITS)), s->v0);
 }

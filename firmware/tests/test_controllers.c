@@ -2,7 +2,7 @@
  * @file test_controllers.c
  * @brief Runs the fixed-point controllers against the shared vector files.
  *
- * Usage: test_controllers adrc|pid|absmotion FILE.csv
+ * Usage: test_controllers adrc|pid|absmotion|controller FILE.csv
  * The same files are read by tests/test_fxcontrol.py through cffi (which also
  * checks the batch calls' output buffers against a sentinel past the end).
  * Every output and state of every sample must match bit for bit. Prints
@@ -14,13 +14,14 @@
 
 #include "mrs/absmotion.h"
 #include "mrs/adrc.h"
+#include "mrs/controller.h"
 #include "mrs/pid.h"
 
-#define MAX_COEFS 16
-#define MAX_COLS 8
+#define MAX_COEFS 80
+#define MAX_COLS 16
 
 typedef struct {
-    char name[24];
+    char name[40];
     long long a;
     long long b;
 } named_t;
@@ -73,8 +74,8 @@ static FILE *open_vectors(const char *path, int *ncols)
             named_t *c = &g_coefs[g_ncoefs];
             c->b = 0;
             const int want = (line[1] == 'c') ? 3 : 2;
-            const int got = (want == 3) ? sscanf(line + 6, "%23s %lld %lld", c->name, &c->a, &c->b)
-                                        : sscanf(line + 5, "%23s %lld", c->name, &c->a);
+            const int got = (want == 3) ? sscanf(line + 6, "%39s %lld %lld", c->name, &c->a, &c->b)
+                                        : sscanf(line + 5, "%39s %lld", c->name, &c->a);
             if (got != want) {
                 fprintf(stderr, "%s: malformed line: %s", path, line);
                 fclose(f);
@@ -180,6 +181,92 @@ static int run_pid(FILE *f)
     return r;
 }
 
+static int int_get16(const char *name, uint16_t *out)
+{
+    int32_t v = 0;
+    const int r = int_get(name, &v);
+    *out = (uint16_t)v;
+    return r;
+}
+
+static int int_get8(const char *name, uint8_t *out)
+{
+    int32_t v = 0;
+    const int r = int_get(name, &v);
+    *out = (uint8_t)v;
+    return r;
+}
+
+static int fill_config(mrs_controller_cfg_t *c)
+{
+    int e = 0;
+    e |= int_get8("law", &c->law) | int_get8("inverse", &c->inverse) | int_get("passive_current", &c->passive_current);
+    e |= coef_get("adrc.l1", &c->adrc.l1) | coef_get("adrc.l2", &c->adrc.l2) | coef_get("adrc.l3", &c->adrc.l3);
+    e |= coef_get("adrc.kp", &c->adrc.kp) | coef_get("adrc.kd", &c->adrc.kd);
+    e |= coef_get("adrc.u_to_force", &c->adrc.u_to_force) | coef_get("adrc.force_to_u", &c->adrc.force_to_u);
+    e |= int_get("adrc.f_max", &c->adrc.f_max);
+    e |= coef_get("pid.c_p", &c->pid.c_p) | coef_get("pid.c_i", &c->pid.c_i) | coef_get("pid.c_d", &c->pid.c_d);
+    e |= coef_get("pid.c_filt", &c->pid.c_filt) | coef_get("pid.c_aw", &c->pid.c_aw) | int_get("pid.f_max", &c->pid.f_max);
+    e |= coef_get("est.e", &c->est.e) | coef_get("est.g_a", &c->est.g_a) | coef_get("est.g_v", &c->est.g_v);
+    e |= coef_get("hyst.k_with", &c->hyst.k_with) | coef_get("hyst.k_against", &c->hyst.k_against);
+    e |= int_get("hyst.rho", &c->hyst.rho) | coef_get("hyst.inv_rho", &c->hyst.inv_rho);
+    e |= coef_get("hyst.u_per_log", &c->hyst.u_per_log);
+    e |= coef_get("damper.c0_v.0", &c->damper.c0_v[0]) | coef_get("damper.c0_v.1", &c->damper.c0_v[1]);
+    e |= coef_get("damper.c0_v.2", &c->damper.c0_v[2]) | coef_get("damper.alpha_z.0", &c->damper.alpha_z[0]);
+    e |= coef_get("damper.alpha_z.1", &c->damper.alpha_z[1]) | coef_get("damper.alpha_z.2", &c->damper.alpha_z[2]);
+    e |= coef_get("damper.k0_x", &c->damper.k0_x) | int_get("damper.k0_x0", &c->damper.k0_x0);
+    e |= int_get("damper.i_max", &c->damper.i_max);
+    e |= int_get("sup.x_min", &c->sup.x_min) | int_get("sup.x_max", &c->sup.x_max) | int_get("sup.v_max", &c->sup.v_max);
+    e |= int_get("sup.a_max", &c->sup.a_max) | int_get("sup.f_max", &c->sup.f_max) | int_get("sup.dx_max", &c->sup.dx_max);
+    e |= int_get16("sup.stale_limit", &c->sup.stale_limit) | int_get16("sup.cmd_timeout", &c->sup.cmd_timeout);
+    e |= int_get16("sup.recover_count", &c->sup.recover_count) | int_get("sup.i_max", &c->sup.i_max);
+    e |= int_get("sup.i_failsafe", &c->sup.i_failsafe) | int_get("sup.slew", &c->sup.slew);
+    return e;
+}
+
+static int run_controller(FILE *f)
+{
+    static mrs_controller_cfg_t cfg; /* static: like a configuration in flash */
+    if (fill_config(&cfg) != 0) {
+        return -1;
+    }
+    mrs_controller_t c;
+    if (mrs_controller_init(&c, &cfg) != MRS_OK) {
+        fprintf(stderr, "mrs_controller_init refused the configuration\n");
+        return -1;
+    }
+    long long v[MAX_COLS];
+    long row = 0;
+    int r;
+    while ((r = read_row(f, v, 13)) == 1) {
+        row++;
+        const long before = g_fail;
+        mrs_sensors_t in;
+        in.x_rel = (int32_t)v[0];
+        in.v_rel = (int32_t)v[1];
+        in.a_seat = (int32_t)v[2];
+        in.a_floor = (int32_t)v[3];
+        in.force = (int32_t)v[4];
+        in.sample_age = (uint16_t)v[5];
+        in.cmd_age = (uint16_t)v[6];
+        in.enable = v[7] != 0;
+        mrs_output_t out;
+        if (mrs_controller_step(&c, &in, &out) != MRS_OK) {
+            fprintf(stderr, "row %ld: mrs_controller_step failed\n", row);
+            return -1;
+        }
+        check(row, "current", out.current, v[8]);
+        check(row, "f_demand", out.f_demand, v[9]);
+        check(row, "f_desired", out.f_desired, v[10]);
+        check(row, "faults", out.faults, v[11]);
+        check(row, "state", out.state, v[12]);
+        if (g_fail == before) {
+            g_pass++;
+        }
+    }
+    return r;
+}
+
 static int run_absmotion(FILE *f)
 {
     mrs_absmotion_coeffs_t c;
@@ -208,7 +295,7 @@ static int run_absmotion(FILE *f)
 int main(int argc, char **argv)
 {
     if (argc != 3) {
-        fprintf(stderr, "usage: %s adrc|pid|absmotion FILE.csv\n", argv[0]);
+        fprintf(stderr, "usage: %s adrc|pid|absmotion|controller FILE.csv\n", argv[0]);
         return 2;
     }
     int ncols = 0;
@@ -223,6 +310,8 @@ int main(int argc, char **argv)
         r = run_pid(f);
     } else if (strcmp(argv[1], "absmotion") == 0 && ncols == 5) {
         r = run_absmotion(f);
+    } else if (strcmp(argv[1], "controller") == 0 && ncols == 13) {
+        r = run_controller(f);
     } else {
         fprintf(stderr, "%s: unknown kind '%s' or wrong column count %d\n", argv[2], argv[1], ncols);
         fclose(f);

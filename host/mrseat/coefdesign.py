@@ -23,7 +23,7 @@ ACC_FRAC = 16
 FORCE_FRAC = 16
 CUR_FRAC = 16
 STATE_FRAC = 31
-V0_FRAC = 28
+V0_FRAC = 27
 
 MAX_SHIFT = 62
 
@@ -139,25 +139,50 @@ def quantisation_report(coeffs: dict) -> list[tuple[str, float, float]]:
     return out
 
 
-def headroom_report(peaks: dict[str, int]) -> list[tuple[str, int, float, float]]:
+def headroom_report(peaks: dict[str, tuple[int, int]]) -> list[tuple[str, int, float, float]]:
     """(state, peak |value| in LSB, fraction of full scale, headroom in bits) per state.
 
-    ``peaks`` maps a state name to the largest |value| it took on a run.
-    A state at its limit has 0 bits of headroom; saturation is reported as such.
+    ``peaks`` maps a state name to (largest |value| on a run, full scale in
+    LSB: 2**31 for an int32 state, 2**63 for an int64 one). A state at its
+    limit has 0 bits of headroom and is reported as saturated.
     """
     out = []
-    for k, v in peaks.items():
-        frac = abs(v) / float(2**31 - 1)
+    for k, (v, full) in peaks.items():
+        frac = abs(v) / float(full)
         bits = -math.log2(frac) if frac > 0 else float("inf")
         out.append((k, abs(v), frac, bits))
     return out
 
 
 def format_headroom(rows) -> str:
-    lines = [f"{'state':14s} {'peak [LSB]':>12s} {'of full scale':>14s} {'headroom [bit]':>15s}"]
+    lines = [f"{'state':22s} {'peak [LSB]':>21s} {'of full scale':>14s} {'headroom [bit]':>15s}"]
     for k, v, frac, bits in rows:
-        flag = "  SATURATED" if frac >= 1.0 else ("  < 2 bits" if bits < 2 else "")
-        lines.append(f"{k:14s} {v:12d} {100 * frac:13.4f}% {bits:15.1f}{flag}")
+        # outputs (out.*) are measured against their configured clamp: reaching it is by design
+        at_limit = "  at its limit" if k.startswith("out.") else "  SATURATED"
+        flag = at_limit if frac >= 1.0 - 1e-12 else ("  < 2 bits" if bits < 2 else "")
+        lines.append(f"{k:22s} {v:21d} {100 * frac:13.5f}% {bits:15.1f}{flag}")
+    return "\n".join(lines)
+
+
+def format_design(cfg: dict) -> str:
+    """Every coefficient of a controller configuration: mantissa, shift, value, rounding error."""
+    lines = [f"{'coefficient':22s} {'mantissa':>12s} {'shift':>6s} {'value':>16s} {'rel. rounding':>14s}"]
+
+    def walk(prefix, d):
+        for k, v in d.items():
+            name = prefix + k
+            if isinstance(v, dict):
+                walk(name + ".", v)
+            elif isinstance(v, list):
+                for i, c in enumerate(v):
+                    walk(f"{name}.", {str(i): c})
+            elif isinstance(v, Coef):
+                err = 0.5 / abs(v.m) if v.m else 0.0
+                lines.append(f"{name:22s} {v.m:12d} {v.sh:6d} {v.value:16.9g} {err:14.2e}")
+            else:
+                lines.append(f"{name:22s} {int(v):12d} {'':6s} {'(integer)':>16s}")
+
+    walk("", cfg)
     return "\n".join(lines)
 
 

@@ -179,7 +179,7 @@ class AbsMotion:
         lib.mrs_absmotion_reset(self._s)
 
     def update(self, v_rel: int, a_floor: int) -> tuple[int, int]:
-        """One sample; returns (zs Q0.31 m, vs Q3.28 m/s)."""
+        """One sample; returns (zs Q0.31 m, vs Q4.27 m/s)."""
         lib.mrs_absmotion_update(self._s, self._c, v_rel, a_floor)
         return self._s.zs, self._s.vs
 

@@ -14,7 +14,7 @@ Coefficients are dicts from :mod:`mrseat.coefdesign` (``Coef`` values).
 from __future__ import annotations
 
 from . import fixedpoint as fx
-from .coefdesign import Coef
+from .coefdesign import V0_FRAC, VEL_FRAC, Coef
 
 
 def mul_coef(x: int, c: Coef) -> int:
@@ -73,7 +73,7 @@ class FxAbsMotion:
         c = self.c
         self.v0 = fx.add_sat_s32(mul_coef(self.v0, c["e"]), mul_coef(a_floor, c["g_a"]))
         self.zs = fx.add_sat_s32(mul_coef(self.zs, c["e"]), mul_coef(self.vs, c["g_v"]))
-        self.vs = fx.add_sat_s32(fx.shl_sat_s32(v_rel, 8), self.v0)
+        self.vs = fx.add_sat_s32(fx.shl_sat_s32(v_rel, V0_FRAC - VEL_FRAC), self.v0)
 
 
 class FxPID:

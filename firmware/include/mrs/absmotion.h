@@ -11,8 +11,9 @@
  * The floor accelerometer does not see the damper's force, so the estimate
  * cannot feed the damper back into itself (see mrseat/controllers/estimators.py).
  *
- * Scaling and overflow: v0 and vs Q3.28 m/s (+-8 m/s), zs Q0.31 m (+-1 m);
- * inputs v_rel Q11.20 m/s (shifted left 8 with saturation) and a_floor
+ * Scaling and overflow: v0 and vs Q4.27 m/s (+-16 m/s: the paper's white base
+ * velocity peaks near 4 m/s at 2 kHz, and twice that on a class D road), zs
+ * Q0.31 m (+-1 m); inputs v_rel Q11.20 m/s (shifted left 7 with saturation) and a_floor
  * Q15.16 m/s^2; products 32x32->64 rounded, sums saturated.
  */
 #ifndef MRS_ABSMOTION_H
@@ -29,14 +30,14 @@ extern "C" {
 /** Estimator coefficients (designed by mrseat.coefdesign). */
 typedef struct {
     mrs_coef_t e;    /**< exp(-wb T) [-] */
-    mrs_coef_t g_a;  /**< (1-e)/wb: Q15.16 m/s^2 -> Q3.28 m/s */
-    mrs_coef_t g_v;  /**< (1-e)/wb: Q3.28 m/s -> Q0.31 m */
+    mrs_coef_t g_a;  /**< (1-e)/wb: Q15.16 m/s^2 -> Q4.27 m/s */
+    mrs_coef_t g_v;  /**< (1-e)/wb: Q4.27 m/s -> Q0.31 m */
 } mrs_absmotion_coeffs_t;
 
 /** Estimator state. */
 typedef struct {
-    int32_t v0; /**< base velocity estimate, Q3.28 m/s */
-    int32_t vs; /**< seat absolute velocity estimate, Q3.28 m/s */
+    int32_t v0; /**< base velocity estimate, Q4.27 m/s */
+    int32_t vs; /**< seat absolute velocity estimate, Q4.27 m/s */
     int32_t zs; /**< seat absolute displacement estimate (high-passed), Q0.31 m */
 } mrs_absmotion_t;
 

@@ -13,7 +13,7 @@
  * | force                     | N     | Q15.16  | 1.53e-5 N     | +-32768 N    |
  * | current                   | A     | Q15.16  | 1.53e-5 A     | +-32768 A    |
  * | ADRC / estimator position | m     | Q0.31   | 4.66e-10 m    | +-1 m        |
- * | estimator base velocity   | m/s   | Q3.28   | 3.73e-9 m/s   | +-8 m/s      |
+ * | estimator base velocity   | m/s   | Q4.27   | 7.45e-9 m/s   | +-16 m/s     |
  *
  * The ADRC observer's time-scaled states xi1 = y, xi2 = T y', xi3 = T^2 f are
  * all lengths and share the Q0.31 metre format (DOMAIN.md section 5).
@@ -27,6 +27,6 @@
 #define MRS_FORCE_FRAC_BITS 16 /**< force, Q15.16 N */
 #define MRS_CUR_FRAC_BITS 16   /**< current, Q15.16 A */
 #define MRS_STATE_FRAC_BITS 31 /**< ADRC and estimator positions, Q0.31 m */
-#define MRS_V0_FRAC_BITS 28    /**< estimator base velocity, Q3.28 m/s */
+#define MRS_V0_FRAC_BITS 27    /**< estimator base velocity, Q4.27 m/s */
 
 #endif /* MRS_FORMATS_H */

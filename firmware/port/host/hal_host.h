@@ -1,0 +1,32 @@
+/**
+ * @file hal_host.h
+ * @brief Host port of hal.h: sensors, current and CAN in memory, for tests and simulation.
+ */
+#ifndef MRS_HAL_HOST_H
+#define MRS_HAL_HOST_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "mrs/hal.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Offer one sensor sample; the next mrs_hal_read_sensors() returns it. */
+void mrs_host_put_sensors(const mrs_sensors_t *s);
+/** The last current written through mrs_hal_set_current(), Q15.16 A. */
+int32_t mrs_host_current(void);
+/** Number of mrs_hal_set_current() calls since mrs_hal_init(). */
+uint32_t mrs_host_current_writes(void);
+/** Offer a received CAN frame (one-deep mailbox; false if full). */
+bool mrs_host_put_can(const mrs_can_frame_t *f);
+/** The last transmitted CAN frame; false if none since the last call. */
+bool mrs_host_take_can(mrs_can_frame_t *f);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MRS_HAL_HOST_H */

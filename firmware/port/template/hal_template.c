@@ -1,0 +1,57 @@
+/**
+ * @file hal_template.c
+ * @brief Template port: copy to firmware/port/<board>/ and fill in each function for the MCU.
+ *
+ * It compiles as it is (CI builds it with the firmware flags for Cortex-M4 and
+ * M0+) so that a new port starts from code that builds. Each function says
+ * what the board must do; the bodies are the safe do-nothing defaults a port
+ * replaces. Keep vendor headers inside the port folder.
+ */
+#include "mrs/hal.h"
+
+/* Bring up clocks, the sensor ADC or CAN reception, the CAN controller and
+ * the coil-current driver (PWM + current loop), with the driver output at 0 A. */
+void mrs_hal_init(void)
+{
+}
+
+/* Copy the newest sample (from the ADC DMA buffer or the last decoded sensor
+ * frame) into *s and return true; return false if no new sample arrived. */
+bool mrs_hal_read_sensors(mrs_sensors_t *s)
+{
+    (void)s;
+    return false;
+}
+
+/* Set the current-driver reference, Q15.16 A (the core has already clamped
+ * it to [0, I_max] and slew-limited it). */
+void mrs_hal_set_current(int32_t current_q16)
+{
+    (void)current_q16;
+}
+
+/* Start a timer at 1/period_us whose interrupt handler calls mrs_app_tick(). */
+void mrs_hal_start_tick(uint32_t period_us)
+{
+    (void)period_us;
+}
+
+/* Pop the next frame from the CAN receive FIFO into *f; false if empty. */
+bool mrs_hal_can_receive(mrs_can_frame_t *f)
+{
+    (void)f;
+    return false;
+}
+
+/* Put *f into a free transmit mailbox; false if none is free. */
+bool mrs_hal_can_transmit(const mrs_can_frame_t *f)
+{
+    (void)f;
+    return false;
+}
+
+/* Return a free-running cycle counter (for example DWT->CYCCNT on Cortex-M4; 0 if none). */
+uint32_t mrs_hal_cycles(void)
+{
+    return 0u;
+}
