@@ -99,3 +99,12 @@ def test_c_tests_under_sanitizers(tmp_path):
     r = subprocess.run(["ctest", "--test-dir", str(build), "--output-on-failure"], capture_output=True,
                        text=True, env=env)
     assert r.returncode == 0, r.stdout + r.stderr
+
+
+def test_generated_tables_are_fresh():
+    from mrseat.tools import gen_tables
+
+    gen = Path(__file__).resolve().parents[1] / "firmware" / "generated"
+    for name, text in gen_tables.render().items():
+        assert (gen / name).read_text() == text, f"stale {name}: run python -m mrseat.tools.gen_tables"
+        assert "do not edit" in text and "Regenerate: python -m mrseat.tools.gen_tables" in text

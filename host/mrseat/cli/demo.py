@@ -3,7 +3,8 @@
 Until the CAN HIL exists this is the offline comparison: ISO 8608 class C at
 10 m/s, 60 s at 2 kHz, 3 seeds, the passive, PID, ADRC (Table 3 and tuned),
 skyhook and ideal active-skyhook controllers, each semi-active law with the
-analytic and with the perfect inverse. The report goes to the folder it names.
+analytic and with the perfect inverse, and the C firmware's fw-adrc and fw-pid.
+The report goes to the folder it names.
 """
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ import sys
 from pathlib import Path
 
 DEMO_CONTROLLERS = ("passive,passive-best,pid,pid-perfect,adrc,adrc-perfect,adrc-tuned,adrc-tuned-perfect,"
-                    "skyhook,skyhook-perfect,active-skyhook")
+                    "skyhook,skyhook-perfect,active-skyhook,fw-adrc,fw-pid")
 
 
 def add_parser(sub) -> None:
