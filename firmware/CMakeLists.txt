@@ -7,7 +7,7 @@ file(GLOB MRS_FIRMWARE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src
 add_library(mrs_firmware STATIC ${MRS_FIRMWARE_SOURCES})
 add_library(mrs::firmware ALIAS mrs_firmware)
 target_include_directories(mrs_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/generated)
+                           ${CMAKE_CURRENT_SOURCE_DIR}/generated)
 target_compile_options(mrs_firmware PRIVATE ${MRS_FIRMWARE_C_FLAGS})
 set_target_properties(mrs_firmware PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(MRS_SANITIZE)

@@ -269,11 +269,32 @@ def _config_lines(cfg: dict) -> str:
                     lines.append(f"#coef {name}.{i} {c.m} {c.sh}")
             elif isinstance(v, Coef):
                 lines.append(f"#coef {name} {v.m} {v.sh}")
+            elif v is None:
+                continue  # no model pointer for the analytic inverse
             else:
                 lines.append(f"#int {name} {int(v)}")
 
     walk("", cfg)
     return "\n".join(lines) + "\n"
+
+
+def render_anfis() -> str:
+    """The compiled default ANFIS on the paper's checking set: inputs in Q formats, the Python model's current."""
+    import numpy as np
+
+    from mrseat.anfis.data import white_noise_set
+    from mrseat.anfis.model import load
+    from mrseat.bouc_wen import BoucWenParams
+
+    p = BoucWenParams.preset("table2")
+    m = load(Path(__file__).resolve().parents[1] / "host" / "mrseat" / "data" / "anfis_paper.npz")
+    _, ck = white_noise_set(p, seed=0).split()
+    gains = np.array([2.0**24, 2.0**20, 2.0**20, 2.0**16, 2.0**16])
+    Uq = np.round(ck.U[::5] * gains).astype(np.int64)
+    y = np.round(m.predict(Uq / gains) * 2**16).astype(np.int64)
+    rows = ["x,v,v_prev,f,f_prev,current"] + [",".join(str(int(v)) for v in (*u, yy)) for u, yy in zip(Uq, y)]
+    return (_banner("anfis", f"default model anfis_paper.npz on every 5th checking sample ({len(y)} rows); "
+                    "tolerance 2e-3 A (C tables vs float model)") + "#int tolerance 131\n" + "\n".join(rows) + "\n")
 
 
 def hash_name(name: str) -> int:
@@ -290,6 +311,7 @@ def all_files() -> dict[str, "callable"]:
         "absmotion.csv": render_absmotion,
         "controller_adrc.csv": lambda: render_controller("adrc"),
         "controller_pid.csv": lambda: render_controller("pid"),
+        "anfis_default.csv": render_anfis,
     }
 
 

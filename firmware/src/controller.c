@@ -9,7 +9,8 @@
 static bool config_ok(const mrs_controller_cfg_t *cfg)
 {
     const bool law_ok = (cfg->law == MRS_LAW_PASSIVE) || (cfg->law == MRS_LAW_ADRC) || (cfg->law == MRS_LAW_PID);
-    const bool inv_ok = (cfg->inverse == MRS_INVERSE_ANALYTIC);
+    const bool inv_ok = (cfg->inverse == MRS_INVERSE_ANALYTIC) ||
+                        ((cfg->inverse == MRS_INVERSE_ANFIS) && (cfg->anfis != NULL));
     const bool lim_ok = (cfg->sup.i_max > 0) && (cfg->sup.i_failsafe >= 0) &&
                         (cfg->sup.i_failsafe <= cfg->sup.i_max) && (cfg->sup.slew > 0) &&
                         (cfg->damper.i_max == cfg->sup.i_max);
@@ -28,7 +29,36 @@ mrs_status_t mrs_controller_reset(mrs_controller_t *c)
     mrs_supervisor_reset(&c->sup, &c->cfg->sup);
     c->f_desired = 0;
     c->pending = false;
+    c->v_prev = 0;
+    c->f_prev = 0;
+    c->have_prev = false;
     return MRS_OK;
+}
+
+static int32_t inverse(mrs_controller_t *c, const mrs_damper_quad_t *q, int32_t x, int32_t v, int32_t zeta,
+                       int32_t f_des)
+{
+    const mrs_controller_cfg_t *cfg = c->cfg;
+    if (!c->have_prev) {
+        c->v_prev = v;
+        c->f_prev = f_des;
+        c->have_prev = true;
+    }
+    int32_t i;
+    if (cfg->inverse == MRS_INVERSE_ANFIS) {
+        int32_t in[MRS_ANFIS_INPUTS];
+        in[0] = x;
+        in[1] = v;
+        in[2] = (cfg->anfis->third_is_zeta != 0u) ? zeta : c->v_prev;
+        in[3] = f_des;
+        in[4] = c->f_prev;
+        i = mrs_anfis_eval(cfg->anfis, in);
+    } else {
+        i = mrs_damper_inverse(&cfg->damper, q, f_des);
+    }
+    c->v_prev = v;
+    c->f_prev = f_des;
+    return i;
 }
 
 mrs_status_t mrs_controller_init(mrs_controller_t *c, const mrs_controller_cfg_t *cfg)
@@ -73,7 +103,7 @@ mrs_status_t mrs_controller_sample(mrs_controller_t *c, const mrs_sensors_t *in,
                 f_dem = (cfg->law == MRS_LAW_ADRC) ? mrs_adrc_update(&c->adrc, &cfg->adrc, c->est.zs, 0)
                                                    : mrs_pid_update(&c->pid, &cfg->pid, c->est.zs);
                 f_des = mrs_damper_limit(&cfg->damper, &q, in->v_rel, f_dem);
-                i_req = mrs_damper_inverse(&cfg->damper, &q, f_des);
+                i_req = inverse(c, &q, in->x_rel, in->v_rel, zeta, f_des);
                 c->pending = true;
             }
         }

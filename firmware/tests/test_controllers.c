@@ -2,7 +2,7 @@
  * @file test_controllers.c
  * @brief Runs the fixed-point controllers against the shared vector files.
  *
- * Usage: test_controllers adrc|pid|absmotion|controller FILE.csv
+ * Usage: test_controllers adrc|pid|absmotion|controller|anfis FILE.csv
  * The same files are read by tests/test_fxcontrol.py through cffi (which also
  * checks the batch calls' output buffers against a sentinel past the end).
  * Every output and state of every sample must match bit for bit. Prints
@@ -14,7 +14,9 @@
 
 #include "mrs/absmotion.h"
 #include "mrs/adrc.h"
+#include "mrs/anfis.h"
 #include "mrs/controller.h"
+#include "mrs_anfis_model.h"
 #include "mrs/pid.h"
 
 #define MAX_COEFS 80
@@ -221,6 +223,7 @@ static int fill_config(mrs_controller_cfg_t *c)
     e |= int_get16("sup.stale_limit", &c->sup.stale_limit) | int_get16("sup.cmd_timeout", &c->sup.cmd_timeout);
     e |= int_get16("sup.recover_count", &c->sup.recover_count) | int_get("sup.i_max", &c->sup.i_max);
     e |= int_get("sup.i_failsafe", &c->sup.i_failsafe) | int_get("sup.slew", &c->sup.slew);
+    c->anfis = NULL; /* the vectors use the analytic inverse */
     return e;
 }
 
@@ -267,6 +270,36 @@ static int run_controller(FILE *f)
     return r;
 }
 
+static int run_anfis(FILE *f)
+{
+    int32_t tol = 0;
+    if (int_get("tolerance", &tol) != 0) {
+        return -1;
+    }
+    long long v[MAX_COLS];
+    long row = 0;
+    int r;
+    long long worst = 0;
+    while ((r = read_row(f, v, 6)) == 1) {
+        row++;
+        int32_t in[MRS_ANFIS_INPUTS];
+        for (int j = 0; j < MRS_ANFIS_INPUTS; j++) {
+            in[j] = (int32_t)v[j];
+        }
+        const long long got = mrs_anfis_eval(&mrs_anfis_model_default, in);
+        const long long d = (got > v[5]) ? got - v[5] : v[5] - got;
+        worst = (d > worst) ? d : worst;
+        if (d > tol) {
+            check(row, "current (beyond tolerance)", got, v[5]);
+        } else {
+            g_pass++;
+        }
+    }
+    fprintf(stderr, "anfis: worst |C - model| = %lld LSB (%.6f A), tolerance %ld LSB\n", worst,
+            (double)worst / 65536.0, (long)tol);
+    return r;
+}
+
 static int run_absmotion(FILE *f)
 {
     mrs_absmotion_coeffs_t c;
@@ -295,7 +328,7 @@ static int run_absmotion(FILE *f)
 int main(int argc, char **argv)
 {
     if (argc != 3) {
-        fprintf(stderr, "usage: %s adrc|pid|absmotion|controller FILE.csv\n", argv[0]);
+        fprintf(stderr, "usage: %s adrc|pid|absmotion|controller|anfis FILE.csv\n", argv[0]);
         return 2;
     }
     int ncols = 0;
@@ -312,6 +345,8 @@ int main(int argc, char **argv)
         r = run_absmotion(f);
     } else if (strcmp(argv[1], "controller") == 0 && ncols == 13) {
         r = run_controller(f);
+    } else if (strcmp(argv[1], "anfis") == 0 && ncols == 6) {
+        r = run_anfis(f);
     } else {
         fprintf(stderr, "%s: unknown kind '%s' or wrong column count %d\n", argv[2], argv[1], ncols);
         fclose(f);

@@ -118,12 +118,24 @@ typedef struct {
     uint16_t faults; uint16_t good; uint8_t state; bool have_prev; int32_t x_prev; int32_t i_out;
 } mrs_supervisor_t;
 
+/* anfis.h, generated/mrs_anfis_model.h */
+#define MRS_ANFIS_INPUTS ...
+typedef struct {
+    uint8_t n_rules; uint8_t n_mfs; uint8_t third_is_zeta; int32_t lo[5]; int32_t hi[5]; int32_t i_max;
+    const uint8_t *mf_input; const int32_t *mf_center; const mrs_coef_t *mf_inv_sigma;
+    const uint8_t *rule_mf; const int32_t *rule_bias; const mrs_coef_t *rule_coef;
+} mrs_anfis_model_t;
+int32_t mrs_anfis_eval(const mrs_anfis_model_t *m, const int32_t in[5]);
+const mrs_anfis_model_t *mrs_anfis_model_default_get(void);
+#define MRS_ANFIS_MODEL_FORMAT ...
+
 /* controller.h */
 typedef enum { MRS_OK = 0, MRS_ERR_NULL = 1, MRS_ERR_CONFIG = 2 } mrs_status_t;
 #define MRS_LAW_PASSIVE ...
 #define MRS_LAW_ADRC ...
 #define MRS_LAW_PID ...
 #define MRS_INVERSE_ANALYTIC ...
+#define MRS_INVERSE_ANFIS ...
 typedef struct {
     int32_t x_rel; int32_t v_rel; int32_t a_seat; int32_t a_floor; int32_t force;
     uint16_t sample_age; uint16_t cmd_age; bool enable;
@@ -132,11 +144,11 @@ typedef struct { int32_t current; int32_t f_demand; int32_t f_desired; uint16_t 
 typedef struct {
     uint8_t law; uint8_t inverse; int32_t passive_current;
     mrs_adrc_coeffs_t adrc; mrs_pid_coeffs_t pid; mrs_absmotion_coeffs_t est; mrs_hyst_coeffs_t hyst;
-    mrs_damper_coeffs_t damper; mrs_supervisor_cfg_t sup;
+    mrs_damper_coeffs_t damper; mrs_supervisor_cfg_t sup; const mrs_anfis_model_t *anfis;
 } mrs_controller_cfg_t;
 typedef struct {
     const mrs_controller_cfg_t *cfg; mrs_adrc_t adrc; mrs_pid_t pid; mrs_absmotion_t est; mrs_hyst_t hyst;
-    mrs_supervisor_t sup; int32_t f_desired; bool pending;
+    mrs_supervisor_t sup; int32_t f_desired; bool pending; int32_t v_prev; int32_t f_prev; bool have_prev;
 } mrs_controller_t;
 mrs_status_t mrs_controller_init(mrs_controller_t *c, const mrs_controller_cfg_t *cfg);
 mrs_status_t mrs_controller_reset(mrs_controller_t *c);
@@ -165,7 +177,11 @@ SOURCE = r"""
 #include "mrs/damper.h"
 #include "mrs/supervisor.h"
 #include "mrs/controller.h"
+#include "mrs/anfis.h"
+#include "mrs_anfis_model.h"
 #include "batch.h"
+
+static const mrs_anfis_model_t *mrs_anfis_model_default_get(void) { return &mrs_anfis_model_default; }
 """
 
 

@@ -179,6 +179,8 @@ def format_design(cfg: dict) -> str:
             elif isinstance(v, Coef):
                 err = 0.5 / abs(v.m) if v.m else 0.0
                 lines.append(f"{name:22s} {v.m:12d} {v.sh:6d} {v.value:16.9g} {err:14.2e}")
+            elif v is None or isinstance(v, str):
+                lines.append(f"{name:22s} {'(model: ' + v + ')' if v else '(none)':>12s}")
             else:
                 lines.append(f"{name:22s} {int(v):12d} {'':6s} {'(integer)':>16s}")
 
@@ -255,7 +257,7 @@ def supervisor_cfg(i_max: float, T: float, **overrides) -> dict:
 
 
 LAWS = {"passive": 0, "adrc": 1, "pid": 2}
-INVERSES = {"analytic": 0}
+INVERSES = {"analytic": 0, "anfis": 1}
 
 
 def controller_config(law: str, damper, T: float, adrc: dict | None = None, pid: dict | None = None,
@@ -290,4 +292,6 @@ def controller_config(law: str, damper, T: float, adrc: dict | None = None, pid:
         "hyst": hysteresis_coeffs(damper),
         "damper": damper_coeffs(damper),
         "sup": supervisor_cfg(damper.current_max, T, **supervisor),
+        # the compiled model (a pointer, set by mrseat.firmware) for the ANFIS inverse
+        "anfis": "default" if inverse == "anfis" else None,
     }

@@ -59,6 +59,13 @@ def _fill_into(cdata, spec: dict, ctype, path: str = ""):
             _set_coef(getattr(cdata, fname), v, name)
         elif t.kind == "struct":
             _fill_into(getattr(cdata, fname), v, t, name + ".")
+        elif t.kind == "pointer" and t.item.cname == "mrs_anfis_model_t":
+            if v is None:
+                setattr(cdata, fname, ffi.NULL)
+            elif v == "default":
+                setattr(cdata, fname, lib.mrs_anfis_model_default_get())
+            else:
+                raise FirmwareError(f"{name}: only the compiled default model or None, got {v!r}")
         elif t.kind == "array":
             arr = getattr(cdata, fname)
             if len(v) != t.length:
@@ -246,3 +253,21 @@ class Controller:
         _check(lib.mrs_controller_run(self._c, ins, n, outs))
         return {f: np.array([getattr(outs[k], f) for k in range(n)], np.int64)
                 for f in ("current", "f_demand", "f_desired", "faults", "state")}
+
+
+def anfis_default_eval(inputs) -> np.ndarray:
+    """Evaluate the compiled default ANFIS model (firmware tables) on rows of 5 inputs in their Q formats."""
+    arr = np.asarray(inputs, dtype=np.int64)
+    if arr.ndim != 2 or arr.shape[1] != 5:
+        raise FirmwareError("inputs must be an (N, 5) array")
+    m = lib.mrs_anfis_model_default_get()
+    buf = ffi.new("int32_t[5]")
+    out = np.empty(len(arr), np.int64)
+    for k, row in enumerate(arr):
+        for j in range(5):
+            buf[j] = int(row[j])
+        out[k] = lib.mrs_anfis_eval(m, buf)
+    return out
+
+
+ANFIS_MODEL_FORMAT = lib.MRS_ANFIS_MODEL_FORMAT

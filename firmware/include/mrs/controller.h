@@ -13,8 +13,8 @@
  * absolute-motion estimator (floor accelerometer + v_rel) and hysteresis
  * observer (deflection) -> force law (ADRC or PID on the estimated absolute
  * seat displacement, or a constant current) -> semi-active limiter ->
- * inverse (analytic Bouc-Wen; the ANFIS tables of issue 8 will be a second
- * MRS_INVERSE_*) -> supervisor output (fail-safe, [0, I_max], slew limit).
+ * inverse (analytic Bouc-Wen, or a compiled ANFIS model: anfis.h) ->
+ * supervisor output (fail-safe, [0, I_max], slew limit).
  * The law sees the LIMITED force (mrs_controller_background).
  *
  * How each input is obtained: x_rel from the linkage potentiometer, v_rel its
@@ -30,6 +30,7 @@
 
 #include "mrs/absmotion.h"
 #include "mrs/adrc.h"
+#include "mrs/anfis.h"
 #include "mrs/damper.h"
 #include "mrs/hysteresis.h"
 #include "mrs/pid.h"
@@ -58,7 +59,8 @@ typedef enum {
 #define MRS_LAW_PID 2u
 
 /** Inverse models. */
-#define MRS_INVERSE_ANALYTIC 0u
+#define MRS_INVERSE_ANALYTIC 0u /**< solve the Bouc-Wen force for the current (damper.h) */
+#define MRS_INVERSE_ANFIS 1u    /**< a compiled ANFIS model (anfis.h); cfg.anfis must be set */
 
 /** One sensor sample, as the sensor frame delivers it. */
 typedef struct {
@@ -92,6 +94,7 @@ typedef struct {
     mrs_hyst_coeffs_t hyst;
     mrs_damper_coeffs_t damper;
     mrs_supervisor_cfg_t sup;
+    const mrs_anfis_model_t *anfis; /**< for MRS_INVERSE_ANFIS, else NULL */
 } mrs_controller_cfg_t;
 
 /** Controller instance (caller-owned; no allocation). */
@@ -104,6 +107,9 @@ typedef struct {
     mrs_supervisor_t sup;
     int32_t f_desired; /**< limited force of the last sample, for the background part */
     bool pending;      /**< a background part is due */
+    int32_t v_prev;    /**< v(k-1) for the ANFIS inverse, Q11.20 m/s */
+    int32_t f_prev;    /**< f(k-1), the previous desired force, Q15.16 N */
+    bool have_prev;    /**< v_prev and f_prev hold a sample */
 } mrs_controller_t;
 
 /** Bind a configuration and reset. */

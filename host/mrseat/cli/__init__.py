@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from . import demo, firmware, simulate
+from . import anfis, demo, firmware, simulate
 
 
 class CLIError(Exception):
@@ -29,7 +29,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"mrseat {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
-    for mod in (simulate, demo, firmware):
+    for mod in (simulate, demo, firmware, anfis):
         mod.add_parser(sub)
     return p
 
@@ -39,7 +39,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     try:
         return int(args.func(args) or 0)
-    except (CLIError, ValueError, OSError) as exc:
+    except (CLIError, ValueError, OSError) as exc:  # includes ModelFileError, PresetError
         sys.stderr.write(f"mrseat {args.command}: error: {exc}\n")
         return 2
     except KeyboardInterrupt:

@@ -20,6 +20,8 @@ Names accepted by :func:`make` (and ``mrseat simulate --controllers``):
 ``fw-adrc-table3``     the C firmware chain, ADRC Table 3 preset
 ``fw-pid``             the C firmware chain, PID Table 3
 ``fw-passive``         the C firmware chain at a constant 0 A (supervisor and limits only)
+``fw-adrc-anfis``      the paper's full chain in C: ADRC (tuned) -> limiter -> compiled ANFIS
+``fw-adrc-table3-anfis`` the same with the Table 3 ADRC
 =====================  ===========================================================
 
 The semi-active chains (pid, adrc, adrc-tuned, skyhook, groundhook, hybrid) use
@@ -52,7 +54,7 @@ def _laws(sensing: str):
 
 CHAIN_NAMES = tuple(_laws("measured"))
 OTHER_NAMES = ("passive", "passive-max", "passive-best", "onoff-skyhook", "active-skyhook")
-FW_CONTROLLERS = ("fw-adrc", "fw-adrc-table3", "fw-pid", "fw-passive")
+FW_CONTROLLERS = ("fw-adrc", "fw-adrc-table3", "fw-pid", "fw-passive", "fw-adrc-anfis", "fw-adrc-table3-anfis")
 
 
 def names() -> list[str]:

@@ -2,7 +2,9 @@
 
 ``fw-adrc`` (tuned preset), ``fw-adrc-table3``, ``fw-pid`` and ``fw-passive``
 run the whole flashable chain -- supervisor, estimators, law, semi-active
-limiter, analytic inverse, current limits -- in fixed point. The plant's
+limiter, analytic inverse, current limits -- in fixed point; ``fw-adrc-anfis``
+and ``fw-adrc-table3-anfis`` the paper's full chain with the compiled ANFIS
+inverse (``firmware/generated/mrs_anfis_model.c``) in the inverse slot. The plant's
 float sensor readings are quantised to the firmware formats (round to
 nearest, ``formats.h``) exactly as the HIL's sensor frame will carry them;
 the commanded current comes back as Q15.16 A.
@@ -12,11 +14,13 @@ from __future__ import annotations
 from .. import coefdesign
 from .base import Command, ControlContext, Controller
 
-FW_NAMES = {
-    "fw-adrc": ("adrc", "tuned"),
-    "fw-adrc-table3": ("adrc", "table3"),
-    "fw-pid": ("pid", "table3"),
-    "fw-passive": ("passive", None),
+FW_NAMES = {  # name: (law, ADRC preset, inverse)
+    "fw-adrc": ("adrc", "tuned", "analytic"),
+    "fw-adrc-table3": ("adrc", "table3", "analytic"),
+    "fw-pid": ("pid", "table3", "analytic"),
+    "fw-passive": ("passive", None, "analytic"),
+    "fw-adrc-anfis": ("adrc", "tuned", "anfis"),
+    "fw-adrc-table3-anfis": ("adrc", "table3", "anfis"),
 }
 
 _SP = 2.0**coefdesign.POS_FRAC
@@ -36,14 +40,15 @@ class FirmwareController(Controller):
         if name not in FW_NAMES:
             raise ValueError(f"unknown firmware controller {name!r}")
         self.name = name
-        self.law, self.preset = FW_NAMES[name]
+        self.law, self.preset, self.inverse = FW_NAMES[name]
         self.supervisor = supervisor
 
     def config(self, ctx: ControlContext) -> dict:
         from .laws import ADRC_PRESETS
 
         adrc = ADRC_PRESETS[self.preset] if self.law == "adrc" else None
-        return coefdesign.controller_config(self.law, ctx.damper, ctx.dt, adrc=adrc, **self.supervisor)
+        return coefdesign.controller_config(self.law, ctx.damper, ctx.dt, adrc=adrc, inverse=self.inverse,
+                                            **self.supervisor)
 
     def reset(self, ctx: ControlContext) -> None:
         from ..firmware import Controller as FwController
@@ -57,4 +62,5 @@ class FirmwareController(Controller):
         return Command(cur * _INV_I, demand=f_dem / _SF, desired=f_des / _SF)
 
     def describe(self):
-        return {"firmware": True, "law": self.law, "preset": self.preset, "supervisor": self.supervisor}
+        return {"firmware": True, "law": self.law, "preset": self.preset, "inverse": self.inverse,
+                "supervisor": self.supervisor}

@@ -1,0 +1,167 @@
+"""``mrseat anfis``: data, training, validation and compilation of the ANFIS inverse.
+
+    mrseat anfis data --out DIR [--seed 0] [--hysteresis-input]
+    mrseat anfis train -o MODEL.npz [--mfs 2 | --clusters R] [--epochs 30] [--ridge 1e-4]
+                       [--seeds 3] [--hysteresis-input] [--set white-noise|sweep]
+    mrseat anfis validate MODEL.npz [--seed 0] [--plots DIR]
+    mrseat anfis compile MODEL.npz -o firmware/generated/ [--check]
+"""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("anfis", help="ANFIS inverse: data, training, validation, C tables",
+                       description=__doc__.splitlines()[0])
+    a = p.add_subparsers(dest="anfis_command", metavar="ACTION", parser_class=type(p))
+    a.required = True
+    d = a.add_parser("data", help="write the paper's training and checking sets")
+    d.add_argument("--out", type=Path, required=True, help="output folder")
+    d.add_argument("--seed", type=int, default=0)
+    d.add_argument("--hysteresis-input", action="store_true", help="third input: observed hysteresis z, not v(k-1)")
+    d.add_argument("--damper", default="table2")
+    d.set_defaults(func=run_data)
+    t = a.add_parser("train", help="train by hybrid learning; report over seeds")
+    t.add_argument("-o", "--out", type=Path, required=True, help="model file to write (.npz)")
+    t.add_argument("--set", default="white-noise", choices=("white-noise", "sweep"),
+                   help="training data: white-noise (halves: train/check) or sweep (train) [white-noise]")
+    g = t.add_mutually_exclusive_group()
+    g.add_argument("--mfs", type=int, default=2, help="grid partition: MFs per input [2 -> 32 rules]")
+    g.add_argument("--clusters", type=int, default=None, help="scatter partition from k-means with R rules")
+    t.add_argument("--epochs", type=int, default=30)
+    t.add_argument("--ridge", type=float, default=1e-4, help="relative ridge strength of the least squares [1e-4]")
+    t.add_argument("--step", type=float, default=0.01, help="initial premise step [0.01]")
+    t.add_argument("--error-goal", type=float, default=0.0)
+    t.add_argument("--seeds", type=int, default=1, help="data seeds to report over; the model of the first is saved")
+    t.add_argument("--seed", type=int, default=0)
+    t.add_argument("--hysteresis-input", action="store_true")
+    t.add_argument("--damper", default="table2")
+    t.add_argument("--no-progress", action="store_true")
+    t.set_defaults(func=run_train)
+    v = a.add_parser("validate", help="the paper's Fig. 7 flow, next to the analytic inverse")
+    v.add_argument("model", type=Path)
+    v.add_argument("--seed", type=int, default=0)
+    v.add_argument("--plots", type=Path, default=None, help="folder for Fig. 8/9-style plots")
+    v.add_argument("--damper", default="table2")
+    v.set_defaults(func=run_validate)
+    c = a.add_parser("compile", help="generate the fixed-point C tables")
+    c.add_argument("model", type=Path)
+    c.add_argument("-o", "--out", type=Path, required=True, help="output folder (firmware/generated/)")
+    c.add_argument("--check", action="store_true", help="fail if the files there are stale")
+    c.add_argument("--damper", default="table2")
+    c.set_defaults(func=run_compile)
+
+
+def _sets(p, seed, hz, kind="white-noise"):
+    from ..anfis import data
+
+    if kind == "sweep":
+        tr = data.sweep_set(p, seed=seed, hysteresis_input=hz)
+        ck = data.white_noise_set(p, seed=seed, hysteresis_input=hz).split()[1]
+        return tr, ck
+    return data.white_noise_set(p, seed=seed, hysteresis_input=hz).split()
+
+
+def run_data(a) -> int:
+    from ..anfis import data
+    from ..bouc_wen import BoucWenParams
+
+    p = BoucWenParams.preset(a.damper)
+    a.out.mkdir(parents=True, exist_ok=True)
+    tr, ck = _sets(p, a.seed, a.hysteresis_input)
+    sw = data.sweep_set(p, seed=a.seed, hysteresis_input=a.hysteresis_input)
+    for name, d in (("white_noise_train", tr), ("white_noise_check", ck), ("sweep", sw)):
+        d.save(a.out / f"{name}.npz")
+    print(f"wrote {a.out}/: white_noise_train.npz ({len(tr.y)}), white_noise_check.npz ({len(ck.y)}), "
+          f"sweep.npz ({len(sw.y)}); inputs: {', '.join(tr.names)}")
+    for k, v in data.outside_training_range(tr, ck).items():
+        print(f"  checking set outside the training range, {k}: {v}")
+    return 0
+
+
+def run_train(a) -> int:
+    import numpy as np
+
+    from ..anfis import validate
+    from ..anfis.model import ANFIS, save
+    from ..anfis.train import train
+    from ..bouc_wen import BoucWenParams
+
+    if a.epochs < 1 or a.seeds < 1 or a.ridge < 0:
+        raise ValueError("--epochs and --seeds must be >= 1 and --ridge >= 0")
+    p = BoucWenParams.preset(a.damper)
+    a.out.parent.mkdir(parents=True, exist_ok=True)
+    rows = []
+    first = None
+    for s in range(a.seed, a.seed + a.seeds):
+        tr, ck = _sets(p, s, a.hysteresis_input, a.set)
+        if a.clusters:
+            m = ANFIS.clusters(tr.U, a.clusters, p.current_max, tr.names, seed=s)
+        else:
+            m = ANFIS.grid(tr.U, a.mfs, p.current_max, tr.names)
+        m.meta["data"] = {"set": a.set, "seed": s, "hysteresis_input": a.hysteresis_input}
+        r = train(m, tr.U, tr.y, epochs=a.epochs, U_check=ck.U, y_check=ck.y, ridge=a.ridge, step=a.step,
+                  error_goal=a.error_goal, progress=not a.no_progress and sys.stderr.isatty())
+        ft, fc = validate.anfis_figures(p, m, tr), validate.anfis_figures(p, m, ck)
+        rows.append((s, r.seconds, ft["current_rmse"], ft["force_error_pct"], fc["current_rmse"],
+                     fc["force_error_pct"], r.best_epoch))
+        if first is None:
+            first = m
+    save(first, a.out)
+    print(f"{first.n_rules} rules ({first.meta.get('partition')}), inputs: {', '.join(first.input_names)}")
+    print(f"{'seed':>4s} {'time [s]':>8s} {'train I rmse':>12s} {'train F err':>11s} {'check I rmse':>12s} "
+          f"{'check F err':>11s} {'best epoch':>10s}")
+    for s, sec, ti, tf, ci, cf, be in rows:
+        print(f"{s:4d} {sec:8.2f} {ti:10.3f} A {tf:9.2f} % {ci:10.3f} A {cf:9.2f} % {be:10d}")
+    if len(rows) > 1:
+        r = np.array(rows)
+        print(f"mean {r[:, 1].mean():8.2f} {r[:, 2].mean():10.3f} A {r[:, 3].mean():9.2f} % "
+              f"{r[:, 4].mean():10.3f} A {r[:, 5].mean():9.2f} %   (sd of check F err {r[:, 5].std(ddof=1):.2f} %)")
+    print(f"wrote {a.out} (the model of seed {a.seed})")
+    return 0
+
+
+def run_validate(a) -> int:
+    from ..anfis import validate
+    from ..anfis.model import load
+    from ..bouc_wen import BoucWenParams
+
+    p = BoucWenParams.preset(a.damper)
+    m = load(a.model)
+    hz = m.input_names[2].startswith("z")
+    tr, ck = _sets(p, a.seed, hz)
+    print(f"Fig. 7 validation, white-noise set seed {a.seed} ({len(tr.y)} training, {len(ck.y)} checking points)")
+    print(f"{'inverse':10s} {'data':9s} {'current rmse [A]':>17s} {'force err rms [N]':>18s} {'of force rms':>13s}")
+    for label, d in (("training", tr), ("checking", ck)):
+        for name, f in (("ANFIS", validate.anfis_figures(p, m, d)), ("analytic", validate.analytic_figures(p, d))):
+            print(f"{name:10s} {label:9s} {f['current_rmse']:17.4f} {f['force_error_rms']:18.2f} "
+                  f"{f['force_error_pct']:12.2f}%")
+    if a.plots:
+        a.plots.mkdir(parents=True, exist_ok=True)
+        validate.plot(p, m, tr, a.plots / "fig8_training.png", "training data (paper Fig. 8)")
+        validate.plot(p, m, ck, a.plots / "fig9_checking.png", "checking data (paper Fig. 9)")
+        print(f"wrote {a.plots}/fig8_training.png, fig9_checking.png")
+    return 0
+
+
+def run_compile(a) -> int:
+    from ..anfis.model import load
+    from ..bouc_wen import BoucWenParams
+    from ..tools import anfis_codegen
+
+    m = load(a.model)
+    p = BoucWenParams.preset(a.damper)
+    files = anfis_codegen.compile_model(m, p.z_sat, a.model.name)
+    stale = anfis_codegen.write(files, a.out, check=a.check)
+    if a.check:
+        if stale:
+            print("error: stale ANFIS tables (regenerate with mrseat anfis compile): " + ", ".join(stale),
+                  file=sys.stderr)
+            return 1
+        print(f"{a.out}: up to date")
+        return 0
+    print(f"wrote {a.out}/mrs_anfis_model.h, mrs_anfis_model.c ({m.n_rules} rules); rebuild the firmware "
+          "(pip install -e . rebuilds the extension)")
+    return 0
