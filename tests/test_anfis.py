@@ -104,3 +104,32 @@ def test_cli_train_validate_compile(tmp_path):
     assert r.returncode == 1 and "stale" in r.stderr
     r = run("validate", str(tmp_path / "missing.npz"))
     assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and "not found" in r.stderr
+
+
+DYKE = REPO.parent / "shared" / "data" / "dyke-mr-damper" / "ranran_50.csv"
+
+
+def test_csv_errors(tmp_path):
+    with pytest.raises(ValueError, match="cannot read"):
+        data.from_csv(tmp_path / "none.csv")
+    f = tmp_path / "a.csv"
+    f.write_text("D,V,F\n1,2,3\n")
+    with pytest.raises(ValueError, match="no column 'Y'"):
+        data.from_csv(f)
+    f.write_text("D,V,F,Y\n" + "1,2,3,4\n" * 50 + "1,x,3,4\n")
+    with pytest.raises(ValueError, match=":52: non-numeric"):
+        data.from_csv(f)
+    f.write_text("D,V,F,Y\n" + "1,2,3,4\n" * 20)
+    with pytest.raises(ValueError, match="only 20 samples"):
+        data.from_csv(f)
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not DYKE.is_file(), reason="the shared Dyke data set is not beside this checkout")
+def test_real_data_inverse_has_skill():
+    d = data.from_csv(DYKE, stride=2)
+    tr, ck = d.split()
+    m = ANFIS.grid(tr.U, 2, float(tr.y.max()), tr.names)
+    train(m, tr.U, tr.y, epochs=10, U_check=ck.U, y_check=ck.y)
+    rms = np.sqrt(np.mean((m.predict(ck.U) - ck.y) ** 2))
+    assert rms < 0.9 * ck.y.std()  # better than predicting the mean command

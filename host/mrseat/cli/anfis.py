@@ -38,6 +38,12 @@ def add_parser(sub) -> None:
     t.add_argument("--seed", type=int, default=0)
     t.add_argument("--hysteresis-input", action="store_true")
     t.add_argument("--damper", default="table2")
+    t.add_argument("--csv", type=Path, default=None,
+                   help="train on measured data instead (first half trains, second half checks); "
+                        "columns as the Dyke damper file by default")
+    t.add_argument("--columns", default="D,V,F,Y", help="CSV columns x,v,f,command [D,V,F,Y]")
+    t.add_argument("--scales", default="0.01,0.01,1", help="factors to SI for x,v,f [0.01,0.01,1: cm, cm/s, N]")
+    t.add_argument("--stride", type=int, default=1, help="use every n-th CSV row [1]")
     t.add_argument("--no-progress", action="store_true")
     t.set_defaults(func=run_train)
     v = a.add_parser("validate", help="the paper's Fig. 7 flow, next to the analytic inverse")
@@ -93,6 +99,8 @@ def run_train(a) -> int:
         raise ValueError("--epochs and --seeds must be >= 1 and --ridge >= 0")
     p = BoucWenParams.preset(a.damper)
     a.out.parent.mkdir(parents=True, exist_ok=True)
+    if a.csv is not None:
+        return _train_csv(a)
     rows = []
     first = None
     for s in range(a.seed, a.seed + a.seeds):
@@ -120,6 +128,43 @@ def run_train(a) -> int:
         print(f"mean {r[:, 1].mean():8.2f} {r[:, 2].mean():10.3f} A {r[:, 3].mean():9.2f} % "
               f"{r[:, 4].mean():10.3f} A {r[:, 5].mean():9.2f} %   (sd of check F err {r[:, 5].std(ddof=1):.2f} %)")
     print(f"wrote {a.out} (the model of seed {a.seed})")
+    return 0
+
+
+def _train_csv(a) -> int:
+    import numpy as np
+
+    from ..anfis.data import from_csv
+    from ..anfis.model import ANFIS, save
+    from ..anfis.train import train
+
+    cols = a.columns.split(",")
+    scales = a.scales.split(",")
+    if len(cols) != 4 or len(scales) != 3:
+        raise ValueError("--columns needs 4 names (x,v,f,command) and --scales 3 factors (x,v,f)")
+    try:
+        sx, sv, sf = (float(v) for v in scales)
+    except ValueError:
+        raise ValueError(f"--scales must be numbers, got {a.scales!r}") from None
+    if a.stride < 1:
+        raise ValueError("--stride must be at least 1")
+    d = from_csv(a.csv, *cols, x_scale=sx, v_scale=sv, f_scale=sf, stride=a.stride)
+    tr, ck = d.split()
+    y_max = float(tr.y.max())
+    m = (ANFIS.clusters(tr.U, a.clusters, y_max, tr.names, seed=a.seed) if a.clusters
+         else ANFIS.grid(tr.U, a.mfs, y_max, tr.names))
+    m.meta["data"] = {"set": "csv", "file": a.csv.name, "columns": cols}
+    r = train(m, tr.U, tr.y, epochs=a.epochs, U_check=ck.U, y_check=ck.y, ridge=a.ridge, step=a.step,
+              progress=not a.no_progress and sys.stderr.isatty())
+    yp = m.predict(ck.U)
+    rms = float(np.sqrt(np.mean((yp - ck.y) ** 2)))
+    ref = float(np.sqrt(np.mean((ck.y - ck.y.mean()) ** 2)))
+    save(m, a.out)
+    print(f"{a.csv.name}: {len(tr.y)} training, {len(ck.y)} checking samples; {m.n_rules} rules; "
+          f"{r.seconds:.1f} s")
+    print(f"checking command RMSE {rms:.4f} (command sd {ref:.4f}; {100 * rms / ref:.1f} % of it), "
+          f"training RMSE {r.train_rmse[r.best_epoch]:.4f}")
+    print(f"wrote {a.out}")
     return 0
 
 

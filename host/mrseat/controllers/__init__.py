@@ -26,7 +26,8 @@ Names accepted by :func:`make` (and ``mrseat simulate --controllers``):
 
 The semi-active chains (pid, adrc, adrc-tuned, skyhook, groundhook, hybrid) use
 the analytic inverse; append ``-perfect`` for the perfect inverse (the damper
-makes exactly the limited force), e.g. ``adrc-perfect``.
+makes exactly the limited force), e.g. ``adrc-perfect``, or ``-anfis`` for the
+shipped ANFIS model (float), e.g. ``adrc-tuned-anfis``.
 """
 from __future__ import annotations
 
@@ -60,7 +61,7 @@ FW_CONTROLLERS = ("fw-adrc", "fw-adrc-table3", "fw-pid", "fw-passive", "fw-adrc-
 def names() -> list[str]:
     """The fixed controller names (``passive-<I>`` is accepted besides)."""
     return list(OTHER_NAMES[:2]) + ["passive-<I>", OTHER_NAMES[2]] + [
-        n for c in CHAIN_NAMES for n in (c, c + "-perfect")] + list(OTHER_NAMES[3:]) + list(FW_CONTROLLERS)
+        n for c in CHAIN_NAMES for n in (c, c + "-perfect", c + "-anfis")] + list(OTHER_NAMES[3:]) + list(FW_CONTROLLERS)
 
 
 def make(name: str, sensing: str = "measured", current_max: float = 1.5) -> Controller:
@@ -87,7 +88,7 @@ def make(name: str, sensing: str = "measured", current_max: float = 1.5) -> Cont
         return ActiveSkyhook(sensing=sensing)
     laws = _laws(sensing)
     base, inverse = name, "analytic"
-    for suffix in ("-perfect", "-analytic"):
+    for suffix in ("-perfect", "-analytic", "-anfis"):
         if name.endswith(suffix):
             base, inverse = name[: -len(suffix)], suffix[1:]
     if base in laws:

@@ -8,6 +8,7 @@ An inverse is pluggable: ``command(f_desired, sensors, z_hat) -> Command``.
 - :class:`PerfectInverse` makes the damper produce exactly the (already
   clipped) desired force; the loop applies it as a force. It bounds what any
   inverse can achieve.
+- :class:`AnfisInverse` a trained ANFIS model (paper Sect. 3), float.
 """
 from __future__ import annotations
 
@@ -39,4 +40,37 @@ class PerfectInverse:
         return Command(i, force=f_desired)
 
 
-INVERSES = {"analytic": AnalyticInverse, "perfect": PerfectInverse}
+class AnfisInverse:
+    """A trained ANFIS model (float) as the inverse: inputs x, v, v(k-1) (or z), f, f(k-1).
+
+    The model file is ``model`` (default: the shipped ``mrseat/data/anfis_paper.npz``, the
+    model the firmware tables are compiled from).
+    """
+
+    name = "anfis"
+
+    def __init__(self, damper: BoucWenParams, model=None):
+        from importlib import resources
+
+        from ..anfis.model import load
+
+        self.p = damper
+        if model is None:
+            model = resources.files("mrseat") / "data" / "anfis_paper.npz"
+        self.m = load(model) if not hasattr(model, "predict") else model
+        self.third_is_z = self.m.input_names[2].startswith("z")
+        self._prev = None
+
+    def command(self, f_desired: float, s, z_hat: float) -> Command:
+        import numpy as np
+
+        if self._prev is None:
+            self._prev = (s.v_rel, f_desired)
+        v_prev, f_prev = self._prev
+        third = z_hat if self.third_is_z else v_prev
+        i = float(self.m.predict(np.array([[s.x_rel, s.v_rel, third, f_desired, f_prev]]))[0])
+        self._prev = (s.v_rel, f_desired)
+        return Command(i)
+
+
+INVERSES = {"analytic": AnalyticInverse, "perfect": PerfectInverse, "anfis": AnfisInverse}
