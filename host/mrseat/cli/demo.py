@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 
 DEMO_CONTROLLERS = ("passive,passive-best,pid,pid-perfect,adrc,adrc-perfect,adrc-tuned,adrc-tuned-perfect,"
-                    "skyhook,skyhook-perfect,active-skyhook,fw-adrc,fw-pid")
+                    "skyhook,skyhook-perfect,active-skyhook,fw-adrc,fw-pid,fw-adrc-anfis")
 
 
 def add_parser(sub) -> None:
