@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from mrseat.coefdesign import CUR_FRAC, FORCE_FRAC, POS_FRAC, VEL_FRAC, coef, q
+from mrseat.tools.generated import sync
 
 GENERATOR_VERSION = 1
 MODEL_FORMAT = 1
@@ -142,13 +143,4 @@ const mrs_anfis_model_t mrs_anfis_model_default = {{
 
 def write(files: dict[str, str], out: Path, check: bool = False) -> list[str]:
     """Write (or with ``check`` compare) the files; returns the stale ones when checking."""
-    stale = []
-    for name, text in files.items():
-        p = Path(out) / name
-        if check:
-            if not p.exists() or p.read_text() != text:
-                stale.append(str(p))
-        else:
-            p.parent.mkdir(parents=True, exist_ok=True)
-            p.write_text(text)
-    return stale
+    return sync(files, out, check)

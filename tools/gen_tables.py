@@ -22,6 +22,8 @@ import math
 import sys
 from pathlib import Path
 
+from mrseat.tools.generated import sync
+
 GENERATOR_VERSION = 1
 TABLES_FORMAT = 1
 EXP_INT_N = 32
@@ -95,20 +97,12 @@ def main(argv=None) -> int:
     ap.add_argument("--check", action="store_true", help="fail if the committed files are stale")
     a = ap.parse_args(argv)
     out = a.out or default_dir()
-    stale = []
-    for name, text in render().items():
-        p = out / name
-        if a.check:
-            if not p.exists() or p.read_text() != text:
-                stale.append(str(p))
-        else:
-            out.mkdir(parents=True, exist_ok=True)
-            p.write_text(text)
-            print(f"wrote {p}")
+    stale = sync(render(), out, check=a.check)
     if stale:
         print("error: stale generated files (run python -m mrseat.tools.gen_tables): " + ", ".join(stale),
               file=sys.stderr)
         return 1
+    print(f"{out}: up to date" if a.check else f"wrote {out}/mrs_tables.h, mrs_tables.c")
     return 0
 
 

@@ -27,6 +27,7 @@ import sys
 from pathlib import Path
 
 from mrseat import fixedpoint as fx
+from mrseat.tools.generated import sync
 
 GENERATOR_VERSION = 2
 SEED = 20250214
@@ -325,23 +326,12 @@ def main(argv=None) -> int:
     ap.add_argument("--check", action="store_true", help="fail if a file differs from what would be generated")
     args = ap.parse_args(argv)
     folder = args.out or default_dir()
-    stale = []
-    for name, fn in all_files().items():
-        path = folder / name
-        text = fn()
-        if args.check:
-            if not path.exists() or path.read_text() != text:
-                stale.append(str(path))
-            continue
-        folder.mkdir(parents=True, exist_ok=True)
-        path.write_text(text)
-        print(f"wrote {path}")
+    stale = sync({name: fn() for name, fn in all_files().items()}, folder, check=args.check)
     if stale:
         print("error: stale vector files (regenerate with: python -m mrseat.tools.vectors): " + ", ".join(stale),
               file=sys.stderr)
         return 1
-    if args.check:
-        print(f"{folder}: up to date")
+    print(f"{folder}: up to date" if args.check else f"wrote {len(all_files())} files to {folder}")
     return 0
 
 
