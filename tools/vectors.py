@@ -291,10 +291,10 @@ def render_anfis() -> str:
     m = load(Path(__file__).resolve().parents[1] / "host" / "mrseat" / "data" / "anfis_paper.npz")
     _, ck = white_noise_set(p, seed=0).split()
     gains = np.array([2.0**24, 2.0**20, 2.0**20, 2.0**16, 2.0**16])
-    Uq = np.round(ck.U[::5] * gains).astype(np.int64)
+    Uq = np.round(ck.U * gains).astype(np.int64)
     y = np.round(m.predict(Uq / gains) * 2**16).astype(np.int64)
     rows = ["x,v,v_prev,f,f_prev,current"] + [",".join(str(int(v)) for v in (*u, yy)) for u, yy in zip(Uq, y)]
-    return (_banner("anfis", f"default model anfis_paper.npz on every 5th checking sample ({len(y)} rows); "
+    return (_banner("anfis", f"default model anfis_paper.npz on the whole checking set ({len(y)} rows); "
                     "tolerance 2e-3 A (C tables vs float model)") + "#int tolerance 131\n" + "\n".join(rows) + "\n")
 
 
