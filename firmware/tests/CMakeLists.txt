@@ -31,3 +31,6 @@ if(MRS_SANITIZE)
   target_link_options(test_app PRIVATE ${MRS_SANITIZE_FLAGS})
 endif()
 add_test(NAME app_host_port COMMAND test_app)
+
+mrs_add_c_test(test_e2e)
+add_test(NAME e2e_profile1 COMMAND test_e2e)

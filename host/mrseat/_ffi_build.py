@@ -129,6 +129,17 @@ int32_t mrs_anfis_eval(const mrs_anfis_model_t *m, const int32_t in[5]);
 const mrs_anfis_model_t *mrs_anfis_model_default_get(void);
 #define MRS_ANFIS_MODEL_FORMAT ...
 
+/* e2e.h */
+typedef enum { MRS_E2E_OK = 0, MRS_E2E_OK_SOME_LOST = 1, MRS_E2E_REPEATED = 2, MRS_E2E_WRONG_SEQUENCE = 3,
+               MRS_E2E_WRONG_CRC = 4, MRS_E2E_NO_NEW_DATA = 5 } mrs_e2e_status_t;
+typedef struct { uint8_t max_delta; uint8_t last; bool synced; uint16_t lost; } mrs_e2e_rx_t;
+uint8_t mrs_crc8_j1850(const uint8_t *d, size_t n, uint8_t start, uint8_t xorout);
+uint8_t mrs_e2e_p01_crc(const uint8_t *frame, size_t len, uint16_t data_id);
+void mrs_e2e_p01_protect(uint8_t *frame, size_t len, uint16_t data_id, uint8_t *counter);
+void mrs_e2e_rx_init(mrs_e2e_rx_t *s, uint8_t max_delta);
+mrs_e2e_status_t mrs_e2e_p01_check(mrs_e2e_rx_t *s, const uint8_t *frame, size_t len, uint16_t data_id,
+                                   bool new_data);
+
 /* controller.h */
 typedef enum { MRS_OK = 0, MRS_ERR_NULL = 1, MRS_ERR_CONFIG = 2 } mrs_status_t;
 #define MRS_LAW_PASSIVE ...
@@ -178,6 +189,7 @@ SOURCE = r"""
 #include "mrs/supervisor.h"
 #include "mrs/controller.h"
 #include "mrs/anfis.h"
+#include "mrs/e2e.h"
 #include "mrs_anfis_model.h"
 #include "batch.h"
 

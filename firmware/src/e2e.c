@@ -1,0 +1,84 @@
+/**
+ * @file e2e.c
+ * @brief E2E Profile 1 protection; see e2e.h.
+ */
+#include "mrs/e2e.h"
+
+static uint8_t crc8_step(uint8_t crc, uint8_t byte)
+{
+    uint8_t c = (uint8_t)(crc ^ byte);
+    for (uint32_t b = 0u; b < 8u; b++) {
+        c = ((c & 0x80u) != 0u) ? (uint8_t)((uint8_t)(c << 1) ^ 0x1Du) : (uint8_t)(c << 1);
+    }
+    return c;
+}
+
+uint8_t mrs_crc8_j1850(const uint8_t *d, size_t n, uint8_t start, uint8_t xorout)
+{
+    uint8_t c = start;
+    for (size_t k = 0u; k < n; k++) {
+        c = crc8_step(c, d[k]);
+    }
+    return (uint8_t)(c ^ xorout);
+}
+
+uint8_t mrs_e2e_p01_crc(const uint8_t *frame, size_t len, uint16_t data_id)
+{
+    uint8_t c = crc8_step(0x00u, (uint8_t)(data_id & 0xFFu));
+    c = crc8_step(c, (uint8_t)(data_id >> 8));
+    for (size_t k = 1u; k < len; k++) {
+        c = crc8_step(c, frame[k]);
+    }
+    return c;
+}
+
+void mrs_e2e_p01_protect(uint8_t *frame, size_t len, uint16_t data_id, uint8_t *counter)
+{
+    const uint8_t ctr = (*counter <= MRS_E2E_COUNTER_MAX) ? *counter : 0u;
+    frame[1] = (uint8_t)((frame[1] & 0xF0u) | ctr);
+    frame[0] = mrs_e2e_p01_crc(frame, len, data_id);
+    *counter = (ctr >= MRS_E2E_COUNTER_MAX) ? 0u : (uint8_t)(ctr + 1u);
+}
+
+void mrs_e2e_rx_init(mrs_e2e_rx_t *s, uint8_t max_delta)
+{
+    s->max_delta = (max_delta == 0u) ? 1u : max_delta;
+    s->last = 0u;
+    s->synced = false;
+    s->lost = 0u;
+}
+
+mrs_e2e_status_t mrs_e2e_p01_check(mrs_e2e_rx_t *s, const uint8_t *frame, size_t len, uint16_t data_id,
+                                   bool new_data)
+{
+    if (!new_data) {
+        return MRS_E2E_NO_NEW_DATA;
+    }
+    if (frame[0] != mrs_e2e_p01_crc(frame, len, data_id)) {
+        return MRS_E2E_WRONG_CRC;
+    }
+    const uint8_t ctr = (uint8_t)(frame[1] & 0x0Fu);
+    if (ctr > MRS_E2E_COUNTER_MAX) {
+        return MRS_E2E_WRONG_SEQUENCE;
+    }
+    if (!s->synced) {
+        s->synced = true;
+        s->last = ctr;
+        return MRS_E2E_OK;
+    }
+    const uint8_t delta = (uint8_t)((ctr + (MRS_E2E_COUNTER_MAX + 1u) - s->last) % (MRS_E2E_COUNTER_MAX + 1u));
+    mrs_e2e_status_t st;
+    if (delta == 0u) {
+        return MRS_E2E_REPEATED;
+    } else if (delta == 1u) {
+        st = MRS_E2E_OK;
+    } else if (delta <= s->max_delta) {
+        st = MRS_E2E_OK_SOME_LOST;
+        const uint32_t sum = (uint32_t)s->lost + (uint32_t)delta - 1u;
+        s->lost = (sum > 0xFFFFu) ? (uint16_t)0xFFFFu : (uint16_t)sum;
+    } else {
+        st = MRS_E2E_WRONG_SEQUENCE;
+    }
+    s->last = ctr; /* resynchronise: the next consecutive frame is OK again */
+    return st;
+}
