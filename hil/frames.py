@@ -15,7 +15,10 @@ STATUS    0x130   State, Faults, E2E_Sensor, E2E_Force, Lost_frames             
 ========  ======  ============================================================  ====================
 
 Values beyond a signal's range are saturated to it when encoding (a sensor at
-its end of scale), never wrapped.
+its end of scale), never wrapped. Encoding goes through :func:`to_raw` (round
+half away from zero) and decoding through :func:`to_phys`, so
+:func:`quantize` is exactly what a receiver sees -- the offline simulation uses
+it to match the HIL bit for bit.
 """
 from __future__ import annotations
 
@@ -44,28 +47,55 @@ def message(name: str):
         raise ValueError(f"no frame {name!r} in {DBC_NAME}") from None
 
 
-def _saturate(msg, values: dict) -> dict:
-    out = {}
+def _round_half_away(x: float) -> int:
+    return int(x + 0.5) if x >= 0 else -int(-x + 0.5)
+
+
+def to_raw(name: str, values: dict) -> dict:
+    """Physical values -> the integers the frame carries (round half away from zero, saturated to the range)."""
+    msg = message(name)
+    raw = {}
     for sig in msg.signals:
         if sig.name in E2E_SIGNALS:
-            out[sig.name] = 0
             continue
         if sig.name not in values:
             raise ValueError(f"{msg.name}: signal {sig.name} missing")
-        v = float(values[sig.name])
-        lo, hi = sig.minimum, sig.maximum
-        out[sig.name] = min(max(v, lo), hi)
-    return out
+        r = _round_half_away((float(values[sig.name]) - sig.offset) / sig.scale)
+        lo = _round_half_away((sig.minimum - sig.offset) / sig.scale)
+        hi = _round_half_away((sig.maximum - sig.offset) / sig.scale)
+        raw[sig.name] = min(max(r, lo), hi)
+    return raw
 
 
-def encode(name: str, values: dict, counter: int) -> tuple[bytes, int]:
-    """The protected payload and the next alive counter."""
+def to_phys(name: str, raw: dict) -> dict:
+    """Frame integers -> physical values (raw * scale + offset)."""
     msg = message(name)
-    data = bytearray(msg.encode(_saturate(msg, values), scaling=True, padding=False, strict=False))
+    return {s.name: raw[s.name] * s.scale + s.offset for s in msg.signals if s.name not in E2E_SIGNALS}
+
+
+def quantize(name: str, values: dict) -> dict:
+    """What the receiver of a frame sees for these values (the offline twin of a CAN hop)."""
+    return to_phys(name, to_raw(name, values))
+
+
+def pack(name: str, raw: dict, counter: int) -> tuple[bytes, int]:
+    """Protected payload from frame integers; returns (payload, next counter)."""
+    msg = message(name)
+    data = bytearray(msg.encode({**raw, "E2E_CRC": 0, "E2E_Counter": 0}, scaling=False, padding=False, strict=False))
     nxt = e2e.protect(data, msg.frame_id, counter)
     return bytes(data), nxt
 
 
+def unpack(name: str, data: bytes) -> dict:
+    """Frame integers of a payload (no E2E check)."""
+    return message(name).decode(bytes(data), scaling=False, decode_choices=False)
+
+
+def encode(name: str, values: dict, counter: int) -> tuple[bytes, int]:
+    """The protected payload for physical values, and the next alive counter."""
+    return pack(name, to_raw(name, values), counter)
+
+
 def decode(name: str, data: bytes) -> dict:
     """Physical values of a payload (no E2E check: use a :class:`e2e.Receiver` for that)."""
-    return message(name).decode(bytes(data), decode_choices=False)
+    return to_phys(name, unpack(name, data))

@@ -59,6 +59,7 @@ class PlantOutput:
     v_rel : float  relative velocity zs' - z0' [m/s]
     a_seat : float  seat (cushion) acceleration zs'' [m/s^2] (accelerometer)
     a_floor : float  cab-floor acceleration z0'' [m/s^2], backward difference of the base velocity
+        since the last sensor sample
     force : float  damper force [N], positive opposing positive v_rel (load cell)
     current : float  coil current at the fluid [A]
 
@@ -124,7 +125,8 @@ class Plant:
         self._z = 0.0  # hysteresis [mm]
         self._i = 0.0  # fluid current [A]
         self._v0 = 0.0
-        self._v0_prev = 0.0
+        self._v0_sample = 0.0  # base velocity at the last sensor sample
+        self._dt_sample = 0.0  # time since the last sensor sample
         self._stop_hits = 0
         self._in_stop = False
         self._force = 0.0
@@ -160,12 +162,15 @@ class Plant:
         return zi + (u - i) * (z[i + 1] - zi)
 
     # -- stepping ------------------------------------------------------------
-    def step(self, current: float, dt: float, force: float | None = None) -> PlantOutput:
+    def step(self, current: float, dt: float, force: float | None = None, sample: bool = True) -> PlantOutput:
         """Advance by ``dt`` [s] with the commanded ``current`` [A] held.
 
         If ``force`` [N] is given, that damper force is applied exactly instead
         of the Bouc-Wen force (perfect actuator); the current is recorded only.
         The command is clipped to [0, current_max]: a driver cannot do more.
+        ``sample=False`` advances without taking a sensor sample (a command
+        change inside a control period): the floor accelerometer's difference
+        then spans the whole time since the last sample.
         """
         if not dt > 0:
             raise ValueError(f"dt must be positive, got {dt}")
@@ -267,8 +272,13 @@ class Plant:
         self._z = z
         self._i = i_f
         self.t = t
-        self._v0_prev, self._v0 = self._v0, v0
-        return self._output(i_f if force is None else i_cmd, force, dt, f_applied)
+        self._v0 = v0
+        self._dt_sample += dt
+        out = self._output(i_f if force is None else i_cmd, force, self._dt_sample, f_applied)
+        if sample:
+            self._v0_sample = v0
+            self._dt_sample = 0.0
+        return out
 
     def _output(self, i_now: float, force: float | None, dt: float, f_last: float) -> PlantOutput:
         x1, xs, v1, vs = self._x
@@ -288,7 +298,7 @@ class Plant:
         body = s.k1 * (x1 - xs) + s.c1 * (v1 - vs)
         a1 = -body / s.m1
         a_s = (body - s.ks * (xs - zb) - fs_total) / s.ms
-        a_floor = (v0 - self._v0_prev) / dt
+        a_floor = (v0 - self._v0_sample) / dt
         self._force = f
         return PlantOutput(self.t, xr, vr, a_s, a_floor, f, i_now, x1, xs, v1, vs, a1, zb, v0,
                            self._z, self._stop_hits)

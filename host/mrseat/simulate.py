@@ -59,11 +59,13 @@ class Scenario:
     mass : float  operator mass [kg]
     seeds : int  number of seeds (0 .. seeds-1 added to ``seed``)
     seed : int  first seed
-    delay : float  actuation delay [s], rounded to whole periods
+    delay : float  actuation delay [s]: the command computed at t_k acts from t_k + delay
+        (whole periods and a fraction; the HIL's frame transmission time)
     sensing : {"measured", "ideal"}  what the controllers see (estimators.py)
     damper : str  damper preset name or file
     tau : float or None  current-driver time constant [s] (None: the preset's)
     end_stops : bool
+    frames : bool  quantise the firmware controllers' sensors and commands as the HIL's CAN frames do
     settle : float or None  start-up time left out of the metrics [s]
         (None: min(1 s, duration / 4))
     """
@@ -84,6 +86,7 @@ class Scenario:
     seat: str = "table4"
     tau: float | None = None
     end_stops: bool = False
+    frames: bool = False
     settle: float | None = None
     sweep: dict = field(default_factory=lambda: {"amplitude": 0.01, "f_start": 0.5, "f_end": 10.0})
     bump: dict = field(default_factory=lambda: {"height": 0.05, "length": 0.5, "speed": 2.0})
@@ -125,7 +128,14 @@ class Scenario:
 
     @property
     def delay_periods(self) -> int:
-        return int(round(self.delay * self.fs))
+        """Whole control periods of the actuation delay."""
+        return int(math.floor(self.delay * self.fs + 1e-9))
+
+    @property
+    def delay_fraction(self) -> float:
+        """The rest of the delay beyond whole periods [s] (0 <= r < 1/fs)."""
+        r = self.delay - self.delay_periods / self.fs
+        return 0.0 if r < 1e-12 else r
 
     def seed_list(self) -> list[int]:
         return [self.seed + k for k in range(self.seeds)]
@@ -134,6 +144,7 @@ class Scenario:
         d = asdict(self)
         d["road_fs_effective"] = self.road_fs or self.fs
         d["delay_periods"] = self.delay_periods
+        d["delay_fraction"] = self.delay_fraction
         d["settle_time"] = self.settle_time
         return d
 
@@ -164,7 +175,7 @@ class Scenario:
         return road.bump(b["height"], b["length"], b["speed"], dur, rfs)
 
     def context(self) -> ControlContext:
-        return ControlContext(1.0 / self.fs, self.damper_params(), self.seat_params())
+        return ControlContext(1.0 / self.fs, self.damper_params(), self.seat_params(), self.frames)
 
 
 def run_closed_loop(sc: Scenario, controller: Controller, seed: int, plant: Plant | None = None) -> dict:
@@ -192,15 +203,15 @@ def run_closed_loop(sc: Scenario, controller: Controller, seed: int, plant: Plan
     gc_was_enabled = gc.isenabled()
     gc.disable()
     try:
-        _loop(n, nd, pending, controller.step, plant.step, dt, s, outs, cmds)
+        _loop(n, nd, sc.delay_fraction, pending, controller.step, plant.step, dt, s, outs, cmds)
     finally:
         if gc_was_enabled:
             gc.enable()
     return _history(outs, cmds, n)
 
 
-def _loop(n, nd, pending, step, pstep, dt, s, outs, cmds):
-    if nd == 0:
+def _loop(n, nd, frac, pending, step, pstep, dt, s, outs, cmds):
+    if nd == 0 and frac == 0.0:
         for k in range(n):
             cmd = step(s)
             s = pstep(cmd.current, dt, cmd.force)
@@ -211,10 +222,17 @@ def _loop(n, nd, pending, step, pstep, dt, s, outs, cmds):
 
     for _ in range(nd):
         pending.append(Command(0.0))
+    prev = Command(0.0)
     for k in range(n):
         pending.append(step(s))
         cmd = pending.popleft()
-        s = pstep(cmd.current, dt, cmd.force)
+        if frac > 0.0:
+            # the previous command still acts until t_k + frac, then this one
+            pstep(prev.current, frac, prev.force, sample=False)
+            s = pstep(cmd.current, dt - frac, cmd.force)
+        else:
+            s = pstep(cmd.current, dt, cmd.force)
+        prev = cmd
         outs[k] = s
         cmds[k] = cmd
 

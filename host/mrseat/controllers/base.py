@@ -56,11 +56,14 @@ class ControlContext:
     dt : float  control period [s]
     damper : BoucWenParams  the damper model the controller is designed with
     seat : SeatParams  nominal seat parameters
+    frames : bool  sensors and commands pass through the HIL's CAN frame scaling
+        (hil/mrseat.dbc), so an offline run matches the HIL bit for bit
     """
 
     dt: float
     damper: BoucWenParams
     seat: SeatParams
+    frames: bool = False
 
 
 class Controller(ABC):

@@ -30,6 +30,12 @@ _SF = 2.0**coefdesign.FORCE_FRAC
 _INV_I = 1.0 / 2.0**coefdesign.CUR_FRAC
 
 
+def frame_values(s) -> dict:
+    """The physical values the plant puts into its SENSOR and FORCE frames."""
+    return {"X_rel": s.x_rel, "V_rel": s.v_rel, "A_seat": s.a_seat, "Force": s.force, "A_floor": s.a_floor,
+            "I_meas": s.current}
+
+
 def _q(x: float, s: float) -> int:
     v = int(round(x * s))
     return -(2**31) if v < -(2**31) else 2**31 - 1 if v > 2**31 - 1 else v
@@ -55,11 +61,34 @@ class FirmwareController(Controller):
 
         self.fw = FwController(self.config(ctx))
         self._step = self.fw.step
+        self.frames = ctx.frames
 
     def step(self, s) -> Command:
+        if self.frames:
+            return self.step_frames(frame_values(s))
         cur, f_dem, f_des, _, _ = self._step(_q(s.x_rel, _SP), _q(s.v_rel, _SV), _q(s.a_seat, _SA),
                                              _q(s.a_floor, _SA), _q(s.force, _SF))
         return Command(cur * _INV_I, demand=f_dem / _SF, desired=f_des / _SF)
+
+    def step_frames(self, sensor: dict, force: dict | None = None, sample_age: int = 0, cmd_age: int = 0,
+                    enable: bool = True) -> Command:
+        """One period from decoded frame values (what the HIL's ECU node receives).
+
+        ``sensor`` holds the SENSOR frame's physical values and, when ``force``
+        is None, the FORCE frame's too. The returned current is what the
+        CURRENT frame carries (its resolution applied)."""
+        from ..hil import frames as fr
+
+        f = sensor if force is None else force
+        if force is None:
+            sensor = fr.quantize("SENSOR", sensor)
+            f = fr.quantize("FORCE", f)
+        cur, f_dem, f_des, faults, state = self._step(
+            _q(sensor["X_rel"], _SP), _q(sensor["V_rel"], _SV), _q(sensor["A_seat"], _SA),
+            _q(f["A_floor"], _SA), _q(f["Force"], _SF), sample_age, cmd_age, enable)
+        self.last_status = (faults, state)
+        i_cmd = fr.quantize("CURRENT", {"I_cmd": cur * _INV_I, "Mode": 1})["I_cmd"]
+        return Command(i_cmd, demand=f_dem / _SF, desired=f_des / _SF)
 
     def describe(self):
         return {"firmware": True, "law": self.law, "preset": self.preset, "inverse": self.inverse,

@@ -1,0 +1,160 @@
+"""The HIL runner: plant and ECU nodes over a python-can bus, lock-step in simulated time.
+
+Lock-step: each period the plant sends SENSOR and FORCE, the ECU answers with
+CURRENT, and the plant applies it after the frames' transmission time at the
+bitrate (worst-case stuffing: 3 x 135 bits = 405 us at 1 Mbit/s), then steps.
+The closed loop is deterministic, and equals ``mrseat simulate`` run with the
+same seed, ``frames=True`` (the frames' resolution) and that delay -- bit for
+bit (tested).
+
+Buses: ``auto`` takes SocketCAN ``vcan0`` when it exists and is up, else the
+embedded default, python-can's in-process ``virtual`` bus (both nodes in one
+process, each with its own bus instance on a private channel); any python-can
+interface and channel can be named.
+"""
+from __future__ import annotations
+
+import os
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import can
+import numpy as np
+
+from ..controllers.firmware import FirmwareController
+from ..plant import Plant
+from ..simulate import Scenario
+from . import busload, frames
+from .nodes import EcuNode, FrameLog, PlantNode
+
+LOG_FORMATS = {"blf": ".blf", "asc": ".asc", "log": ".log"}
+
+
+class BusError(RuntimeError):
+    """A bus cannot be opened; the message says why and what to do."""
+
+
+VCAN_HELP = ("set it up with: sudo modprobe vcan && sudo ip link add dev vcan0 type vcan && "
+             "sudo ip link set up vcan0 (hil/setup-vcan.sh), or use --bus virtual")
+
+
+def vcan0_up() -> bool:
+    try:
+        return Path("/sys/class/net/vcan0/operstate").read_text().strip() in ("up", "unknown")
+    except OSError:
+        return False
+
+
+def resolve_bus(bus: str, interface: str | None, channel: str | None) -> tuple[str, str]:
+    """(interface, channel) for the --bus / --interface / --channel options."""
+    if interface:
+        return interface, channel or ("vcan0" if interface == "socketcan" else "0")
+    if bus == "auto":
+        return ("socketcan", "vcan0") if vcan0_up() else ("virtual", f"mrseat-{os.getpid()}-{time.monotonic_ns()}")
+    if bus == "virtual":
+        return "virtual", channel or f"mrseat-{os.getpid()}-{time.monotonic_ns()}"
+    if bus == "socketcan":
+        return "socketcan", channel or "vcan0"
+    raise BusError(f"unknown --bus {bus!r}; use auto, virtual or socketcan (or --interface NAME)")
+
+
+def open_bus(interface: str, channel: str, bitrate: float, receive_own_messages: bool = False):
+    """Open one python-can bus with a clear error where it cannot be had."""
+    try:
+        kw = {} if interface in ("virtual", "socketcan") else {"bitrate": int(bitrate)}
+        return can.Bus(interface=interface, channel=channel, receive_own_messages=receive_own_messages, **kw)
+    except (OSError, can.CanError, ImportError, ValueError) as exc:
+        if interface == "socketcan":
+            reason = str(exc)
+            if "Address family not supported" in reason or "AF_CAN" in reason or "97" in reason:
+                raise BusError(f"SocketCAN is not available: this kernel has no CAN support ({reason}); "
+                               "run the HIL in the QEMU guest (issue 5) or " + VCAN_HELP) from None
+            raise BusError(f"cannot open SocketCAN channel {channel}: {reason}; {VCAN_HELP}") from None
+        raise BusError(f"cannot open python-can interface {interface!r} channel {channel!r}: {exc}") from None
+
+
+def tx_delay(bitrate: float, n_frames: int = 3) -> float:
+    """Worst-case transmission time of SENSOR + FORCE + CURRENT [s]."""
+    return n_frames * busload.frame_bits(8) / bitrate
+
+
+@dataclass
+class HILResult:
+    history: dict
+    stats: dict = field(default_factory=dict)
+
+
+def writer_for(path: Path, fmt: str):
+    if fmt == "blf":
+        return can.BLFWriter(str(path))
+    if fmt == "asc":
+        return can.ASCWriter(str(path))
+    if fmt == "log":
+        return can.CanutilsLogWriter(str(path), channel="vcan0")
+    raise ValueError(f"unknown log format {fmt!r}; use blf, asc or log")
+
+
+def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", interface: str | None = None,
+                 channel: str | None = None, bitrate: float = 1e6, status_rate: float = 10.0,
+                 log_path: Path | None = None, log_format: str = "blf", seed: int | None = None) -> HILResult:
+    """Run plant and ECU in lock-step over one bus; returns the history and the bus statistics."""
+    sc.validate()
+    if controller not in ("fw-adrc", "fw-adrc-table3", "fw-pid", "fw-passive", "fw-adrc-anfis",
+                          "fw-adrc-table3-anfis"):
+        raise ValueError(f"the HIL ECU runs a firmware controller (fw-*), got {controller!r}")
+    schedule = busload.hil_schedule(sc.fs, status_rate)
+    load = busload.check(schedule, bitrate)  # refuses a schedule that does not fit
+    iface, chan = resolve_bus(bus, interface, channel)
+    seed = sc.seed if seed is None else seed
+    ctx = sc.context()
+    plant = Plant(sc.excitation(seed), ctx.seat, ctx.damper)
+    ctrl = FirmwareController(controller)
+    ctrl.reset(ctx)
+    writer = writer_for(log_path, log_format) if log_path is not None else None
+    log = FrameLog(writer)
+    b_plant = open_bus(iface, chan, bitrate)
+    try:
+        b_ecu = open_bus(iface, chan, bitrate)
+    except BusError:
+        b_plant.shutdown()
+        raise
+    delay = tx_delay(bitrate)
+    pn = PlantNode(b_plant, plant, sc, delay, log)
+    en = EcuNode(b_ecu, ctrl, sc, log, status_every=int(round(sc.fs / status_rate)))
+    n = min(int(round(sc.duration * sc.fs)), int(np.floor(plant.t_end * sc.fs + 1e-6)))
+    outs, cmds = [None] * n, [None] * n
+    wait = 0.0 if iface == "virtual" else 0.5
+    t0 = time.perf_counter()
+    try:
+        for k in range(n):
+            t = plant.t
+            pn.send()
+            cmd = en.poll(wait, t)
+            i = pn.receive(wait)
+            outs[k] = pn.step(i)
+            cmds[k] = cmd
+    finally:
+        b_plant.shutdown()
+        b_ecu.shutdown()
+        if writer is not None:
+            writer.stop()
+    wall = time.perf_counter() - t0
+    from ..simulate import _history
+
+    hist = _history(outs, cmds, n)
+    dur = n / sc.fs
+    measured = sum(c * busload.frame_bits(8) for c in log.sent.values()) / dur / bitrate
+    stats = {
+        "bus": {"interface": iface, "channel": chan, "bitrate": bitrate},
+        "frames_sent": {frames.database().get_message_by_frame_id(k).name: v for k, v in sorted(log.sent.items())},
+        "frames_total": log.total,
+        "bus_load_scheduled": load,
+        "bus_load_measured": measured,
+        "tx_delay_s": delay,
+        "e2e_ecu": en.outcomes,
+        "e2e_plant": pn.outcomes,
+        "wall_s": wall,
+        "timing": "lock-step (simulated time)",
+    }
+    return HILResult(hist, stats)

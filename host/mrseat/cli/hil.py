@@ -1,0 +1,74 @@
+"""``mrseat hil``: the CAN hardware-in-the-loop.
+
+    mrseat hil run [scenario options] [--controller fw-adrc] [--bus auto|virtual|socketcan]
+                   [--interface NAME --channel CH] [--bitrate 1000000] [--log-format blf|asc|log]
+                   [--out DIR]
+
+Lock-step over one python-can bus (see mrseat.hil.runner). Writes the same
+report as ``mrseat simulate`` (results.json, table.txt) plus hil.json (bus,
+frame counts, E2E outcomes, bus load scheduled and measured) and the frame log.
+The nodes as separate processes (``mrseat hil plant`` / ``mrseat hil ecu``),
+the real-time mode and fault injection are not built yet (issue 4).
+"""
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+
+def add_parser(sub) -> None:
+    from .simulate import add_scenario_options
+
+    p = sub.add_parser("hil", help="CAN hardware-in-the-loop (lock-step)", description=__doc__.splitlines()[0])
+    h = p.add_subparsers(dest="hil_command", metavar="ACTION", parser_class=type(p))
+    h.required = True
+    r = h.add_parser("run", help="plant and ECU nodes over one bus, lock-step")
+    add_scenario_options(r)
+    r.add_argument("--controller", default="fw-adrc", help="the ECU's firmware controller [fw-adrc]")
+    r.add_argument("--bus", default="auto", help="auto (vcan0 if up, else in-process virtual), virtual, socketcan")
+    r.add_argument("--interface", default=None, help="any python-can interface (socketcan, pcan, kvaser, ...)")
+    r.add_argument("--channel", default=None, help="its channel (vcan0, PCAN_USBBUS1, ...)")
+    r.add_argument("--bitrate", type=float, default=1e6, help="bit rate [bit/s] [1000000]")
+    r.add_argument("--status-rate", type=float, default=10.0, help="STATUS frame rate [Hz] [10]")
+    r.add_argument("--log-format", default="blf", choices=("blf", "asc", "log"), help="frame log format [blf]")
+    r.add_argument("--out", type=Path, default=Path("hil-results"), help="output folder [hil-results]")
+    r.set_defaults(func=run)
+
+
+def run(a) -> int:
+    from .. import report
+    from ..hil.runner import BusError, LOG_FORMATS, run_lockstep, tx_delay
+    from ..hil.busload import ScheduleError
+    from ..simulate import evaluate_run
+    from .simulate import prepare_out, scenario_from_args
+
+    sc = scenario_from_args(a)
+    if sc.seeds != 1:
+        raise ValueError("the HIL runs one seed at a time (--seeds 1); use --seed to choose it")
+    prepare_out(a.out)
+    log_path = a.out / f"frames{LOG_FORMATS[a.log_format]}"
+    try:
+        res = run_lockstep(sc, a.controller, a.bus, a.interface, a.channel, a.bitrate, a.status_rate,
+                           log_path, a.log_format)
+    except (BusError, ScheduleError) as exc:
+        raise ValueError(str(exc)) from None
+    sc.frames = True
+    sc.delay = tx_delay(a.bitrate)
+    m = evaluate_run(sc, res.history)
+    results = {a.controller: {k: {"mean": v, "sd": 0.0, "values": [v]} for k, v in m.items()}}
+    report.write_json(a.out / "results.json", sc.to_dict(), results, {a.controller: {"hil": True}})
+    (a.out / "hil.json").write_text(json.dumps(res.stats, indent=2) + "\n")
+    table = report.format_table(results)
+    st = res.stats
+    text = (f"mrseat hil run: {a.controller} over {st['bus']['interface']} {st['bus']['channel']} at "
+            f"{a.bitrate / 1e3:g} kbit/s, lock-step, {sc.duration:g} s at {sc.fs:g} Hz, seed {sc.seed}\n"
+            f"frames: {st['frames_total']} ({', '.join(f'{k} {v}' for k, v in st['frames_sent'].items())}); "
+            f"bus load {100 * st['bus_load_scheduled']:.1f} % scheduled, {100 * st['bus_load_measured']:.1f} % "
+            f"measured; command delay {1e6 * st['tx_delay_s']:.0f} us; wall {st['wall_s']:.2f} s\n"
+            f"E2E at the ECU: {st['e2e_ecu']}; at the plant: {st['e2e_plant']}\n\n{table}\n")
+    print(text)
+    (a.out / "table.txt").write_text(text)
+    print(f"wrote {a.out}/: results.json, hil.json, table.txt, {log_path.name}")
+    sys.stdout.flush()
+    return 0

@@ -1,0 +1,77 @@
+"""Lock-step CAN HIL over python-can's in-process bus."""
+import json
+import socket
+import subprocess
+import sys
+
+import can
+import numpy as np
+import pytest
+
+from mrseat.controllers import make
+from mrseat.hil import frames
+from mrseat.hil.runner import run_lockstep, tx_delay
+from mrseat.simulate import Scenario, run_closed_loop
+
+
+@pytest.mark.parametrize("controller, bitrate", [("fw-adrc", 1e6), ("fw-pid", 2e6)])
+def test_lockstep_equals_offline_bit_for_bit(controller, bitrate):
+    sc = Scenario(duration=1.5, seed=3).validate()
+    hil = run_lockstep(sc, controller, bus="virtual", bitrate=bitrate)
+    off = run_closed_loop(Scenario(duration=1.5, seed=3, frames=True, delay=tx_delay(bitrate)).validate(),
+                          make(controller), 3)
+    for k in ("x_rel", "v_rel", "a1", "a_seat", "a_floor", "force", "current", "z0"):
+        assert np.array_equal(hil.history[k], off[k]), k
+    assert hil.stats["e2e_ecu"]["SENSOR"] == {"OK": len(off["t"])}
+
+
+@pytest.mark.parametrize("fmt", ["blf", "asc", "log"])
+def test_frame_log_decodes_and_replays(tmp_path, fmt):
+    path = tmp_path / f"frames.{fmt}"
+    res = run_lockstep(Scenario(duration=0.5).validate(), "fw-adrc", bus="virtual", log_path=path, log_format=fmt)
+    msgs = list(can.LogReader(str(path)))
+    assert len(msgs) == res.stats["frames_total"] == 3 * 1000 + 5
+    db = frames.database()
+    names = {}
+    for m in msgs:
+        name = db.get_message_by_frame_id(m.arbitration_id).name
+        db.decode_message(m.arbitration_id, m.data)
+        names[name] = names.get(name, 0) + 1
+    assert names == res.stats["frames_sent"]
+    # python-can's player paces the log by its timestamps (simulated time here)
+    played = sum(1 for _ in can.MessageSync(can.LogReader(str(path)), timestamps=False))
+    assert played == len(msgs)
+
+
+def _kernel_has_can() -> bool:
+    try:
+        socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW).close()
+        return True
+    except (OSError, AttributeError):
+        return False
+
+
+@pytest.mark.skipif(_kernel_has_can(), reason="this kernel has CAN: the no-CAN message cannot be shown here")
+def test_socketcan_without_kernel_support_gives_one_clear_line(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "mrseat", "hil", "run", "--bus", "socketcan", "--duration", "0.2",
+                        "--out", str(tmp_path)], capture_output=True, text=True)
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "no CAN support" in lines[0] and "ip link add dev vcan0 type vcan" in lines[0]
+
+
+def test_schedule_that_does_not_fit_is_refused(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "mrseat", "hil", "run", "--bus", "virtual", "--bitrate", "500000",
+                        "--duration", "0.2", "--out", str(tmp_path)], capture_output=True, text=True)
+    assert r.returncode == 2 and "162.3 % of a 500 kbit/s bus" in r.stderr
+
+
+def test_cli_run_writes_the_simulate_report(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "mrseat", "hil", "run", "--bus", "virtual", "--duration", "1",
+                        "--out", str(tmp_path)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    doc = json.loads((tmp_path / "results.json").read_text())
+    assert "aw_operator" in doc["results"]["fw-adrc"] and doc["scenario"]["frames"] is True
+    st = json.loads((tmp_path / "hil.json").read_text())
+    assert st["frames_total"] == len(list(can.LogReader(str(tmp_path / "frames.blf"))))
+    assert st["bus_load_scheduled"] == pytest.approx(0.81135)
