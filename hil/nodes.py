@@ -79,6 +79,7 @@ class PlantNode:
         self.last_valid = 0.0
         self.missing = 0
         self.outcomes: dict[str, int] = {}
+        self.applied_safe = False
         self.s = plant.state_output()
 
     def send(self):
@@ -91,28 +92,37 @@ class PlantNode:
             self.log(m)
 
     def receive(self, timeout: float) -> float:
-        """The current to apply from this period's CURRENT frame (or the fall-back)."""
-        frame = None
+        """The current to apply from this period's CURRENT frames (or the fall-back).
+
+        Every CURRENT frame received is E2E-checked; the last usable one counts.
+        """
         cid = frames.message("CURRENT").frame_id
+        got_any = False
+        usable = None
+        wait = timeout
         while True:
-            m = self.bus.recv(timeout)
+            m = self.bus.recv(wait)
             if m is None:
                 break
-            if m.arbitration_id == cid:
-                frame = bytes(m.data)
-                break
-            if m.arbitration_id == frames.message("STATUS").frame_id:
+            wait = 0.0  # after the first frame, take what is already queued
+            if m.arbitration_id != cid:
                 continue
-        st = self.rx.check(frame)
-        self.outcomes[st.name] = self.outcomes.get(st.name, 0) + 1
-        if st.usable:
-            raw = frames.unpack("CURRENT", frame)
-            phys = frames.to_phys("CURRENT", raw)
-            self.last_valid = phys["I_cmd"] if raw["Mode"] != 0 else 0.0
+            got_any = True
+            st = self.rx.check(bytes(m.data))
+            self.outcomes[st.name] = self.outcomes.get(st.name, 0) + 1
+            if st.usable:
+                usable = bytes(m.data)
+        if not got_any:
+            st = self.rx.check(None)
+            self.outcomes[st.name] = self.outcomes.get(st.name, 0) + 1
+        if usable is not None:
+            raw = frames.unpack("CURRENT", usable)
+            self.last_valid = frames.to_phys("CURRENT", raw)["I_cmd"] if raw["Mode"] != 0 else 0.0
             self.missing = 0
         else:
             self.missing += 1
-        return self.last_valid if self.missing <= self.timeout else self.safe_current
+        self.applied_safe = self.missing > self.timeout
+        return self.safe_current if self.applied_safe else self.last_valid
 
     def step(self, current: float):
         """Advance one period, the command acting after the transmission delay."""
@@ -144,23 +154,31 @@ class EcuNode:
 
     def poll(self, timeout: float, t: float):
         """Take this period's SENSOR and FORCE frames (or time out), run the controller, send CURRENT."""
-        got = {"SENSOR": None, "FORCE": None}
-        while got["SENSOR"] is None or got["FORCE"] is None:
-            m = self.bus.recv(timeout)
+        seen = {"SENSOR": False, "FORCE": False}
+        usable = {"SENSOR": False, "FORCE": False}
+        wait = timeout
+        while True:
+            m = self.bus.recv(wait)
             if m is None:
                 break
             name = self.ids.get(m.arbitration_id)
-            if name is not None:
-                got[name] = bytes(m.data)
-        fresh = True
-        for name in ("SENSOR", "FORCE"):
-            st = self.rx[name].check(got[name])
+            if name is None:
+                continue
+            seen[name] = True
+            st = self.rx[name].check(bytes(m.data))
             self.last_status[name] = st
             self.outcomes[name][st.name] = self.outcomes[name].get(st.name, 0) + 1
             if st.usable:
-                self.last[name] = frames.decode(name, got[name])
-            else:
-                fresh = False
+                self.last[name] = frames.decode(name, bytes(m.data))
+                usable[name] = True
+            # once both frames of this period are in, take only what is already queued
+            wait = 0.0 if (seen["SENSOR"] and seen["FORCE"]) else timeout
+        for name in ("SENSOR", "FORCE"):
+            if not seen[name]:
+                st = self.rx[name].check(None)
+                self.last_status[name] = st
+                self.outcomes[name][st.name] = self.outcomes[name].get(st.name, 0) + 1
+        fresh = usable["SENSOR"] and usable["FORCE"]
         self.age = 0 if fresh else min(self.age + 1, 0xFFFF)
         if self.last["SENSOR"] is None or self.last["FORCE"] is None:
             sensor = {"X_rel": 0.0, "V_rel": 0.0, "A_seat": 0.0}
@@ -171,7 +189,8 @@ class EcuNode:
         cmd = self.ctrl.step_frames(sensor, force, sample_age=age)
         faults, state = self.ctrl.last_status
         mode = 1 if state == 1 else 2
-        data, self.ctr["CURRENT"] = frames.encode("CURRENT", {"I_cmd": cmd.current, "Mode": mode}, self.ctr["CURRENT"])
+        data, self.ctr["CURRENT"] = frames.encode("CURRENT", {"I_cmd": cmd.current, "Mode": mode},
+                                                  self.ctr["CURRENT"])
         m = _msg("CURRENT", data, t)
         self.bus.send(m)
         self.log(m)

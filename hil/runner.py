@@ -97,8 +97,13 @@ def writer_for(path: Path, fmt: str):
 
 def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", interface: str | None = None,
                  channel: str | None = None, bitrate: float = 1e6, status_rate: float = 10.0,
-                 log_path: Path | None = None, log_format: str = "blf", seed: int | None = None) -> HILResult:
-    """Run plant and ECU in lock-step over one bus; returns the history and the bus statistics."""
+                 log_path: Path | None = None, log_format: str = "blf", seed: int | None = None,
+                 faults: list | None = None, fault_seed: int = 0) -> HILResult:
+    """Run plant and ECU in lock-step over one bus; returns the history and the bus statistics.
+
+    ``faults`` (:class:`mrseat.hil.faults.Fault`) act on the frames their sender puts on the bus:
+    SENSOR and FORCE at the plant, CURRENT and STATUS at the ECU.
+    """
     sc.validate()
     if controller not in ("fw-adrc", "fw-adrc-table3", "fw-pid", "fw-passive", "fw-adrc-anfis",
                           "fw-adrc-table3-anfis"):
@@ -120,10 +125,19 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
         b_plant.shutdown()
         raise
     delay = tx_delay(bitrate)
-    pn = PlantNode(b_plant, plant, sc, delay, log)
-    en = EcuNode(b_ecu, ctrl, sc, log, status_every=int(round(sc.fs / status_rate)))
+    tx_plant, tx_ecu = b_plant, b_ecu
+    if faults:
+        from .faults import FaultyBus
+
+        fp = [f for f in faults if set(f.frames) & {"SENSOR", "FORCE"}]
+        fe = [f for f in faults if set(f.frames) & {"CURRENT", "STATUS"}]
+        tx_plant = FaultyBus(b_plant, fp, fault_seed) if fp else b_plant
+        tx_ecu = FaultyBus(b_ecu, fe, fault_seed + 1) if fe else b_ecu
+    pn = PlantNode(tx_plant, plant, sc, delay, log)
+    en = EcuNode(tx_ecu, ctrl, sc, log, status_every=int(round(sc.fs / status_rate)))
     n = min(int(round(sc.duration * sc.fs)), int(np.floor(plant.t_end * sc.fs + 1e-6)))
     outs, cmds = [None] * n, [None] * n
+    ecu_state, ecu_faults, plant_safe = (np.zeros(n, np.int64) for _ in range(3))
     wait = 0.0 if iface == "virtual" else 0.5
     t0 = time.perf_counter()
     try:
@@ -131,7 +145,9 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
             t = plant.t
             pn.send()
             cmd = en.poll(wait, t)
+            ecu_faults[k], ecu_state[k] = ctrl.last_status
             i = pn.receive(wait)
+            plant_safe[k] = pn.applied_safe
             outs[k] = pn.step(i)
             cmds[k] = cmd
     finally:
@@ -143,6 +159,8 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     from ..simulate import _history
 
     hist = _history(outs, cmds, n)
+    hist["ecu_state"], hist["ecu_faults"], hist["plant_safe"] = ecu_state, ecu_faults, plant_safe
+    hist["ecu_current"] = np.array([c.current for c in cmds])
     dur = n / sc.fs
     measured = sum(c * busload.frame_bits(8) for c in log.sent.values()) / dur / bitrate
     stats = {
@@ -156,5 +174,7 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
         "e2e_plant": pn.outcomes,
         "wall_s": wall,
         "timing": "lock-step (simulated time)",
+        "faults": [{"kind": f.kind, "frames": list(f.frames), "t_from": f.t_from, "t_to": f.t_to, "p": f.p,
+                    "injected": f.injected} for f in (faults or [])],
     }
     return HILResult(hist, stats)

@@ -6,11 +6,11 @@
 
 static uint8_t crc8_step(uint8_t crc, uint8_t byte)
 {
-    uint8_t c = (uint8_t)(crc ^ byte);
+    uint32_t c = (uint32_t)crc ^ (uint32_t)byte;
     for (uint32_t b = 0u; b < 8u; b++) {
-        c = ((c & 0x80u) != 0u) ? (uint8_t)((uint8_t)(c << 1) ^ 0x1Du) : (uint8_t)(c << 1);
+        c = ((c & 0x80u) != 0u) ? (((c << 1) ^ 0x1Du) & 0xFFu) : ((c << 1) & 0xFFu);
     }
-    return c;
+    return (uint8_t)c;
 }
 
 uint8_t mrs_crc8_j1850(const uint8_t *d, size_t n, uint8_t start, uint8_t xorout)
@@ -34,15 +34,25 @@ uint8_t mrs_e2e_p01_crc(const uint8_t *frame, size_t len, uint16_t data_id)
 
 void mrs_e2e_p01_protect(uint8_t *frame, size_t len, uint16_t data_id, uint8_t *counter)
 {
-    const uint8_t ctr = (*counter <= MRS_E2E_COUNTER_MAX) ? *counter : 0u;
+    uint8_t ctr = *counter;
+    if (ctr > MRS_E2E_COUNTER_MAX) {
+        ctr = 0u;
+    }
     frame[1] = (uint8_t)((frame[1] & 0xF0u) | ctr);
     frame[0] = mrs_e2e_p01_crc(frame, len, data_id);
-    *counter = (ctr >= MRS_E2E_COUNTER_MAX) ? 0u : (uint8_t)(ctr + 1u);
+    if (ctr >= MRS_E2E_COUNTER_MAX) {
+        *counter = 0u;
+    } else {
+        *counter = (uint8_t)(ctr + 1u);
+    }
 }
 
 void mrs_e2e_rx_init(mrs_e2e_rx_t *s, uint8_t max_delta)
 {
-    s->max_delta = (max_delta == 0u) ? 1u : max_delta;
+    s->max_delta = max_delta;
+    if (max_delta == 0u) {
+        s->max_delta = 1u;
+    }
     s->last = 0u;
     s->synced = false;
     s->lost = 0u;

@@ -1,0 +1,128 @@
+"""Seeded fault injection on a python-can bus: drop, delay, duplicate, corrupt CRC, stuck counter,
+wrong Data ID, silence from a given time.
+
+:class:`FaultyBus` wraps the bus a node sends on; each :class:`Fault` acts on
+the frames named in ``frames`` whose timestamp (simulated time in lock-step)
+lies in [t_from, t_to), with probability ``p`` (seeded, reproducible):
+
+===============  ================================================================  =====================
+kind             what happens to a matching frame                                  receiver sees
+===============  ================================================================  =====================
+``drop``         not sent                                                          OK-SOME-LOST / NO-NEW-DATA
+``delay``        sent ``periods`` sends later (held back)                          NO-NEW-DATA, then late
+``duplicate``    sent twice                                                        REPEATED
+``corrupt``      one bit of the CRC byte flipped                                   WRONG-CRC
+``stuck``        the alive counter frozen at its first value, CRC recomputed       REPEATED
+``wrong_id``     CRC computed for another Data ID (masquerading)                   WRONG-CRC
+``silence``      nothing sent from t_from on                                       NO-NEW-DATA
+===============  ================================================================  =====================
+"""
+from __future__ import annotations
+
+import random
+from collections import deque
+from dataclasses import dataclass, field
+
+import can
+
+from . import e2e, frames
+
+KINDS = ("drop", "delay", "duplicate", "corrupt", "stuck", "wrong_id", "silence")
+
+
+@dataclass
+class Fault:
+    kind: str
+    frames: tuple = ("SENSOR",)
+    t_from: float = 0.0
+    t_to: float = float("inf")
+    p: float = 1.0
+    periods: int = 1  # for delay
+    injected: int = field(default=0, compare=False)
+
+    def __post_init__(self):
+        if self.kind not in KINDS:
+            raise ValueError(f"unknown fault {self.kind!r}; use one of {', '.join(KINDS)}")
+        for f in self.frames:
+            frames.message(f)  # raises for an unknown frame name
+        if not 0.0 <= self.p <= 1.0:
+            raise ValueError("fault probability must be in [0, 1]")
+        if self.t_to <= self.t_from:
+            raise ValueError("fault window must have t_to > t_from")
+
+    @classmethod
+    def parse(cls, text: str) -> "Fault":
+        """``KIND:FRAME[+FRAME]:T_FROM[:T_TO[:P]]``, e.g. ``silence:SENSOR:2.0`` or ``drop:CURRENT:1:3:0.2``."""
+        parts = text.split(":")
+        if len(parts) < 3:
+            raise ValueError(f"fault {text!r}: use KIND:FRAME[+FRAME]:T_FROM[:T_TO[:P]]")
+        try:
+            t_from = float(parts[2])
+            t_to = float(parts[3]) if len(parts) > 3 and parts[3] else float("inf")
+            p = float(parts[4]) if len(parts) > 4 else 1.0
+        except ValueError:
+            raise ValueError(f"fault {text!r}: times and probability must be numbers") from None
+        return cls(parts[0], tuple(parts[1].split("+")), t_from, t_to, p)
+
+
+class FaultyBus:
+    """A send-side wrapper of a python-can bus applying :class:`Fault` s; receiving is passed through."""
+
+    def __init__(self, bus, faults: list[Fault], seed: int = 0):
+        self.bus = bus
+        self.faults = faults
+        self.rng = random.Random(seed)
+        self.held: deque = deque()  # (sends to wait, message)
+        self.stuck_counter: dict[int, int] = {}
+        self._names = {frames.message(n).frame_id: n for n in ("SENSOR", "FORCE", "CURRENT", "STATUS")}
+
+    def _active(self, f: Fault, msg: can.Message) -> bool:
+        name = self._names.get(msg.arbitration_id)
+        return (name in f.frames and f.t_from <= msg.timestamp < f.t_to
+                and (f.p >= 1.0 or self.rng.random() < f.p))
+
+    def send(self, msg: can.Message, timeout=None):
+        # frames held back by a delay fault go out before the next ones of the same frame
+        # (their wait counts sends of that frame, i.e. periods)
+        ready = []
+        for _ in range(len(self.held)):
+            n, m = self.held.popleft()
+            if m.arbitration_id != msg.arbitration_id:
+                self.held.append((n, m))
+            elif n <= 1:
+                ready.append(m)
+            else:
+                self.held.append((n - 1, m))
+        for m in ready:
+            self.bus.send(m)
+        data = bytearray(msg.data)
+        copies = 1
+        for f in self.faults:
+            if not self._active(f, msg):
+                continue
+            f.injected += 1
+            if f.kind in ("drop", "silence"):
+                return
+            if f.kind == "delay":
+                self.held.append((f.periods, can.Message(arbitration_id=msg.arbitration_id, data=bytes(data),
+                                                         is_extended_id=False, timestamp=msg.timestamp)))
+                return
+            if f.kind == "duplicate":
+                copies = 2
+            elif f.kind == "corrupt":
+                data[0] ^= 0x01
+            elif f.kind == "stuck":
+                ctr = self.stuck_counter.setdefault(msg.arbitration_id, data[1] & 0x0F)
+                e2e.protect(data, msg.arbitration_id, ctr)
+            elif f.kind == "wrong_id":
+                e2e.protect(data, msg.arbitration_id ^ 0x0F00, data[1] & 0x0F)
+        out = can.Message(arbitration_id=msg.arbitration_id, data=bytes(data), is_extended_id=False,
+                          timestamp=msg.timestamp)
+        for _ in range(copies):
+            self.bus.send(out)
+
+    def recv(self, timeout=None):
+        return self.bus.recv(timeout)
+
+    def shutdown(self):
+        self.bus.shutdown()

@@ -1,0 +1,91 @@
+"""Faults on the HIL bus: what the receiver reports, the fail-safe reactions, recovery, no hang."""
+import numpy as np
+import pytest
+
+from mrseat import coefdesign
+from mrseat.hil.faults import Fault
+from mrseat.hil.runner import run_lockstep
+from mrseat.simulate import Scenario
+
+FS = 2000.0
+SUP = coefdesign.SUPERVISOR_DEFAULTS
+RUN, FAILSAFE = 1, 2
+
+
+def run(*faults, duration=1.0, seed=0):
+    return run_lockstep(Scenario(duration=duration, seed=seed).validate(), "fw-adrc", bus="virtual",
+                        faults=list(faults), fault_seed=seed)
+
+
+@pytest.mark.parametrize("kind, frame, expect", [
+    ("drop", "SENSOR", "NO_NEW_DATA"),
+    ("duplicate", "SENSOR", "REPEATED"),
+    ("corrupt", "FORCE", "WRONG_CRC"),
+    ("stuck", "SENSOR", "REPEATED"),
+    ("wrong_id", "FORCE", "WRONG_CRC"),
+    ("delay", "SENSOR", "NO_NEW_DATA"),
+    ("silence", "FORCE", "NO_NEW_DATA"),
+])
+def test_receiver_reports_each_fault(kind, frame, expect):
+    r = run(Fault(kind, (frame,), 0.3, 0.35))
+    seen = r.stats["e2e_ecu"][frame]
+    assert seen.get(expect, 0) >= 1, seen
+    assert r.stats["faults"][0]["injected"] > 0
+    other = "FORCE" if frame == "SENSOR" else "SENSOR"
+    assert set(r.stats["e2e_ecu"][other]) == {"OK"}  # the other frame is untouched
+
+
+def test_ecu_fails_safe_when_sensor_frames_stop_and_recovers():
+    t0, t1 = 0.40, 0.50
+    r = run(Fault("silence", ("SENSOR",), t0, t1))
+    h = r.history
+    k0, k1 = int(t0 * FS), int(t1 * FS)
+    assert np.all(h["ecu_state"][k0 - 50:k0] == RUN)
+    first = k0 + int(np.argmax(h["ecu_state"][k0:] == FAILSAFE))
+    # stale after stale_limit periods without a usable sample: fail-safe on the next one
+    assert first - k0 <= SUP["stale_limit"] + 1
+    assert np.allclose(h["ecu_current"][first:k1], SUP["i_failsafe"])
+    back = k1 + int(np.argmax(h["ecu_state"][k1:] == RUN))
+    assert back - k1 <= SUP["recover_count"] + 2
+    assert np.all(h["ecu_state"][back:] == RUN)
+
+
+def test_plant_applies_safe_current_when_commands_stop():
+    t0 = 0.5
+    r = run(Fault("silence", ("CURRENT",), t0), duration=0.8)
+    h = r.history
+    k0 = int(t0 * FS)
+    first = k0 + int(np.argmax(h["plant_safe"][k0:] == 1))
+    assert first - k0 <= 3  # two periods holding the last command, then the safe current
+    # the applied coil current (sample k shows the command held over period k)
+    assert np.allclose(h["current"][first + 1:], 0.3)
+    assert not np.any(h["plant_safe"][:k0])
+
+
+def test_recovery_after_a_window_of_corrupt_commands():
+    r = run(Fault("corrupt", ("CURRENT",), 0.3, 0.31), duration=0.6)
+    h = r.history
+    assert r.stats["e2e_plant"].get("WRONG_CRC", 0) >= 10
+    k = int(0.31 * FS) + 3
+    assert not np.any(h["plant_safe"][k:])
+
+
+def test_random_faults_everywhere_no_crash_no_hang():
+    faults = [Fault(k, ("SENSOR", "FORCE"), 0.1, 1.4, 0.05) for k in ("drop", "duplicate", "corrupt", "delay")]
+    faults += [Fault(k, ("CURRENT", "STATUS"), 0.1, 1.4, 0.05) for k in ("drop", "duplicate", "corrupt", "wrong_id")]
+    r = run(*faults, duration=1.5, seed=7)
+    h = r.history
+    assert np.all(np.isfinite(h["a1"])) and np.all((h["current"] >= 0) & (h["current"] <= 1.5))
+    assert sum(f["injected"] for f in r.stats["faults"]) > 100
+    assert np.all(h["ecu_state"][-20:] == RUN)  # back to control after the faults end
+
+
+def test_fault_parsing():
+    f = Fault.parse("silence:SENSOR+FORCE:2.0")
+    assert f.kind == "silence" and f.frames == ("SENSOR", "FORCE") and f.t_from == 2.0 and f.t_to == float("inf")
+    with pytest.raises(ValueError, match="unknown fault"):
+        Fault.parse("melt:SENSOR:1")
+    with pytest.raises(ValueError, match="no frame"):
+        Fault.parse("drop:BRAKE:1")
+    with pytest.raises(ValueError, match="numbers"):
+        Fault.parse("drop:SENSOR:soon")
