@@ -75,3 +75,16 @@ def test_cli_run_writes_the_simulate_report(tmp_path):
     st = json.loads((tmp_path / "hil.json").read_text())
     assert st["frames_total"] == len(list(can.LogReader(str(tmp_path / "frames.blf"))))
     assert st["bus_load_scheduled"] == pytest.approx(0.81135)
+
+
+def test_cli_hil_numbers_equal_simulate_numbers(tmp_path):
+    common = ["--duration", "1", "--seed", "2"]
+    r1 = subprocess.run([sys.executable, "-m", "mrseat", "hil", "run", "--bus", "virtual", *common,
+                         "--out", str(tmp_path / "hil")], capture_output=True, text=True)
+    r2 = subprocess.run([sys.executable, "-m", "mrseat", "simulate", "--controllers", "fw-adrc", "--frames",
+                         "--delay", "0.000405", "--no-plots", "--jobs", "1", *common, "--out", str(tmp_path / "sim")],
+                        capture_output=True, text=True)
+    assert r1.returncode == 0 and r2.returncode == 0, r1.stderr + r2.stderr
+    a = json.loads((tmp_path / "hil" / "results.json").read_text())["results"]["fw-adrc"]
+    b = json.loads((tmp_path / "sim" / "results.json").read_text())["results"]["fw-adrc"]
+    assert {k: v["mean"] for k, v in a.items()} == {k: v["mean"] for k, v in b.items()}

@@ -7,8 +7,9 @@
 Lock-step over one python-can bus (see mrseat.hil.runner). Writes the same
 report as ``mrseat simulate`` (results.json, table.txt) plus hil.json (bus,
 frame counts, E2E outcomes, bus load scheduled and measured) and the frame log.
-The nodes as separate processes (``mrseat hil plant`` / ``mrseat hil ecu``),
-the real-time mode and fault injection are not built yet (issue 4).
+``--fault`` injects seeded faults (mrseat.hil.faults). The nodes as separate
+processes (``mrseat hil plant`` / ``mrseat hil ecu``) and the real-time mode
+are not built yet (issue 4).
 """
 from __future__ import annotations
 
@@ -32,6 +33,10 @@ def add_parser(sub) -> None:
     r.add_argument("--bitrate", type=float, default=1e6, help="bit rate [bit/s] [1000000]")
     r.add_argument("--status-rate", type=float, default=10.0, help="STATUS frame rate [Hz] [10]")
     r.add_argument("--log-format", default="blf", choices=("blf", "asc", "log"), help="frame log format [blf]")
+    r.add_argument("--fault", action="append", default=[], metavar="KIND:FRAME[+FRAME]:T_FROM[:T_TO[:P]]",
+                   help="inject a fault (repeatable): drop, delay, duplicate, corrupt, stuck, wrong_id, silence; "
+                        "e.g. silence:SENSOR:5 or drop:CURRENT:2:4:0.1")
+    r.add_argument("--fault-seed", type=int, default=0, help="seed of the fault probabilities [0]")
     r.add_argument("--out", type=Path, default=Path("hil-results"), help="output folder [hil-results]")
     r.set_defaults(func=run)
 
@@ -46,11 +51,14 @@ def run(a) -> int:
     sc = scenario_from_args(a)
     if sc.seeds != 1:
         raise ValueError("the HIL runs one seed at a time (--seeds 1); use --seed to choose it")
+    from ..hil.faults import Fault
+
+    faults = [Fault.parse(f) for f in a.fault]
     prepare_out(a.out)
     log_path = a.out / f"frames{LOG_FORMATS[a.log_format]}"
     try:
         res = run_lockstep(sc, a.controller, a.bus, a.interface, a.channel, a.bitrate, a.status_rate,
-                           log_path, a.log_format)
+                           log_path, a.log_format, faults=faults, fault_seed=a.fault_seed)
     except (BusError, ScheduleError) as exc:
         raise ValueError(str(exc)) from None
     sc.frames = True
@@ -66,7 +74,11 @@ def run(a) -> int:
             f"frames: {st['frames_total']} ({', '.join(f'{k} {v}' for k, v in st['frames_sent'].items())}); "
             f"bus load {100 * st['bus_load_scheduled']:.1f} % scheduled, {100 * st['bus_load_measured']:.1f} % "
             f"measured; command delay {1e6 * st['tx_delay_s']:.0f} us; wall {st['wall_s']:.2f} s\n"
-            f"E2E at the ECU: {st['e2e_ecu']}; at the plant: {st['e2e_plant']}\n\n{table}\n")
+            f"E2E at the ECU: {st['e2e_ecu']}; at the plant: {st['e2e_plant']}\n"
+            + "".join(f"fault {f['kind']} on {'+'.join(f['frames'])} from {f['t_from']:g} s: {f['injected']} frames\n"
+                      for f in st["faults"])
+            + f"ECU periods in fail-safe: {int((res.history['ecu_state'] == 2).sum())}; plant periods on its safe "
+            f"current: {int(res.history['plant_safe'].sum())}\n\n{table}\n")
     print(text)
     (a.out / "table.txt").write_text(text)
     print(f"wrote {a.out}/: results.json, hil.json, table.txt, {log_path.name}")

@@ -25,12 +25,15 @@ def add_scenario_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--mass", type=float, default=80.0, help="operator mass [kg]: 55, 80 or 98 are the presets [80]")
     g.add_argument("--seeds", type=int, default=1, help="number of random seeds [1]")
     g.add_argument("--seed", type=int, default=0, help="first seed [0]")
-    g.add_argument("--delay", type=float, default=0.0, help="actuation delay [s], whole periods [0]")
+    g.add_argument("--delay", type=float, default=0.0,
+                   help="actuation delay [s]: the command acts from t_k + delay (the HIL uses 405e-6) [0]")
     g.add_argument("--sensing", default="measured", metavar="MODE",
                    help="measured (real sensors + estimators) or ideal (true absolute motion) [measured]")
     g.add_argument("--damper", default="table2", help="damper preset name or JSON file [table2]")
     g.add_argument("--tau", type=float, default=None, help="current-driver time constant [s] [preset: 0]")
     g.add_argument("--end-stops", action="store_true", help="enable the seat's end stops")
+    g.add_argument("--frames", action="store_true",
+                   help="firmware controllers see sensors and send commands at the HIL's CAN frame resolution")
     g.add_argument("--settle", type=float, default=None,
                    help="start-up time left out of the metrics [s] [min(1, duration/4)]")
 
@@ -41,7 +44,7 @@ def scenario_from_args(a):
     return Scenario(input=a.input, road=a.road, speed=a.speed, floor_class=a.floor_class,
                     duration=a.duration, fs=a.fs, road_fs=a.road_fs, mass=a.mass, seeds=a.seeds,
                     seed=a.seed, delay=a.delay, sensing=a.sensing, damper=a.damper, tau=a.tau,
-                    end_stops=a.end_stops, settle=a.settle).validate()
+                    end_stops=a.end_stops, frames=a.frames, settle=a.settle).validate()
 
 
 def add_parser(sub) -> None:
