@@ -104,9 +104,9 @@ class PlantNode:
             m = self.bus.recv(wait)
             if m is None:
                 break
-            wait = 0.0  # after the first frame, take what is already queued
             if m.arbitration_id != cid:
-                continue
+                continue  # a STATUS frame: keep waiting for this period's command
+            wait = 0.0  # after the command, take only what is already queued
             got_any = True
             st = self.rx.check(bytes(m.data))
             self.outcomes[st.name] = self.outcomes.get(st.name, 0) + 1
@@ -151,9 +151,14 @@ class EcuNode:
         self.outcomes: dict[str, dict[str, int]] = {"SENSOR": {}, "FORCE": {}}
         self.last_status = {"SENSOR": e2e.E2EStatus.NO_NEW_DATA, "FORCE": e2e.E2EStatus.NO_NEW_DATA}
         self.ids = {frames.message(n).frame_id: n for n in ("SENSOR", "FORCE")}
+        self.last_t = 0.0
 
-    def poll(self, timeout: float, t: float):
-        """Take this period's SENSOR and FORCE frames (or time out), run the controller, send CURRENT."""
+    def poll(self, timeout: float, t: float | None = None, respond_if_silent: bool = True):
+        """Take this period's SENSOR and FORCE frames (or time out), run the controller, send CURRENT.
+
+        ``t`` is the simulated time stamped on the frames sent (None: the SENSOR frame's own
+        timestamp). With ``respond_if_silent=False`` nothing is done and None returned when no frame
+        arrived at all (an ECU process waiting for a plant)."""
         seen = {"SENSOR": False, "FORCE": False}
         usable = {"SENSOR": False, "FORCE": False}
         wait = timeout
@@ -165,6 +170,7 @@ class EcuNode:
             if name is None:
                 continue
             seen[name] = True
+            self.last_t = m.timestamp
             st = self.rx[name].check(bytes(m.data))
             self.last_status[name] = st
             self.outcomes[name][st.name] = self.outcomes[name].get(st.name, 0) + 1
@@ -173,6 +179,10 @@ class EcuNode:
                 usable[name] = True
             # once both frames of this period are in, take only what is already queued
             wait = 0.0 if (seen["SENSOR"] and seen["FORCE"]) else timeout
+        if not respond_if_silent and not (seen["SENSOR"] or seen["FORCE"]):
+            return None
+        if t is None:
+            t = self.last_t
         for name in ("SENSOR", "FORCE"):
             if not seen[name]:
                 st = self.rx[name].check(None)

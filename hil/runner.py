@@ -79,6 +79,75 @@ def tx_delay(bitrate: float, n_frames: int = 3) -> float:
     return n_frames * busload.frame_bits(8) / bitrate
 
 
+def _check_controller(controller: str):
+    if controller not in ("fw-adrc", "fw-adrc-table3", "fw-pid", "fw-passive", "fw-adrc-anfis",
+                          "fw-adrc-table3-anfis"):
+        raise ValueError(f"the HIL ECU runs a firmware controller (fw-*), got {controller!r}")
+
+
+def run_ecu(sc: Scenario, controller: str, interface: str, channel: str, bitrate: float = 1e6,
+            status_rate: float = 10.0, idle_timeout: float = 3.0, first_timeout: float = 30.0) -> dict:
+    """The ECU node on its own (a process of its own): answers every SENSOR/FORCE pair until the bus
+    is silent for ``idle_timeout`` seconds (``first_timeout`` before the first frame)."""
+    _check_controller(controller)
+    ctx = sc.context()
+    ctrl = FirmwareController(controller)
+    ctrl.reset(ctx)
+    log = FrameLog()
+    bus = open_bus(interface, channel, bitrate)
+    en = EcuNode(bus, ctrl, sc, log, status_every=int(round(sc.fs / status_rate)))
+    # start the ECU first: the plant's first frames are lost if nobody listens yet
+    print(f"mrseat hil ecu: listening on {interface} {channel}", flush=True)
+    periods = 0
+    t0 = time.perf_counter()
+    try:
+        while True:
+            cmd = en.poll(first_timeout if periods == 0 else idle_timeout, respond_if_silent=False)
+            if cmd is None:
+                break
+            periods += 1
+    finally:
+        bus.shutdown()
+    return {"periods": periods, "frames_sent": log.total, "e2e_ecu": en.outcomes,
+            "wall_s": time.perf_counter() - t0}
+
+
+def run_plant(sc: Scenario, interface: str, channel: str, bitrate: float = 1e6, log_path: Path | None = None,
+              log_format: str = "blf", reply_timeout: float = 2.0, seed: int | None = None) -> "HILResult":
+    """The plant node on its own (a process of its own), lock-step with an ECU on the same bus."""
+    sc.validate()
+    seed = sc.seed if seed is None else seed
+    ctx = sc.context()
+    plant = Plant(sc.excitation(seed), ctx.seat, ctx.damper)
+    writer = writer_for(log_path, log_format) if log_path is not None else None
+    log = FrameLog(writer)
+    bus = open_bus(interface, channel, bitrate)
+    pn = PlantNode(bus, plant, sc, tx_delay(bitrate), log)
+    n = min(int(round(sc.duration * sc.fs)), int(np.floor(plant.t_end * sc.fs + 1e-6)))
+    outs = [None] * n
+    plant_safe = np.zeros(n, np.int64)
+    t0 = time.perf_counter()
+    try:
+        for k in range(n):
+            pn.send()
+            i = pn.receive(reply_timeout)
+            plant_safe[k] = pn.applied_safe
+            outs[k] = pn.step(i)
+    finally:
+        bus.shutdown()
+        if writer is not None:
+            writer.stop()
+    from ..controllers import Command
+    from ..simulate import _history
+
+    hist = _history(outs, [Command(float("nan"))] * n, n)
+    hist["plant_safe"] = plant_safe
+    stats = {"bus": {"interface": interface, "channel": channel, "bitrate": bitrate},
+             "frames_sent_by_plant": log.total, "e2e_plant": pn.outcomes, "wall_s": time.perf_counter() - t0,
+             "tx_delay_s": tx_delay(bitrate), "timing": "lock-step (simulated time), separate processes"}
+    return HILResult(hist, stats)
+
+
 @dataclass
 class HILResult:
     history: dict
@@ -105,9 +174,7 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     SENSOR and FORCE at the plant, CURRENT and STATUS at the ECU.
     """
     sc.validate()
-    if controller not in ("fw-adrc", "fw-adrc-table3", "fw-pid", "fw-passive", "fw-adrc-anfis",
-                          "fw-adrc-table3-anfis"):
-        raise ValueError(f"the HIL ECU runs a firmware controller (fw-*), got {controller!r}")
+    _check_controller(controller)
     schedule = busload.hil_schedule(sc.fs, status_rate)
     load = busload.check(schedule, bitrate)  # refuses a schedule that does not fit
     iface, chan = resolve_bus(bus, interface, channel)

@@ -7,9 +7,10 @@
 Lock-step over one python-can bus (see mrseat.hil.runner). Writes the same
 report as ``mrseat simulate`` (results.json, table.txt) plus hil.json (bus,
 frame counts, E2E outcomes, bus load scheduled and measured) and the frame log.
-``--fault`` injects seeded faults (mrseat.hil.faults). The nodes as separate
-processes (``mrseat hil plant`` / ``mrseat hil ecu``) and the real-time mode
-are not built yet (issue 4).
+``--fault`` injects seeded faults (mrseat.hil.faults). ``mrseat hil plant`` and
+``mrseat hil ecu`` run the nodes as separate processes on a bus that crosses
+processes (SocketCAN, or python-can-remote bound to 127.0.0.1). The real-time
+mode is not built yet (issue 4).
 """
 from __future__ import annotations
 
@@ -39,6 +40,81 @@ def add_parser(sub) -> None:
     r.add_argument("--fault-seed", type=int, default=0, help="seed of the fault probabilities [0]")
     r.add_argument("--out", type=Path, default=Path("hil-results"), help="output folder [hil-results]")
     r.set_defaults(func=run)
+    pl = h.add_parser("plant", help="the plant node alone (lock-step with an ECU on the same bus)")
+    add_scenario_options(pl)
+    _bus_options(pl)
+    pl.add_argument("--log-format", default="blf", choices=("blf", "asc", "log"), help="frame log format [blf]")
+    pl.add_argument("--reply-timeout", type=float, default=2.0, help="wait for the ECU's reply each period [s] [2]")
+    pl.add_argument("--out", type=Path, default=Path("hil-plant"), help="output folder [hil-plant]")
+    pl.set_defaults(func=run_plant_cmd)
+    ec = h.add_parser("ecu", help="the ECU node alone (answers until the bus is silent)")
+    add_scenario_options(ec)
+    _bus_options(ec)
+    ec.add_argument("--controller", default="fw-adrc", help="the firmware controller [fw-adrc]")
+    ec.add_argument("--status-rate", type=float, default=10.0, help="STATUS frame rate [Hz] [10]")
+    ec.add_argument("--idle-timeout", type=float, default=3.0, help="stop after this long without frames [s] [3]")
+    ec.set_defaults(func=run_ecu_cmd)
+
+
+def _bus_options(p):
+    p.add_argument("--bus", default="auto", help="auto (vcan0 if up), socketcan, or name --interface")
+    p.add_argument("--interface", default=None, help="python-can interface (socketcan, remote, pcan, kvaser, ...)")
+    p.add_argument("--channel", default=None, help="its channel (vcan0, ws://127.0.0.1:54701/, ...)")
+    p.add_argument("--bitrate", type=float, default=1e6, help="bit rate [bit/s] [1000000]")
+
+
+def _process_bus(a):
+    from ..hil.runner import BusError, resolve_bus
+
+    iface, chan = resolve_bus(a.bus, a.interface, a.channel)
+    if iface == "virtual":
+        raise BusError("a node on its own needs a bus that crosses processes: --interface socketcan --channel "
+                       "vcan0, or --interface remote --channel ws://127.0.0.1:PORT/ with a python-can-remote "
+                       "server (python -m can_remote -i virtual -H 127.0.0.1 -p PORT); the in-process virtual "
+                       "bus only works for 'mrseat hil run'")
+    return iface, chan
+
+
+def run_plant_cmd(a) -> int:
+    import numpy as np
+
+    from .. import report
+    from ..hil.runner import BusError, LOG_FORMATS, run_plant, tx_delay
+    from ..simulate import evaluate_run
+    from .simulate import prepare_out, scenario_from_args
+
+    sc = scenario_from_args(a)
+    try:
+        iface, chan = _process_bus(a)
+        prepare_out(a.out)
+        log_path = a.out / f"frames{LOG_FORMATS[a.log_format]}"
+        res = run_plant(sc, iface, chan, a.bitrate, log_path, a.log_format, a.reply_timeout)
+    except BusError as exc:
+        raise ValueError(str(exc)) from None
+    sc.frames, sc.delay = True, tx_delay(a.bitrate)
+    m = evaluate_run(sc, res.history)
+    results = {"hil-plant": {k: {"mean": v, "sd": 0.0, "values": [v]} for k, v in m.items()}}
+    report.write_json(a.out / "results.json", sc.to_dict(), results, {"hil-plant": {"hil": True}})
+    (a.out / "hil.json").write_text(json.dumps(res.stats, indent=2) + "\n")
+    np.savez(a.out / "history.npz", **{k: v for k, v in res.history.items()})
+    print(f"mrseat hil plant: {len(res.history['t'])} periods over {iface} {chan}; E2E at the plant: "
+          f"{res.stats['e2e_plant']}; wall {res.stats['wall_s']:.2f} s; wrote {a.out}/")
+    return 0
+
+
+def run_ecu_cmd(a) -> int:
+    from ..hil.runner import BusError, run_ecu
+    from .simulate import scenario_from_args
+
+    sc = scenario_from_args(a)
+    try:
+        iface, chan = _process_bus(a)
+        st = run_ecu(sc, a.controller, iface, chan, a.bitrate, a.status_rate, a.idle_timeout)
+    except BusError as exc:
+        raise ValueError(str(exc)) from None
+    print(f"mrseat hil ecu: {a.controller}, {st['periods']} periods answered, {st['frames_sent']} frames sent; "
+          f"E2E: {st['e2e_ecu']}; wall {st['wall_s']:.2f} s")
+    return 0
 
 
 def run(a) -> int:
