@@ -245,3 +245,99 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
                     "injected": f.injected} for f in (faults or [])],
     }
     return HILResult(hist, stats)
+
+
+def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", interface: str | None = None,
+                 channel: str | None = None, bitrate: float = 1e6, status_rate: float = 10.0,
+                 log_path: Path | None = None, log_format: str = "blf", seed: int | None = None) -> HILResult:
+    """Real-time mode: wall-clock periods, the ECU answering in its own thread.
+
+    Each period the plant node sends at its scheduled wall-clock time, waits for
+    the command until the period ends (a missed deadline otherwise: it applies
+    its fall-back), and steps. Reported: the command latency (send -> reply)
+    p50 / p99 / max, missed deadlines, and the send-time jitter against the
+    schedule. Not deterministic: the numbers depend on the machine.
+    """
+    import threading
+
+    sc.validate()
+    _check_controller(controller)
+    load = busload.check(busload.hil_schedule(sc.fs, status_rate), bitrate)
+    iface, chan = resolve_bus(bus, interface, channel)
+    seed = sc.seed if seed is None else seed
+    ctx = sc.context()
+    plant = Plant(sc.excitation(seed), ctx.seat, ctx.damper)
+    ctrl = FirmwareController(controller)
+    ctrl.reset(ctx)
+    writer = writer_for(log_path, log_format) if log_path is not None else None
+    lock = threading.Lock()
+    log_inner = FrameLog(writer)
+
+    def log(msg):
+        with lock:
+            log_inner(msg)
+
+    b_plant = open_bus(iface, chan, bitrate)
+    b_ecu = open_bus(iface, chan, bitrate)
+    pn = PlantNode(b_plant, plant, sc, tx_delay(bitrate), log)
+    en = EcuNode(b_ecu, ctrl, sc, log, status_every=int(round(sc.fs / status_rate)))
+    stop = threading.Event()
+
+    def ecu_loop():
+        while not stop.is_set():
+            en.poll(0.05, respond_if_silent=False)
+
+    th = threading.Thread(target=ecu_loop, name="mrseat-ecu", daemon=True)
+    th.start()
+    n = min(int(round(sc.duration * sc.fs)), int(np.floor(plant.t_end * sc.fs + 1e-6)))
+    T = 1.0 / sc.fs
+    outs = [None] * n
+    lat = np.full(n, np.nan)
+    jitter = np.zeros(n)
+    missed = 0
+    t0 = time.perf_counter() + 0.01
+    try:
+        for k in range(n):
+            due = t0 + k * T
+            while True:  # sleep most of the way, spin the rest
+                rem = due - time.perf_counter()
+                if rem <= 0:
+                    break
+                if rem > 0.002:
+                    time.sleep(rem - 0.001)
+            ts = time.perf_counter()
+            jitter[k] = ts - due
+            pn.send()
+            i = pn.receive(max(0.0, due + T - time.perf_counter()))
+            tr = time.perf_counter()
+            if pn.missing == 0:
+                lat[k] = tr - ts
+            else:
+                missed += 1
+            outs[k] = pn.step(i)
+    finally:
+        stop.set()
+        th.join(timeout=2)
+        b_plant.shutdown()
+        b_ecu.shutdown()
+        if writer is not None:
+            writer.stop()
+    from ..controllers import Command
+    from ..simulate import _history
+
+    hist = _history(outs, [Command(float("nan"))] * n, n)
+    ok = lat[np.isfinite(lat)]
+    q = (lambda p: float(np.percentile(ok, p) * 1e6)) if len(ok) else (lambda p: float("nan"))  # noqa: E731
+    stats = {
+        "bus": {"interface": iface, "channel": chan, "bitrate": bitrate},
+        "timing": "real time (wall clock)",
+        "period_us": T * 1e6,
+        "latency_us": {"p50": q(50), "p99": q(99), "max": float(np.max(ok) * 1e6) if len(ok) else float("nan")},
+        "missed_deadlines": missed,
+        "jitter_us": {"rms": float(np.sqrt(np.mean(jitter**2)) * 1e6), "max": float(np.max(np.abs(jitter)) * 1e6)},
+        "frames_total": log_inner.total,
+        "bus_load_scheduled": load,
+        "e2e_ecu": en.outcomes,
+        "e2e_plant": pn.outcomes,
+    }
+    return HILResult(hist, stats)

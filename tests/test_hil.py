@@ -88,3 +88,15 @@ def test_cli_hil_numbers_equal_simulate_numbers(tmp_path):
     a = json.loads((tmp_path / "hil" / "results.json").read_text())["results"]["fw-adrc"]
     b = json.loads((tmp_path / "sim" / "results.json").read_text())["results"]["fw-adrc"]
     assert {k: v["mean"] for k, v in a.items()} == {k: v["mean"] for k, v in b.items()}
+
+
+def test_realtime_mode_reports_timing(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "mrseat", "hil", "run", "--bus", "virtual", "--realtime",
+                        "--fs", "1000", "--duration", "0.5", "--out", str(tmp_path)], capture_output=True, text=True,
+                       timeout=60)
+    assert r.returncode == 0, r.stderr
+    st = json.loads((tmp_path / "hil.json").read_text())
+    lat = st["latency_us"]
+    assert 0 < lat["p50"] <= lat["p99"] <= lat["max"]  # figures depend on the machine; only their sanity is tested
+    assert 0 <= st["missed_deadlines"] < 500 and st["frames_total"] > 1000
+    assert "command latency p50" in r.stdout

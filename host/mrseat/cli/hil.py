@@ -9,8 +9,8 @@ report as ``mrseat simulate`` (results.json, table.txt) plus hil.json (bus,
 frame counts, E2E outcomes, bus load scheduled and measured) and the frame log.
 ``--fault`` injects seeded faults (mrseat.hil.faults). ``mrseat hil plant`` and
 ``mrseat hil ecu`` run the nodes as separate processes on a bus that crosses
-processes (SocketCAN, or python-can-remote bound to 127.0.0.1). The real-time
-mode is not built yet (issue 4).
+processes (SocketCAN, or python-can-remote bound to 127.0.0.1). ``--realtime``
+runs wall-clock periods and reports latency, missed deadlines and jitter.
 """
 from __future__ import annotations
 
@@ -38,6 +38,8 @@ def add_parser(sub) -> None:
                    help="inject a fault (repeatable): drop, delay, duplicate, corrupt, stuck, wrong_id, silence; "
                         "e.g. silence:SENSOR:5 or drop:CURRENT:2:4:0.1")
     r.add_argument("--fault-seed", type=int, default=0, help="seed of the fault probabilities [0]")
+    r.add_argument("--realtime", action="store_true",
+                   help="wall-clock periods (ECU in its own thread): latency, missed deadlines, jitter")
     r.add_argument("--out", type=Path, default=Path("hil-results"), help="output folder [hil-results]")
     r.set_defaults(func=run)
     pl = h.add_parser("plant", help="the plant node alone (lock-step with an ECU on the same bus)")
@@ -73,6 +75,26 @@ def _process_bus(a):
                        "server (python -m can_remote -i virtual -H 127.0.0.1 -p PORT); the in-process virtual "
                        "bus only works for 'mrseat hil run'")
     return iface, chan
+
+
+def _report_realtime(a, sc, res) -> int:
+    from .. import report
+    from ..simulate import evaluate_run
+
+    m = evaluate_run(sc, res.history)
+    results = {a.controller: {k: {"mean": v, "sd": 0.0, "values": [v]} for k, v in m.items()}}
+    report.write_json(a.out / "results.json", sc.to_dict(), results, {a.controller: {"hil": True, "realtime": True}})
+    (a.out / "hil.json").write_text(json.dumps(res.stats, indent=2) + "\n")
+    st = res.stats
+    text = (f"mrseat hil run --realtime: {a.controller} over {st['bus']['interface']}, {sc.duration:g} s at "
+            f"{sc.fs:g} Hz (period {st['period_us']:.0f} us)\n"
+            f"command latency p50 {st['latency_us']['p50']:.0f} us, p99 {st['latency_us']['p99']:.0f} us, "
+            f"max {st['latency_us']['max']:.0f} us; missed deadlines {st['missed_deadlines']}; send jitter rms "
+            f"{st['jitter_us']['rms']:.0f} us, max {st['jitter_us']['max']:.0f} us; frames {st['frames_total']}\n\n"
+            + report.format_table(results) + "\n")
+    print(text)
+    (a.out / "table.txt").write_text(text)
+    return 0
 
 
 def run_plant_cmd(a) -> int:
@@ -128,15 +150,24 @@ def run(a) -> int:
     if sc.seeds != 1:
         raise ValueError("the HIL runs one seed at a time (--seeds 1); use --seed to choose it")
     from ..hil.faults import Fault
+    from ..hil.runner import run_realtime
 
     faults = [Fault.parse(f) for f in a.fault]
+    if a.realtime and faults:
+        raise ValueError("--fault works in lock-step only (drop --realtime)")
     prepare_out(a.out)
     log_path = a.out / f"frames{LOG_FORMATS[a.log_format]}"
     try:
-        res = run_lockstep(sc, a.controller, a.bus, a.interface, a.channel, a.bitrate, a.status_rate,
-                           log_path, a.log_format, faults=faults, fault_seed=a.fault_seed)
+        if a.realtime:
+            res = run_realtime(sc, a.controller, a.bus, a.interface, a.channel, a.bitrate, a.status_rate,
+                               log_path, a.log_format)
+        else:
+            res = run_lockstep(sc, a.controller, a.bus, a.interface, a.channel, a.bitrate, a.status_rate,
+                               log_path, a.log_format, faults=faults, fault_seed=a.fault_seed)
     except (BusError, ScheduleError) as exc:
         raise ValueError(str(exc)) from None
+    if a.realtime:
+        return _report_realtime(a, sc, res)
     sc.frames = True
     sc.delay = tx_delay(a.bitrate)
     m = evaluate_run(sc, res.history)
