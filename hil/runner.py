@@ -164,6 +164,21 @@ def writer_for(path: Path, fmt: str):
     raise ValueError(f"unknown log format {fmt!r}; use blf, asc or log")
 
 
+def _setup(sc, controller, bus, interface, channel, bitrate, status_rate, log_path, log_format, seed):
+    """What both in-process modes need: the schedule check, the bus names, plant, controller, log writer."""
+    sc.validate()
+    _check_controller(controller)
+    load = busload.check(busload.hil_schedule(sc.fs, status_rate), bitrate)  # refuses what does not fit
+    iface, chan = resolve_bus(bus, interface, channel)
+    seed = sc.seed if seed is None else seed
+    ctx = sc.context()
+    plant = Plant(sc.excitation(seed), ctx.seat, ctx.damper)
+    ctrl = FirmwareController(controller)
+    ctrl.reset(ctx)
+    writer = writer_for(log_path, log_format) if log_path is not None else None
+    return load, iface, chan, plant, ctrl, writer
+
+
 def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", interface: str | None = None,
                  channel: str | None = None, bitrate: float = 1e6, status_rate: float = 10.0,
                  log_path: Path | None = None, log_format: str = "blf", seed: int | None = None,
@@ -173,17 +188,8 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     ``faults`` (:class:`mrseat.hil.faults.Fault`) act on the frames their sender puts on the bus:
     SENSOR and FORCE at the plant, CURRENT and STATUS at the ECU.
     """
-    sc.validate()
-    _check_controller(controller)
-    schedule = busload.hil_schedule(sc.fs, status_rate)
-    load = busload.check(schedule, bitrate)  # refuses a schedule that does not fit
-    iface, chan = resolve_bus(bus, interface, channel)
-    seed = sc.seed if seed is None else seed
-    ctx = sc.context()
-    plant = Plant(sc.excitation(seed), ctx.seat, ctx.damper)
-    ctrl = FirmwareController(controller)
-    ctrl.reset(ctx)
-    writer = writer_for(log_path, log_format) if log_path is not None else None
+    load, iface, chan, plant, ctrl, writer = _setup(sc, controller, bus, interface, channel, bitrate,
+                                                    status_rate, log_path, log_format, seed)
     log = FrameLog(writer)
     b_plant = open_bus(iface, chan, bitrate)
     try:
@@ -260,16 +266,8 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     """
     import threading
 
-    sc.validate()
-    _check_controller(controller)
-    load = busload.check(busload.hil_schedule(sc.fs, status_rate), bitrate)
-    iface, chan = resolve_bus(bus, interface, channel)
-    seed = sc.seed if seed is None else seed
-    ctx = sc.context()
-    plant = Plant(sc.excitation(seed), ctx.seat, ctx.damper)
-    ctrl = FirmwareController(controller)
-    ctrl.reset(ctx)
-    writer = writer_for(log_path, log_format) if log_path is not None else None
+    load, iface, chan, plant, ctrl, writer = _setup(sc, controller, bus, interface, channel, bitrate,
+                                                    status_rate, log_path, log_format, seed)
     lock = threading.Lock()
     log_inner = FrameLog(writer)
 
