@@ -6,10 +6,11 @@ Both talk only through CAN frames (:mod:`.frames`), E2E-protected (:mod:`.e2e`):
   applies it after the frame transmission time, and applies its own safe
   current when commands are invalid or missing for more than
   ``timeout_periods``;
-- :class:`EcuNode` receives SENSOR and FORCE, runs the C firmware controller
-  (through cffi) on what it decoded -- an invalid or missing frame makes the
-  sample stale, so the firmware's supervisor takes it to fail-safe -- and
-  sends CURRENT each period and STATUS at a lower rate.
+- :class:`EcuNode` is the firmware's CAN side (``firmware/src/canio.c``: E2E,
+  the generated frame codec, conversions to the firmware formats) and its
+  controller, through cffi -- an invalid or missing frame makes the sample
+  stale, so the supervisor takes it to fail-safe -- and sends CURRENT each
+  period and STATUS at a lower rate.
 
 Timing is the caller's: the lock-step runner (:mod:`.runner`) calls the nodes
 in turn with simulated time; a node on its own blocks on the bus.
@@ -138,20 +139,27 @@ class PlantNode:
 
 
 class EcuNode:
-    """The ECU: the C firmware controller behind the CAN frames."""
+    """The ECU: ``firmware/src/canio.c`` (frames, E2E, conversions) and the C controller, through cffi."""
 
-    def __init__(self, bus, controller: FirmwareController, sc: Scenario, log: FrameLog, status_every: int = 200):
+    def __init__(self, bus, controller: FirmwareController, sc: Scenario, log: FrameLog, status_every: int = 200,
+                 max_delta: int = 2):
+        from ..firmware import ffi, lib
+
+        self.ffi, self.lib = ffi, lib
         self.bus, self.ctrl, self.log = bus, controller, log
         self.status_every = max(1, int(status_every))
-        self.rx = {n: e2e.Receiver(frames.message(n).frame_id) for n in ("SENSOR", "FORCE")}
-        self.last = {"SENSOR": None, "FORCE": None}
-        self.age = 0
+        self.io = ffi.new("mrs_canio_t *")
+        lib.mrs_canio_init(self.io, max_delta)
+        self.sens = ffi.new("mrs_sensors_t *")
+        self.buf = ffi.new("uint8_t[8]")
         self.k = 0
-        self.ctr = {"CURRENT": 0, "STATUS": 0}
         self.outcomes: dict[str, dict[str, int]] = {"SENSOR": {}, "FORCE": {}}
-        self.last_status = {"SENSOR": e2e.E2EStatus.NO_NEW_DATA, "FORCE": e2e.E2EStatus.NO_NEW_DATA}
         self.ids = {frames.message(n).frame_id: n for n in ("SENSOR", "FORCE")}
         self.last_t = 0.0
+
+    def _count(self, name, st):
+        key = e2e.E2EStatus(int(st)).name
+        self.outcomes[name][key] = self.outcomes[name].get(key, 0) + 1
 
     def poll(self, timeout: float, t: float | None = None, respond_if_silent: bool = True):
         """Take this period's SENSOR and FORCE frames (or time out), run the controller, send CURRENT.
@@ -159,8 +167,8 @@ class EcuNode:
         ``t`` is the simulated time stamped on the frames sent (None: the SENSOR frame's own
         timestamp). With ``respond_if_silent=False`` nothing is done and None returned when no frame
         arrived at all (an ECU process waiting for a plant)."""
+        ffi, lib = self.ffi, self.lib
         seen = {"SENSOR": False, "FORCE": False}
-        usable = {"SENSOR": False, "FORCE": False}
         wait = timeout
         while True:
             m = self.bus.recv(wait)
@@ -171,12 +179,8 @@ class EcuNode:
                 continue
             seen[name] = True
             self.last_t = m.timestamp
-            st = self.rx[name].check(bytes(m.data))
-            self.last_status[name] = st
-            self.outcomes[name][st.name] = self.outcomes[name].get(st.name, 0) + 1
-            if st.usable:
-                self.last[name] = frames.decode(name, bytes(m.data))
-                usable[name] = True
+            data = bytes(m.data).ljust(8, b"\0")[:8]
+            self._count(name, lib.mrs_canio_rx_frame(self.io, m.arbitration_id, data))
             # once both frames of this period are in, take only what is already queued
             wait = 0.0 if (seen["SENSOR"] and seen["FORCE"]) else timeout
         if not respond_if_silent and not (seen["SENSOR"] or seen["FORCE"]):
@@ -185,32 +189,23 @@ class EcuNode:
             t = self.last_t
         for name in ("SENSOR", "FORCE"):
             if not seen[name]:
-                st = self.rx[name].check(None)
-                self.last_status[name] = st
-                self.outcomes[name][st.name] = self.outcomes[name].get(st.name, 0) + 1
-        fresh = usable["SENSOR"] and usable["FORCE"]
-        self.age = 0 if fresh else min(self.age + 1, 0xFFFF)
-        if self.last["SENSOR"] is None or self.last["FORCE"] is None:
-            sensor = {"X_rel": 0.0, "V_rel": 0.0, "A_seat": 0.0}
-            force = {"Force": 0.0, "A_floor": 0.0}
-            age = 0xFFFF
-        else:
-            sensor, force, age = self.last["SENSOR"], self.last["FORCE"], self.age
-        cmd = self.ctrl.step_frames(sensor, force, sample_age=age)
-        faults, state = self.ctrl.last_status
+                self._count(name, e2e.E2EStatus.NO_NEW_DATA)
+        lib.mrs_canio_sample(self.io, self.sens)
+        cur, f_dem, f_des, faults, state = self.ctrl.fw.step_struct(self.sens)
+        self.ctrl.last_status = (faults, state)
         mode = 1 if state == 1 else 2
-        data, self.ctr["CURRENT"] = frames.encode("CURRENT", {"I_cmd": cmd.current, "Mode": mode},
-                                                  self.ctr["CURRENT"])
+        lib.mrs_canio_current_frame(self.io, cur, mode, self.buf)
+        data = bytes(ffi.buffer(self.buf, 8))
         m = _msg("CURRENT", data, t)
         self.bus.send(m)
         self.log(m)
         if self.k % self.status_every == 0:
-            lost = self.rx["SENSOR"].lost + self.rx["FORCE"].lost
-            data, self.ctr["STATUS"] = frames.encode("STATUS", {
-                "State": state, "Faults": faults, "E2E_Sensor": int(self.last_status["SENSOR"]),
-                "E2E_Force": int(self.last_status["FORCE"]), "Lost_frames": min(lost, 0xFFFF)}, self.ctr["STATUS"])
-            ms = _msg("STATUS", data, t)
+            lib.mrs_canio_status_frame(self.io, self.ctrl.fw._out, self.buf)
+            ms = _msg("STATUS", bytes(ffi.buffer(self.buf, 8)), t)
             self.bus.send(ms)
             self.log(ms)
         self.k += 1
-        return cmd
+        i_cmd = frames.decode("CURRENT", data)["I_cmd"]
+        from ..controllers import Command
+
+        return Command(i_cmd, demand=f_dem / 2.0**16, desired=f_des / 2.0**16)

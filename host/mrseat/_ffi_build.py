@@ -140,6 +140,42 @@ void mrs_e2e_rx_init(mrs_e2e_rx_t *s, uint8_t max_delta);
 mrs_e2e_status_t mrs_e2e_p01_check(mrs_e2e_rx_t *s, const uint8_t *frame, size_t len, uint16_t data_id,
                                    bool new_data);
 
+/* controller.h types first (canio.h uses them) */
+typedef struct {
+    int32_t x_rel; int32_t v_rel; int32_t a_seat; int32_t a_floor; int32_t force;
+    uint16_t sample_age; uint16_t cmd_age; bool enable;
+} mrs_sensors_t;
+typedef struct { int32_t current; int32_t f_demand; int32_t f_desired; uint16_t faults; uint8_t state; } mrs_output_t;
+
+/* generated/mrs_frames.h */
+typedef struct { uint32_t e2e_crc; uint32_t e2e_counter; int32_t x_rel; int32_t v_rel; int32_t a_seat; } mrs_frame_sensor_t;
+typedef struct { uint32_t e2e_crc; uint32_t e2e_counter; int32_t force; int32_t a_floor; uint32_t i_meas; } mrs_frame_force_t;
+typedef struct { uint32_t e2e_crc; uint32_t e2e_counter; uint32_t mode; uint32_t i_cmd; } mrs_frame_current_t;
+typedef struct {
+    uint32_t e2e_crc; uint32_t e2e_counter; uint32_t state; uint32_t faults; uint32_t e2e_sensor; uint32_t e2e_force;
+    uint32_t lost_frames;
+} mrs_frame_status_t;
+void mrs_frame_sensor_pack(uint8_t dst[8], const mrs_frame_sensor_t *src);
+void mrs_frame_sensor_unpack(mrs_frame_sensor_t *dst, const uint8_t src[8]);
+void mrs_frame_force_pack(uint8_t dst[8], const mrs_frame_force_t *src);
+void mrs_frame_force_unpack(mrs_frame_force_t *dst, const uint8_t src[8]);
+void mrs_frame_current_pack(uint8_t dst[8], const mrs_frame_current_t *src);
+void mrs_frame_current_unpack(mrs_frame_current_t *dst, const uint8_t src[8]);
+void mrs_frame_status_pack(uint8_t dst[8], const mrs_frame_status_t *src);
+void mrs_frame_status_unpack(mrs_frame_status_t *dst, const uint8_t src[8]);
+
+/* canio.h */
+typedef struct {
+    mrs_e2e_rx_t rx_sensor; mrs_e2e_rx_t rx_force; mrs_sensors_t last; bool fresh_sensor; bool fresh_force;
+    bool seen_sensor; bool seen_force; bool have_sensor; bool have_force; uint16_t age; uint8_t ctr_current;
+    uint8_t ctr_status; mrs_e2e_status_t st_sensor; mrs_e2e_status_t st_force;
+} mrs_canio_t;
+void mrs_canio_init(mrs_canio_t *io, uint8_t max_delta);
+mrs_e2e_status_t mrs_canio_rx_frame(mrs_canio_t *io, uint32_t id, const uint8_t data[8]);
+void mrs_canio_sample(mrs_canio_t *io, mrs_sensors_t *out);
+void mrs_canio_current_frame(mrs_canio_t *io, int32_t current_q16, uint8_t mode, uint8_t out[8]);
+void mrs_canio_status_frame(mrs_canio_t *io, const mrs_output_t *o, uint8_t out[8]);
+
 /* controller.h */
 typedef enum { MRS_OK = 0, MRS_ERR_NULL = 1, MRS_ERR_CONFIG = 2 } mrs_status_t;
 #define MRS_LAW_PASSIVE ...
@@ -147,11 +183,6 @@ typedef enum { MRS_OK = 0, MRS_ERR_NULL = 1, MRS_ERR_CONFIG = 2 } mrs_status_t;
 #define MRS_LAW_PID ...
 #define MRS_INVERSE_ANALYTIC ...
 #define MRS_INVERSE_ANFIS ...
-typedef struct {
-    int32_t x_rel; int32_t v_rel; int32_t a_seat; int32_t a_floor; int32_t force;
-    uint16_t sample_age; uint16_t cmd_age; bool enable;
-} mrs_sensors_t;
-typedef struct { int32_t current; int32_t f_demand; int32_t f_desired; uint16_t faults; uint8_t state; } mrs_output_t;
 typedef struct {
     uint8_t law; uint8_t inverse; int32_t passive_current;
     mrs_adrc_coeffs_t adrc; mrs_pid_coeffs_t pid; mrs_absmotion_coeffs_t est; mrs_hyst_coeffs_t hyst;
@@ -190,6 +221,8 @@ SOURCE = r"""
 #include "mrs/controller.h"
 #include "mrs/anfis.h"
 #include "mrs/e2e.h"
+#include "mrs/canio.h"
+#include "mrs_frames.h"
 #include "mrs_anfis_model.h"
 #include "batch.h"
 

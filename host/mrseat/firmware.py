@@ -233,6 +233,12 @@ class Controller:
     def supervisor(self):
         return self._c.sup
 
+    def step_struct(self, sensors):
+        """One step from an ``mrs_sensors_t *`` (as mrs_canio_sample fills it)."""
+        _check(lib.mrs_controller_step(self._c, sensors, self._out))
+        o = self._out
+        return o.current, o.f_demand, o.f_desired, o.faults, o.state
+
     def run(self, x_rel, v_rel, a_seat, a_floor, force, sample_age=None, cmd_age=None, enable=None):
         """Batch over arrays; returns a dict of int arrays (current, f_demand, f_desired, faults, state)."""
         cols = [_i32(a, n) for a, n in ((x_rel, "x_rel"), (v_rel, "v_rel"), (a_seat, "a_seat"),

@@ -12,6 +12,7 @@ the commanded current comes back as Q15.16 A.
 from __future__ import annotations
 
 from .. import coefdesign
+from .. import fixedpoint as _fx
 from .base import Command, ControlContext, Controller
 
 FW_NAMES = {  # name: (law, ADRC preset, inverse)
@@ -28,6 +29,24 @@ _SV = 2.0**coefdesign.VEL_FRAC
 _SA = 2.0**coefdesign.ACC_FRAC
 _SF = 2.0**coefdesign.FORCE_FRAC
 _INV_I = 1.0 / 2.0**coefdesign.CUR_FRAC
+
+
+_CONV = None
+
+
+def _frame_conversions():
+    """The generated frame-integer <-> firmware-format coefficients (as in mrs_frames.h)."""
+    global _CONV
+    if _CONV is None:
+        from ..hil import frames as fr
+        from ..tools.dbc_codegen import conversions
+
+        c = conversions(fr.database())
+        sig = fr.message("CURRENT").get_signal_by_name("I_cmd")
+        c["current"] = (c[("CURRENT", "I_cmd")][1], round(sig.minimum / sig.scale), round(sig.maximum / sig.scale),
+                        sig.scale)
+        _CONV = c
+    return _CONV
 
 
 def frame_values(s) -> dict:
@@ -70,25 +89,23 @@ class FirmwareController(Controller):
                                              _q(s.a_floor, _SA), _q(s.force, _SF))
         return Command(cur * _INV_I, demand=f_dem / _SF, desired=f_des / _SF)
 
-    def step_frames(self, sensor: dict, force: dict | None = None, sample_age: int = 0, cmd_age: int = 0,
-                    enable: bool = True) -> Command:
-        """One period from decoded frame values (what the HIL's ECU node receives).
-
-        ``sensor`` holds the SENSOR frame's physical values and, when ``force``
-        is None, the FORCE frame's too. The returned current is what the
-        CURRENT frame carries (its resolution applied)."""
+    def step_frames(self, values: dict) -> Command:
+        """One period as the HIL's ECU sees it: the SENSOR and FORCE frames' integers, converted to the
+        firmware formats as ``firmware/src/canio.c`` does (the bit-exact twin), and the command as
+        the CURRENT frame carries it."""
         from ..hil import frames as fr
 
-        f = sensor if force is None else force
-        if force is None:
-            sensor = fr.quantize("SENSOR", sensor)
-            f = fr.quantize("FORCE", f)
+        conv = _frame_conversions()
+        rs, rf = fr.to_raw("SENSOR", values), fr.to_raw("FORCE", values)
+        q = lambda raw, key: _fx.mul_shift_s32(raw, conv[key][0].m, conv[key][0].sh)  # noqa: E731
         cur, f_dem, f_des, faults, state = self._step(
-            _q(sensor["X_rel"], _SP), _q(sensor["V_rel"], _SV), _q(sensor["A_seat"], _SA),
-            _q(f["A_floor"], _SA), _q(f["Force"], _SF), sample_age, cmd_age, enable)
+            q(rs["X_rel"], ("SENSOR", "X_rel")), q(rs["V_rel"], ("SENSOR", "V_rel")),
+            q(rs["A_seat"], ("SENSOR", "A_seat")), q(rf["A_floor"], ("FORCE", "A_floor")),
+            q(rf["Force"], ("FORCE", "Force")))
         self.last_status = (faults, state)
-        i_cmd = fr.quantize("CURRENT", {"I_cmd": cur * _INV_I, "Mode": 1})["I_cmd"]
-        return Command(i_cmd, demand=f_dem / _SF, desired=f_des / _SF)
+        back, lo, hi, scale = conv["current"]
+        raw = _fx.clamp_s32(_fx.mul_shift_s32(cur, back.m, back.sh), lo, hi)
+        return Command(raw * scale, demand=f_dem / _SF, desired=f_des / _SF)
 
     def describe(self):
         return {"firmware": True, "law": self.law, "preset": self.preset, "inverse": self.inverse,

@@ -1,0 +1,104 @@
+/**
+ * @file canio.c
+ * @brief The ECU's CAN side; see canio.h.
+ */
+#include "mrs/canio.h"
+
+#include <string.h>
+
+#include "mrs/fixed.h"
+#include "mrs_frames.h"
+
+void mrs_canio_init(mrs_canio_t *io, uint8_t max_delta)
+{
+    (void)memset(io, 0, sizeof *io);
+    mrs_e2e_rx_init(&io->rx_sensor, max_delta);
+    mrs_e2e_rx_init(&io->rx_force, max_delta);
+    io->age = UINT16_MAX;
+    io->st_sensor = MRS_E2E_NO_NEW_DATA;
+    io->st_force = MRS_E2E_NO_NEW_DATA;
+}
+
+mrs_e2e_status_t mrs_canio_rx_frame(mrs_canio_t *io, uint32_t id, const uint8_t data[8])
+{
+    mrs_e2e_status_t st = MRS_E2E_NO_NEW_DATA;
+    if (id == MRS_FRAME_SENSOR_ID) {
+        io->seen_sensor = true;
+        st = mrs_e2e_p01_check(&io->rx_sensor, data, 8u, (uint16_t)MRS_FRAME_SENSOR_ID, true);
+        io->st_sensor = st;
+        if ((st == MRS_E2E_OK) || (st == MRS_E2E_OK_SOME_LOST)) {
+            mrs_frame_sensor_t f;
+            mrs_frame_sensor_unpack(&f, data);
+            io->last.x_rel = mrs_mul_coef(f.x_rel, MRS_FRAME_SENSOR_X_REL_TO_Q);
+            io->last.v_rel = mrs_mul_coef(f.v_rel, MRS_FRAME_SENSOR_V_REL_TO_Q);
+            io->last.a_seat = mrs_mul_coef(f.a_seat, MRS_FRAME_SENSOR_A_SEAT_TO_Q);
+            io->fresh_sensor = true;
+            io->have_sensor = true;
+        }
+    } else if (id == MRS_FRAME_FORCE_ID) {
+        io->seen_force = true;
+        st = mrs_e2e_p01_check(&io->rx_force, data, 8u, (uint16_t)MRS_FRAME_FORCE_ID, true);
+        io->st_force = st;
+        if ((st == MRS_E2E_OK) || (st == MRS_E2E_OK_SOME_LOST)) {
+            mrs_frame_force_t f;
+            mrs_frame_force_unpack(&f, data);
+            io->last.force = mrs_mul_coef(f.force, MRS_FRAME_FORCE_FORCE_TO_Q);
+            io->last.a_floor = mrs_mul_coef(f.a_floor, MRS_FRAME_FORCE_A_FLOOR_TO_Q);
+            io->fresh_force = true;
+            io->have_force = true;
+        }
+    } else {
+        /* not a frame for the ECU */
+    }
+    return st;
+}
+
+void mrs_canio_sample(mrs_canio_t *io, mrs_sensors_t *out)
+{
+    if (!io->seen_sensor) {
+        io->st_sensor = mrs_e2e_p01_check(&io->rx_sensor, NULL, 8u, (uint16_t)MRS_FRAME_SENSOR_ID, false);
+    }
+    if (!io->seen_force) {
+        io->st_force = mrs_e2e_p01_check(&io->rx_force, NULL, 8u, (uint16_t)MRS_FRAME_FORCE_ID, false);
+    }
+    if (io->fresh_sensor && io->fresh_force) {
+        io->age = 0u;
+    } else if (io->age < UINT16_MAX) {
+        io->age++;
+    } else {
+        /* saturated: stays stale */
+    }
+    *out = io->last;
+    out->sample_age = (io->have_sensor && io->have_force) ? io->age : UINT16_MAX;
+    out->cmd_age = 0u;
+    out->enable = true;
+    io->fresh_sensor = false;
+    io->fresh_force = false;
+    io->seen_sensor = false;
+    io->seen_force = false;
+}
+
+void mrs_canio_current_frame(mrs_canio_t *io, int32_t current_q16, uint8_t mode, uint8_t out[8])
+{
+    mrs_frame_current_t f;
+    (void)memset(&f, 0, sizeof f);
+    f.i_cmd = (uint32_t)mrs_clamp_s32(mrs_mul_coef(current_q16, MRS_FRAME_CURRENT_I_CMD_FROM_Q),
+                                      MRS_FRAME_CURRENT_I_CMD_RAW_MIN, MRS_FRAME_CURRENT_I_CMD_RAW_MAX);
+    f.mode = (uint32_t)(mode & 0x0Fu);
+    mrs_frame_current_pack(out, &f);
+    mrs_e2e_p01_protect(out, 8u, (uint16_t)MRS_FRAME_CURRENT_ID, &io->ctr_current);
+}
+
+void mrs_canio_status_frame(mrs_canio_t *io, const mrs_output_t *o, uint8_t out[8])
+{
+    mrs_frame_status_t f;
+    (void)memset(&f, 0, sizeof f);
+    f.state = (uint32_t)(o->state & 0x0Fu);
+    f.faults = (uint32_t)o->faults;
+    f.e2e_sensor = (uint32_t)io->st_sensor;
+    f.e2e_force = (uint32_t)io->st_force;
+    const uint32_t lost = (uint32_t)io->rx_sensor.lost + (uint32_t)io->rx_force.lost;
+    f.lost_frames = (lost > 0xFFFFu) ? 0xFFFFu : lost;
+    mrs_frame_status_pack(out, &f);
+    mrs_e2e_p01_protect(out, 8u, (uint16_t)MRS_FRAME_STATUS_ID, &io->ctr_status);
+}
