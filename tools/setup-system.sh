@@ -5,6 +5,8 @@
 #   python3-venv   the project's virtual environment (.venv)
 #   gcc-arm-none-eabi, libnewlib-arm-none-eabi
 #                  the cross-compile gate for Cortex-M4/M0+ (tests/test_cross.py)
+#   clang, libclang-rt-14-dev
+#                  the libFuzzer target (tests/test_fuzz.py)
 set -euo pipefail
 
 need=()
@@ -12,6 +14,10 @@ command -v cmake >/dev/null 2>&1 || need+=(cmake)
 command -v gcc >/dev/null 2>&1 || need+=(gcc)
 command -v make >/dev/null 2>&1 || need+=(make)
 command -v arm-none-eabi-gcc >/dev/null 2>&1 || need+=(gcc-arm-none-eabi libnewlib-arm-none-eabi)
+command -v clang >/dev/null 2>&1 || need+=(clang)
+if ! ls /usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a >/dev/null 2>&1; then
+  need+=(libclang-rt-14-dev)
+fi
 python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need+=(python3-venv)
 python3 -c 'import sysconfig, os, sys; sys.exit(0 if os.path.exists(os.path.join(sysconfig.get_paths()["include"], "Python.h")) else 1)' \
   >/dev/null 2>&1 || need+=(python3-dev)

@@ -1,0 +1,42 @@
+"""Fuzz the ECU's CAN side and the controller step with libFuzzer under ASan and UBSan, for a bounded time.
+
+Needs clang with its fuzzer runtime (Debian: clang, libclang-rt-14-dev). CI sets MRS_REQUIRE_FUZZ=1, which
+turns a missing toolchain into a failure; elsewhere the test skips and says how to install it.
+"""
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+SECONDS = int(os.environ.get("MRS_FUZZ_SECONDS", "20"))
+
+
+def _need_clang():
+    if shutil.which("clang") is None:
+        if os.environ.get("MRS_REQUIRE_FUZZ") == "1":
+            pytest.fail("MRS_REQUIRE_FUZZ=1 but clang is not installed")
+        pytest.skip("clang is not installed: apt-get install clang libclang-rt-14-dev")
+
+
+@pytest.mark.slow
+def test_fuzz_canio_and_controller_step(tmp_path):
+    _need_clang()
+    srcs = [str(p) for p in sorted((REPO / "firmware" / "src").glob("*.c")) if p.name != "app.c"]  # app.c needs a HAL
+    srcs += [str(p) for p in sorted((REPO / "firmware" / "generated").glob("*.c"))]
+    exe = tmp_path / "fuzz_canio"
+    r = subprocess.run(["clang", "-O1", "-g", "-fsanitize=fuzzer,address,undefined", "-fno-sanitize-recover=all",
+                        f"-I{REPO}/firmware/include", f"-I{REPO}/firmware/generated", f"-I{REPO}/tests/vectors",
+                        *srcs, str(REPO / "firmware" / "tests" / "fuzz_canio.c"), "-o", str(exe)],
+                       capture_output=True, text=True)
+    if r.returncode != 0 and "libclang_rt" in r.stderr and os.environ.get("MRS_REQUIRE_FUZZ") != "1":
+        pytest.skip("clang's fuzzer runtime is missing: apt-get install libclang-rt-14-dev")
+    assert r.returncode == 0, r.stderr
+    corpus = tmp_path / "corpus"
+    corpus.mkdir()
+    r = subprocess.run([str(exe), str(corpus), f"-max_total_time={SECONDS}", "-seed=1", "-rss_limit_mb=1024"],
+                       capture_output=True, text=True, timeout=SECONDS + 120, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr[-3000:]
+    assert "Done" in r.stderr and "runs in" in r.stderr
