@@ -33,13 +33,13 @@ class FrameLog:
     """Counts every frame sent on the bus and writes it with a python-can writer (BLF, ASC, candump log)."""
 
     def __init__(self, writer=None):
-        self.writer = writer
+        self.writers = [] if writer is None else (list(writer) if isinstance(writer, (list, tuple)) else [writer])
         self.sent: dict[int, int] = {}
 
     def __call__(self, msg: can.Message):
         self.sent[msg.arbitration_id] = self.sent.get(msg.arbitration_id, 0) + 1
-        if self.writer is not None:
-            self.writer.on_message_received(msg)
+        for w in self.writers:
+            w.on_message_received(msg)
 
     @property
     def total(self) -> int:
@@ -64,8 +64,9 @@ class PlantNode:
     """
 
     def __init__(self, bus, plant, sc: Scenario, tx_delay: float, log: FrameLog,
-                 safe_current: float = SAFE_CURRENT, timeout_periods: int = 2):
+                 safe_current: float = SAFE_CURRENT, timeout_periods: int = 2, log_received: bool = False):
         self.bus, self.plant, self.log = bus, plant, log
+        self.log_received = log_received  # a node on its own logs what it hears too
         self.dt = 1.0 / sc.fs
         self.nd = int(math.floor(tx_delay * sc.fs + 1e-9))
         self.frac = tx_delay - self.nd / sc.fs
@@ -105,6 +106,8 @@ class PlantNode:
             m = self.bus.recv(wait)
             if m is None:
                 break
+            if self.log_received:
+                self.log(m)
             if m.arbitration_id != cid:
                 continue  # a STATUS frame: keep waiting for this period's command
             wait = 0.0  # after the command, take only what is already queued

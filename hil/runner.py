@@ -119,10 +119,13 @@ def run_plant(sc: Scenario, interface: str, channel: str, bitrate: float = 1e6, 
     seed = sc.seed if seed is None else seed
     ctx = sc.context()
     plant = Plant(sc.excitation(seed), ctx.seat, ctx.damper)
-    writer = writer_for(log_path, log_format) if log_path is not None else None
-    log = FrameLog(writer)
+    # log_path may be a list of (path, format) for several logs at once
+    logs = log_path if isinstance(log_path, list) else ([(log_path, log_format)] if log_path is not None else [])
+    writers = [writer_for(p, f) for p, f in logs]
+    writer = writers or None
+    log = FrameLog(writers)
     bus = open_bus(interface, channel, bitrate)
-    pn = PlantNode(bus, plant, sc, tx_delay(bitrate), log)
+    pn = PlantNode(bus, plant, sc, tx_delay(bitrate), log, log_received=True)
     n = min(int(round(sc.duration * sc.fs)), int(np.floor(plant.t_end * sc.fs + 1e-6)))
     outs = [None] * n
     plant_safe = np.zeros(n, np.int64)
@@ -133,17 +136,25 @@ def run_plant(sc: Scenario, interface: str, channel: str, bitrate: float = 1e6, 
             i = pn.receive(reply_timeout)
             plant_safe[k] = pn.applied_safe
             outs[k] = pn.step(i)
+        # the ECU's last STATUS/CURRENT frames may still be on their way: take them into the log
+        while True:
+            m = bus.recv(0.2)
+            if m is None:
+                break
+            log(m)
     finally:
         bus.shutdown()
-        if writer is not None:
-            writer.stop()
+        for w in writers:
+            w.stop()
     from ..controllers import Command
     from ..simulate import _history
 
     hist = _history(outs, [Command(float("nan"))] * n, n)
     hist["plant_safe"] = plant_safe
     stats = {"bus": {"interface": interface, "channel": channel, "bitrate": bitrate},
-             "frames_sent_by_plant": log.total, "e2e_plant": pn.outcomes, "wall_s": time.perf_counter() - t0,
+             "frames_logged": log.total,
+             "frames_logged_by_id": {frames.database().get_message_by_frame_id(k).name: v
+                                     for k, v in sorted(log.sent.items())}, "e2e_plant": pn.outcomes, "wall_s": time.perf_counter() - t0,
              "tx_delay_s": tx_delay(bitrate), "timing": "lock-step (simulated time), separate processes"}
     return HILResult(hist, stats)
 

@@ -72,3 +72,16 @@ def test_bad_seat():
         SeatParams(m1=-1)
     with pytest.raises(ValueError):
         SeatParams().with_operator_mass(0)
+
+
+def test_expm_exact_matches_scipy():
+    from scipy.linalg import expm
+
+    from mrseat.seat import expm_exact
+
+    rng = np.random.default_rng(0)
+    for scale in (1e-3, 0.3, 3.0, 40.0):
+        M = rng.normal(0, scale, (7, 7))
+        assert np.allclose(expm_exact(M), expm(M), rtol=1e-12, atol=1e-14 * np.abs(expm(M)).max())
+    A, _ = SeatParams().state_space()
+    assert np.allclose(expm_exact(A * 2.5e-4), expm(A * 2.5e-4), rtol=1e-13, atol=1e-16)

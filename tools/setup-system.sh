@@ -7,6 +7,8 @@
 #                  the cross-compile gate for Cortex-M4/M0+ (tests/test_cross.py)
 #   clang, libclang-rt-14-dev
 #                  the libFuzzer target (tests/test_fuzz.py)
+#   qemu-system-x86
+#                  the SocketCAN guest (tests/test_guest.py, python -m mrseat.hil.guest)
 set -euo pipefail
 
 need=()
@@ -15,6 +17,7 @@ command -v gcc >/dev/null 2>&1 || need+=(gcc)
 command -v make >/dev/null 2>&1 || need+=(make)
 command -v arm-none-eabi-gcc >/dev/null 2>&1 || need+=(gcc-arm-none-eabi libnewlib-arm-none-eabi)
 command -v clang >/dev/null 2>&1 || need+=(clang)
+command -v qemu-system-x86_64 >/dev/null 2>&1 || need+=(qemu-system-x86)
 if ! ls /usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a >/dev/null 2>&1; then
   need+=(libclang-rt-14-dev)
 fi

@@ -16,7 +16,8 @@ frequency and damping ratio -- an assumption, since the paper gives only 80 kg.
 :meth:`SeatParams.discretize` gives the exact discrete model for a step h with
 the force held constant (zero-order hold) and the base displacement linear
 over the step (first-order hold), via the matrix exponential of the augmented
-system.
+system, computed in plain Python floats (:func:`expm_exact`) so that the result
+does not depend on the CPU's BLAS kernels.
 """
 from __future__ import annotations
 
@@ -25,12 +26,43 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
-from scipy.linalg import expm
 
 from . import presets
 
 SEAT_FORMAT = "mrseat-seat/1"
 OPERATOR_MASSES = (55.0, 80.0, 98.0)
+
+
+def expm_exact(M) -> list:
+    """Matrix exponential in plain Python floats: scaling and squaring with a Taylor series.
+
+    Used instead of scipy.linalg.expm so that the discretisation -- and every
+    simulation -- is the same to the last bit on any CPU: BLAS kernels chosen
+    by CPU features (as in an emulated guest) change expm's last bits. The
+    matrix is scaled by 2^-s until its 1-norm is below 1/2, the Taylor series
+    summed to 20 terms (truncation < 1e-25 relative), then squared s times.
+    """
+    A = [[float(v) for v in row] for row in np.asarray(M, dtype=float)]
+    n = len(A)
+    norm = max(sum(abs(A[i][j]) for i in range(n)) for j in range(n))
+    s = 0
+    while norm > 0.5:
+        norm /= 2.0
+        s += 1
+    f = 2.0**-s
+    A = [[v * f for v in row] for row in A]
+
+    def mul(X, Y):
+        return [[sum(X[i][k] * Y[k][j] for k in range(n)) for j in range(n)] for i in range(n)]
+
+    E = [[1.0 if i == j else 0.0 for j in range(n)] for i in range(n)]
+    T = [row[:] for row in E]
+    for k in range(1, 21):
+        T = [[v / k for v in row] for row in mul(T, A)]
+        E = [[E[i][j] + T[i][j] for j in range(n)] for i in range(n)]
+    for _ in range(s):
+        E = mul(E, E)
+    return E
 
 
 @dataclass(frozen=True)
@@ -120,7 +152,7 @@ class SeatParams:
         M[:4, 4] = B[:, 0]  # z0 enters like a state that moves at v0
         M[:4, 6] = B[:, 1]
         M[4, 5] = 1.0  # z0' = v0
-        E = expm(M * h)
+        E = np.array(expm_exact(M * h))
         return E[:4, :4], E[:4, 4], E[:4, 5], E[:4, 6]
 
     def natural_frequencies(self, extra_stiffness: float = 0.0) -> tuple[float, float]:

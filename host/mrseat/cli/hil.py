@@ -45,7 +45,8 @@ def add_parser(sub) -> None:
     pl = h.add_parser("plant", help="the plant node alone (lock-step with an ECU on the same bus)")
     add_scenario_options(pl)
     _bus_options(pl)
-    pl.add_argument("--log-format", default="blf", choices=("blf", "asc", "log"), help="frame log format [blf]")
+    pl.add_argument("--log-format", default="blf",
+                    help="frame log format(s), comma-separated: blf, asc, log (candump) [blf]")
     pl.add_argument("--reply-timeout", type=float, default=2.0, help="wait for the ECU's reply each period [s] [2]")
     pl.add_argument("--out", type=Path, default=Path("hil-plant"), help="output folder [hil-plant]")
     pl.set_defaults(func=run_plant_cmd)
@@ -109,8 +110,12 @@ def run_plant_cmd(a) -> int:
     try:
         iface, chan = _process_bus(a)
         prepare_out(a.out)
-        log_path = a.out / f"frames{LOG_FORMATS[a.log_format]}"
-        res = run_plant(sc, iface, chan, a.bitrate, log_path, a.log_format, a.reply_timeout)
+        fmts = [f.strip() for f in a.log_format.split(",") if f.strip()]
+        bad = [f for f in fmts if f not in LOG_FORMATS]
+        if bad or not fmts:
+            raise ValueError(f"unknown log format {', '.join(bad) or a.log_format!r}; use blf, asc or log")
+        logs = [(a.out / f"frames{LOG_FORMATS[f]}", f) for f in fmts]
+        res = run_plant(sc, iface, chan, a.bitrate, logs, "blf", a.reply_timeout)
     except BusError as exc:
         raise ValueError(str(exc)) from None
     sc.frames, sc.delay = True, tx_delay(a.bitrate)
