@@ -7,7 +7,7 @@ This machine's kernel has no CAN. This module boots a Debian kernel in
   cache folder) and ``busybox-static``;
 - an initramfs, written here (newc cpio), that loads virtio, 9p, can, can-raw and vcan (the
   order from each module's ``depends=`` field), mounts this machine's root read-only over 9p,
-  gives a tmpfs ``/tmp`` and a writable output folder (9p, shared with the host), brings up
+  with its ``/tmp`` and the output folder writable (9p, shared with the host), brings up
   ``vcan0``, runs the command chrooted into the host root, and powers off;
 - timeouts on every step and a clear error when one fails.
 
@@ -145,9 +145,10 @@ mount -t 9p -o trans=virtio,version=9p2000.L,ro,msize=262144 hostroot /host || {
 mount -t proc proc /host/proc
 mount -t sysfs sys /host/sys
 mount -t devtmpfs dev /host/dev
-mount -t tmpfs tmp /host/tmp
-mkdir -p /host/@OUTMNT@ 2>/dev/null
-mount -t 9p -o trans=virtio,version=9p2000.L,msize=262144 out /host/@OUTMNT@ || { echo "GUEST-ERROR mount out"; poweroff -f; }
+mount -t 9p -o trans=virtio,version=9p2000.L,msize=262144 hosttmp /host/tmp || { echo "GUEST-ERROR mount /tmp"; poweroff -f; }
+if [ "@OUTSHARE@" = "1" ]; then
+  mount -t 9p -o trans=virtio,version=9p2000.L,msize=262144 out /host/@OUTMNT@ || { echo "GUEST-ERROR mount out"; poweroff -f; }
+fi
 ip link add dev vcan0 type vcan && ip link set up vcan0 || { echo "GUEST-ERROR vcan0"; poweroff -f; }
 echo "GUEST-VCAN0-UP"
 cat /cmd.sh > /host/tmp/mrseat-guest-cmd.sh
@@ -157,7 +158,8 @@ poweroff -f
 """
 
 
-def build_initramfs(busybox: Path, modules: list[Path], command: str, cwd: str, out_mount: str) -> bytes:
+def build_initramfs(busybox: Path, modules: list[Path], command: str, cwd: str, out_mount: str,
+                    out_share: bool = True) -> bytes:
     entries = [(d, 0o040755, None, None) for d in ("bin", "lib", "lib/modules", "proc", "sys", "dev", "host")]
     entries.append(("bin/busybox", 0o100755, busybox.read_bytes(), None))
     for a in ("sh", "mount", "insmod", "ip", "cat", "echo", "poweroff", "chroot", "sleep", "ls", "mkdir"):
@@ -165,10 +167,10 @@ def build_initramfs(busybox: Path, modules: list[Path], command: str, cwd: str, 
     for m in modules:
         entries.append((f"lib/modules/{m.name}", 0o100644, m.read_bytes(), None))
     entries.append(("modules.list", 0o100644, "\n".join(m.name for m in modules).encode() + b"\n", None))
-    init = INIT.replace("@OUTMNT@", out_mount)
+    init = INIT.replace("@OUTMNT@", out_mount).replace("@OUTSHARE@", "1" if out_share else "0")
     entries.append(("init", 0o100755, init.encode(), None))
     script = (f"cd {shlex.quote(cwd)} || exit 125\n"
-              "export HOME=/tmp MPLCONFIGDIR=/tmp PYTHONDONTWRITEBYTECODE=1 MRS_IN_GUEST=1\n"
+              "export HOME=/tmp MPLCONFIGDIR=/tmp/mrseat-guest-mpl PYTHONDONTWRITEBYTECODE=1 MRS_IN_GUEST=1\n"
               f"{command}\n")
     entries.append(("cmd.sh", 0o100644, script.encode(), None))
     return gzip.compress(_cpio_newc(entries), mtime=0)
@@ -187,7 +189,11 @@ def run(command: list[str], out: Path, cwd: Path | None = None, timeout: float =
     kroot, busybox, version = fetch(cache or cache_dir())
     mods = module_order(kroot, version)
     cwd = str((cwd or Path.cwd()).resolve())
-    img = build_initramfs(busybox, mods, " ".join(shlex.quote(c) for c in command), cwd, str(out).lstrip("/"))
+    # the host's /tmp is shared writable (a clone or the output folder may live there); the output
+    # folder gets its own share only when it lies outside /tmp
+    out_in_tmp = str(out).startswith("/tmp/")
+    img = build_initramfs(busybox, mods, " ".join(shlex.quote(c) for c in command), cwd, str(out).lstrip("/"),
+                          out_share=not out_in_tmp)
     with tempfile.TemporaryDirectory() as td:
         initrd = Path(td) / "initramfs.gz"
         initrd.write_bytes(img)
@@ -197,7 +203,9 @@ def run(command: list[str], out: Path, cwd: Path | None = None, timeout: float =
                 "-no-reboot", "-kernel", str(kroot / "boot" / f"vmlinuz-{version}"), "-initrd", str(initrd),
                 "-append", "console=ttyS0 quiet panic=-1",
                 "-virtfs", "local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap",
-                "-virtfs", f"local,path={out},mount_tag=out,security_model=none,multidevs=remap"]
+                "-virtfs", "local,path=/tmp,mount_tag=hosttmp,security_model=none,multidevs=remap"]
+        if not out_in_tmp:
+            qemu += ["-virtfs", f"local,path={out},mount_tag=out,security_model=none,multidevs=remap"]
         try:
             r = subprocess.run(qemu, capture_output=True, text=True, timeout=timeout)
         except subprocess.TimeoutExpired as exc:

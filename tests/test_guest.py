@@ -46,7 +46,7 @@ i=0; until grep -q listening $O/ecu.txt 2>/dev/null; do sleep 0.5; i=$((i+1)); [
 {py} -m mrseat hil plant --interface socketcan --channel vcan0 --duration {PERIODS / 2000} --seed 1 \\
     --log-format blf,log --out $O/plant > $O/plant.txt 2>&1 || {{ cat $O/plant.txt; exit 4; }}
 wait $ECU || {{ cat $O/ecu.txt; exit 5; }}
-{py} -m pytest -q -p no:cacheprovider tests/test_hil_socketcan.py > $O/pytest.txt 2>&1 || {{ cat $O/pytest.txt; exit 6; }}
+{py} -m pytest -q -p no:cacheprovider --basetemp=$O/ptmp tests/test_hil_socketcan.py > $O/pytest.txt 2>&1 || {{ cat $O/pytest.txt; exit 6; }}
 """)
     status, console = run(["/bin/sh", str(script)], out, cwd=REPO, timeout=1500)
     assert status == 0, console[-3000:]
