@@ -141,7 +141,7 @@ mount -t proc proc /proc
 mount -t sysfs sys /sys
 mount -t devtmpfs dev /dev
 for m in $(cat /modules.list); do insmod "/lib/modules/$m" || { echo "GUEST-ERROR insmod $m"; poweroff -f; }; done
-mount -t 9p -o trans=virtio,version=9p2000.L,ro,msize=262144 hostroot /host || { echo "GUEST-ERROR mount host root"; poweroff -f; }
+mount -t 9p -o trans=virtio,version=9p2000.L,ro,msize=262144,cache=loose hostroot /host || { echo "GUEST-ERROR mount host root"; poweroff -f; }
 mount -t proc proc /host/proc
 mount -t sysfs sys /host/sys
 mount -t devtmpfs dev /host/dev
@@ -154,6 +154,7 @@ echo "GUEST-VCAN0-UP"
 cat /cmd.sh > /host/tmp/mrseat-guest-cmd.sh
 chroot /host /bin/sh /tmp/mrseat-guest-cmd.sh
 echo "GUEST-EXIT $?"
+sync
 poweroff -f
 """
 
@@ -162,7 +163,7 @@ def build_initramfs(busybox: Path, modules: list[Path], command: str, cwd: str, 
                     out_share: bool = True) -> bytes:
     entries = [(d, 0o040755, None, None) for d in ("bin", "lib", "lib/modules", "proc", "sys", "dev", "host")]
     entries.append(("bin/busybox", 0o100755, busybox.read_bytes(), None))
-    for a in ("sh", "mount", "insmod", "ip", "cat", "echo", "poweroff", "chroot", "sleep", "ls", "mkdir"):
+    for a in ("sh", "mount", "insmod", "ip", "cat", "echo", "poweroff", "chroot", "sleep", "ls", "mkdir", "sync"):
         entries.append((f"bin/{a}", 0o120777, None, "busybox"))
     for m in modules:
         entries.append((f"lib/modules/{m.name}", 0o100644, m.read_bytes(), None))

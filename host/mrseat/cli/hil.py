@@ -56,6 +56,8 @@ def add_parser(sub) -> None:
     ec.add_argument("--controller", default="fw-adrc", help="the firmware controller [fw-adrc]")
     ec.add_argument("--status-rate", type=float, default=10.0, help="STATUS frame rate [Hz] [10]")
     ec.add_argument("--idle-timeout", type=float, default=3.0, help="stop after this long without frames [s] [3]")
+    ec.add_argument("--first-timeout", type=float, default=600.0,
+                    help="wait this long for the plant's first frame [s] [600]")
     ec.set_defaults(func=run_ecu_cmd)
 
 
@@ -136,7 +138,7 @@ def run_ecu_cmd(a) -> int:
     sc = scenario_from_args(a)
     try:
         iface, chan = _process_bus(a)
-        st = run_ecu(sc, a.controller, iface, chan, a.bitrate, a.status_rate, a.idle_timeout)
+        st = run_ecu(sc, a.controller, iface, chan, a.bitrate, a.status_rate, a.idle_timeout, a.first_timeout)
     except BusError as exc:
         raise ValueError(str(exc)) from None
     print(f"mrseat hil ecu: {a.controller}, {st['periods']} periods answered, {st['frames_sent']} frames sent; "
