@@ -18,7 +18,7 @@ endif()
 include(${CMAKE_CURRENT_LIST_DIR}/cpu/${MRS_CPU}.cmake)
 
 set(CMAKE_C_FLAGS_INIT "${MRS_CPU_FLAGS} -ffunction-sections -fdata-sections")
-set(CMAKE_EXE_LINKER_FLAGS_INIT "${MRS_CPU_FLAGS} -Wl,--gc-sections -Wl,--print-memory-usage --specs=nano.specs")
+set(CMAKE_EXE_LINKER_FLAGS_INIT "${MRS_CPU_FLAGS} -Wl,--gc-sections -Wl,--print-memory-usage")
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
 set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
 set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE ONLY)

@@ -2,11 +2,16 @@
  * @file test_controllers.c
  * @brief Runs the fixed-point controllers against the shared vector files.
  *
- * Usage: test_controllers adrc|pid|absmotion|controller|anfis FILE.csv
+ * Usage: test_controllers adrc|pid|absmotion|controller|anfis|ecu FILE.csv
  * The same files are read by tests/test_fxcontrol.py through cffi (which also
  * checks the batch calls' output buffers against a sentinel past the end).
  * Every output and state of every sample must match bit for bit. Prints
  * "N passed, N failed" (one per sample) and exits non-zero on any mismatch.
+ *
+ * The same program runs on the emulated Cortex-M boards (firmware/port/mps2-an386,
+ * reading the files over semihosting). Around the code under test of every
+ * sample it calls mrs_mark_begin() and mrs_mark_end(): tools/target_cost.py
+ * counts the instructions QEMU executes between the two.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,7 +21,9 @@
 #include "mrs/adrc.h"
 #include "mrs/anfis.h"
 #include "mrs/controller.h"
+#include "mrs/ecu.h"
 #include "mrs_anfis_model.h"
+#include "mrs_frames.h"
 #include "mrs/pid.h"
 
 #define MAX_COEFS 80
@@ -118,6 +125,18 @@ static int read_row(FILE *f, long long *v, int ncols)
 
 static long g_pass, g_fail;
 
+/* Instruction-count markers (see the file comment); empty, never inlined. */
+void mrs_mark_begin(void);
+void mrs_mark_end(void);
+__attribute__((noinline)) void mrs_mark_begin(void)
+{
+    __asm__ volatile("" ::: "memory");
+}
+__attribute__((noinline)) void mrs_mark_end(void)
+{
+    __asm__ volatile("" ::: "memory");
+}
+
 static void check(long row, const char *what, long long got, long long want)
 {
     if (got != want) {
@@ -144,9 +163,11 @@ static int run_adrc(FILE *f)
     while ((r = read_row(f, v, 7)) == 1) {
         row++;
         const long before = g_fail;
+        mrs_mark_begin();
         const int32_t out = mrs_adrc_update(&s, &c, (int32_t)v[0], (int32_t)v[1]);
-        check(row, "f_out", out, v[3]);
         mrs_adrc_predict(&s, &c, (int32_t)v[2]);
+        mrs_mark_end();
+        check(row, "f_out", out, v[3]);
         check(row, "xi1", s.xi1, v[4]);
         check(row, "xi2", s.xi2, v[5]);
         check(row, "xi3", s.xi3, v[6]);
@@ -172,8 +193,11 @@ static int run_pid(FILE *f)
     while ((r = read_row(f, v, 5)) == 1) {
         row++;
         const long before = g_fail;
-        check(row, "f_out", mrs_pid_update(&s, &c, (int32_t)v[0]), v[2]);
+        mrs_mark_begin();
+        const int32_t out = mrs_pid_update(&s, &c, (int32_t)v[0]);
         mrs_pid_commit(&s, &c, (int32_t)v[1]);
+        mrs_mark_end();
+        check(row, "f_out", out, v[2]);
         check(row, "f_i", s.f_i, v[3]);
         check(row, "dq", s.dq, v[4]);
         if (g_fail == before) {
@@ -254,7 +278,10 @@ static int run_controller(FILE *f)
         in.cmd_age = (uint16_t)v[6];
         in.enable = v[7] != 0;
         mrs_output_t out;
-        if (mrs_controller_step(&c, &in, &out) != MRS_OK) {
+        mrs_mark_begin();
+        const mrs_status_t st = mrs_controller_step(&c, &in, &out);
+        mrs_mark_end();
+        if (st != MRS_OK) {
             fprintf(stderr, "row %ld: mrs_controller_step failed\n", row);
             return -1;
         }
@@ -286,7 +313,9 @@ static int run_anfis(FILE *f)
         for (int j = 0; j < MRS_ANFIS_INPUTS; j++) {
             in[j] = (int32_t)v[j];
         }
+        mrs_mark_begin();
         const long long got = mrs_anfis_eval(&mrs_anfis_model_default, in);
+        mrs_mark_end();
         const long long d = (got > v[5]) ? got - v[5] : v[5] - got;
         worst = (d > worst) ? d : worst;
         if (d > tol) {
@@ -314,7 +343,9 @@ static int run_absmotion(FILE *f)
     while ((r = read_row(f, v, 5)) == 1) {
         row++;
         const long before = g_fail;
+        mrs_mark_begin();
         mrs_absmotion_update(&s, &c, (int32_t)v[0], (int32_t)v[1]);
+        mrs_mark_end();
         check(row, "v0", s.v0, v[2]);
         check(row, "vs", s.vs, v[3]);
         check(row, "zs", s.zs, v[4]);
@@ -325,10 +356,94 @@ static int run_absmotion(FILE *f)
     return r;
 }
 
+
+/* One frame column: 16 hex digits, or '-' for none. Returns 1, 0 (none) or -1 (malformed). */
+static int parse_frame(const char *tok, uint8_t out[8])
+{
+    if (tok[0] == '-') {
+        return 0;
+    }
+    for (int i = 0; i < 8; i++) {
+        char hex[3] = {tok[2 * i], tok[2 * i + 1], '\0'};
+        char *end;
+        const long b = strtol(hex, &end, 16);
+        if (end != &hex[2]) {
+            return -1;
+        }
+        out[i] = (uint8_t)b;
+    }
+    return 1;
+}
+
+static void check_frame(long row, const char *what, const uint8_t got[8], const uint8_t want[8])
+{
+    for (int i = 0; i < 8; i++) {
+        check(row, what, got[i], want[i]);
+    }
+}
+
+static int run_ecu(FILE *f)
+{
+    static mrs_controller_cfg_t cfg;
+    int32_t max_delta = 0;
+    int32_t status_every = 0;
+    if ((fill_config(&cfg) != 0) || (int_get("max_delta", &max_delta) != 0) ||
+        (int_get("status_every", &status_every) != 0)) {
+        return -1;
+    }
+    static mrs_ecu_t e; /* static: the ECU state lives in .bss on target */
+    if (mrs_ecu_init(&e, &cfg, (uint8_t)max_delta, (uint16_t)status_every) != MRS_OK) {
+        fprintf(stderr, "mrs_ecu_init refused the configuration\n");
+        return -1;
+    }
+    char line[256];
+    long row = 0;
+    while (fgets(line, sizeof line, f) != NULL) {
+        row++;
+        char *tok[6];
+        int n = 0;
+        for (char *p = strtok(line, ",\n"); (p != NULL) && (n < 6); p = strtok(NULL, ",\n")) {
+            tok[n++] = p;
+        }
+        uint8_t sensor[8], force[8], current[8], status[8];
+        int has_s, has_f, has_st;
+        if ((n != 6) || ((has_s = parse_frame(tok[0], sensor)) < 0) || ((has_f = parse_frame(tok[1], force)) < 0) ||
+            (parse_frame(tok[2], current) != 1) || ((has_st = parse_frame(tok[3], status)) < 0)) {
+            return -1;
+        }
+        const long before = g_fail;
+        mrs_ecu_tx_t tx;
+        mrs_mark_begin();
+        if (has_s == 1) {
+            (void)mrs_ecu_rx(&e, MRS_FRAME_SENSOR_ID, sensor);
+        }
+        if (has_f == 1) {
+            (void)mrs_ecu_rx(&e, MRS_FRAME_FORCE_ID, force);
+        }
+        const mrs_status_t st = mrs_ecu_period(&e, &tx);
+        mrs_mark_end();
+        if (st != MRS_OK) {
+            fprintf(stderr, "row %ld: mrs_ecu_period failed\n", row);
+            return -1;
+        }
+        check_frame(row, "CURRENT byte", tx.current, current);
+        check(row, "status due", tx.status_due, has_st);
+        if (has_st == 1) {
+            check_frame(row, "STATUS byte", tx.status, status);
+        }
+        check(row, "state", e.out.state, strtol(tok[4], NULL, 10));
+        check(row, "faults", e.out.faults, strtol(tok[5], NULL, 10));
+        if (g_fail == before) {
+            g_pass++;
+        }
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 3) {
-        fprintf(stderr, "usage: %s adrc|pid|absmotion|controller|anfis FILE.csv\n", argv[0]);
+        fprintf(stderr, "usage: %s adrc|pid|absmotion|controller|anfis|ecu FILE.csv\n", argv[0]);
         return 2;
     }
     int ncols = 0;
@@ -347,6 +462,8 @@ int main(int argc, char **argv)
         r = run_controller(f);
     } else if (strcmp(argv[1], "anfis") == 0 && ncols == 6) {
         r = run_anfis(f);
+    } else if (strcmp(argv[1], "ecu") == 0 && ncols == 6) {
+        r = run_ecu(f);
     } else {
         fprintf(stderr, "%s: unknown kind '%s' or wrong column count %d\n", argv[2], argv[1], ncols);
         fclose(f);

@@ -198,6 +198,16 @@ mrs_status_t mrs_controller_sample(mrs_controller_t *c, const mrs_sensors_t *in,
 mrs_status_t mrs_controller_background(mrs_controller_t *c);
 mrs_status_t mrs_controller_step(mrs_controller_t *c, const mrs_sensors_t *in, mrs_output_t *out);
 
+/* ecu.h */
+typedef struct {
+    mrs_controller_t ctrl; mrs_canio_t io; mrs_output_t out; uint32_t period; uint16_t status_every;
+} mrs_ecu_t;
+typedef struct { uint8_t current[8]; uint8_t status[8]; bool status_due; } mrs_ecu_tx_t;
+mrs_status_t mrs_ecu_init(mrs_ecu_t *e, const mrs_controller_cfg_t *cfg, uint8_t max_delta, uint16_t status_every);
+mrs_e2e_status_t mrs_ecu_rx(mrs_ecu_t *e, uint32_t id, const uint8_t data[8]);
+mrs_status_t mrs_ecu_period(mrs_ecu_t *e, mrs_ecu_tx_t *tx);
+extern const mrs_controller_cfg_t mrs_config_default;
+
 /* port/host/batch.h */
 void mrs_adrc_run(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, const int32_t *y, const int32_t *r,
                   const int32_t *f_applied, size_t n, int32_t *f_out, int64_t *xi_out);
@@ -222,7 +232,9 @@ SOURCE = r"""
 #include "mrs/anfis.h"
 #include "mrs/e2e.h"
 #include "mrs/canio.h"
+#include "mrs/ecu.h"
 #include "mrs_frames.h"
+#include "mrs_config_default.h"
 #include "mrs_anfis_model.h"
 #include "batch.h"
 

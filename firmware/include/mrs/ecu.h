@@ -1,0 +1,63 @@
+/**
+ * @file ecu.h
+ * @brief One complete control period of the CAN-connected damper ECU: frames in, current and frames out.
+ *
+ *     static mrs_ecu_t ecu;
+ *     if (mrs_ecu_init(&ecu, &mrs_config_default, 2u, 200u) != MRS_OK) { ... }
+ *     // in the control-rate interrupt:
+ *     while (mrs_hal_can_receive(&f)) { (void)mrs_ecu_rx(&ecu, f.id, f.data); }
+ *     if (mrs_ecu_period(&ecu, &tx) == MRS_OK) { mrs_hal_set_current(ecu.out.current); ... send tx ... }
+ *
+ * The period is the sequence the Python ECU node (hil/nodes.py) runs through
+ * cffi: the received SENSOR/FORCE frames are E2E-checked and decoded
+ * (canio.h), the sample goes through mrs_controller_step (supervisor, ADRC or
+ * PID, limiter, inverse), and the protected CURRENT frame is built, with a
+ * STATUS frame every status_every periods (the first in period 0). Its cost
+ * on Cortex-M4 and M0+ is measured by tools/target_cost.py.
+ */
+#ifndef MRS_ECU_H
+#define MRS_ECU_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "mrs/canio.h"
+#include "mrs/controller.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define MRS_ECU_MODE_FAILSAFE 2u /**< CURRENT frame mode when the supervisor is not in MRS_STATE_RUN */
+#define MRS_ECU_MODE_RUN 1u      /**< CURRENT frame mode while controlling */
+
+typedef struct {
+    mrs_controller_t ctrl; /**< the controller */
+    mrs_canio_t io;        /**< the CAN side (E2E receivers, last values, alive counters) */
+    mrs_output_t out;      /**< this period's output (current Q15.16 A, forces Q15.16 N, faults, state) */
+    uint32_t period;       /**< periods run */
+    uint16_t status_every; /**< STATUS frame interval, periods (>= 1) */
+} mrs_ecu_t;
+
+/** The frames one period sends. */
+typedef struct {
+    uint8_t current[8]; /**< the CURRENT frame, always sent */
+    uint8_t status[8];  /**< the STATUS frame, valid when status_due */
+    bool status_due;    /**< a STATUS frame is due this period */
+} mrs_ecu_tx_t;
+
+/** Initialise; max_delta is the E2E receivers' allowed counter jump, status_every >= 1. */
+MRS_MUST_CHECK mrs_status_t mrs_ecu_init(mrs_ecu_t *e, const mrs_controller_cfg_t *cfg, uint8_t max_delta,
+                                         uint16_t status_every);
+
+/** One received frame (other identifiers are ignored: MRS_E2E_NO_NEW_DATA). */
+mrs_e2e_status_t mrs_ecu_rx(mrs_ecu_t *e, uint32_t id, const uint8_t data[8]);
+
+/** End of the period: sample, controller step, output frames. */
+MRS_MUST_CHECK mrs_status_t mrs_ecu_period(mrs_ecu_t *e, mrs_ecu_tx_t *tx);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MRS_ECU_H */

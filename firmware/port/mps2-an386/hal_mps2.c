@@ -1,0 +1,128 @@
+/**
+ * @file hal_mps2.c
+ * @brief hal.h for the QEMU Cortex-M boards: SysTick control timer, software CAN FIFOs, current register.
+ *
+ * Sensor input reaches this ECU over CAN (SENSOR and FORCE frames, canio.h),
+ * so mrs_hal_read_sensors has no direct source and reports none. The current
+ * driver is a variable standing for the PWM reference register. The timer is
+ * the Cortex-M SysTick, clocked by the processor clock (MRS_BOARD_CPU_HZ).
+ */
+#include <stddef.h>
+#include <stdint.h>
+
+#include "board.h"
+#include "mrs/hal.h"
+
+/* SysTick (ARMv6-M and ARMv7-M System Control Space) */
+#define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
+#define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
+#define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
+#define SYST_CSR_ENABLE 0x1u
+#define SYST_CSR_TICKINT 0x2u
+#define SYST_CSR_CLKSOURCE 0x4u
+#define SYST_RVR_MAX 0x00FFFFFFu
+
+typedef struct {
+    mrs_can_frame_t f[MRS_BOARD_CAN_DEPTH];
+    uint32_t head; /* next to take */
+    uint32_t n;    /* frames held */
+} fifo_t;
+
+static fifo_t g_rx;
+static fifo_t g_tx;
+static volatile int32_t g_current_ref; /* the driver's reference register, Q15.16 A */
+static volatile uint32_t g_ticks;      /* SysTick periods since mrs_hal_start_tick */
+static uint32_t g_reload;              /* SysTick reload + 1, processor cycles per period */
+
+static bool fifo_put(fifo_t *q, const mrs_can_frame_t *f)
+{
+    if (q->n >= MRS_BOARD_CAN_DEPTH) {
+        return false;
+    }
+    q->f[(q->head + q->n) % MRS_BOARD_CAN_DEPTH] = *f;
+    q->n++;
+    return true;
+}
+
+static bool fifo_get(fifo_t *q, mrs_can_frame_t *f)
+{
+    if (q->n == 0u) {
+        return false;
+    }
+    *f = q->f[q->head];
+    q->head = (q->head + 1u) % MRS_BOARD_CAN_DEPTH;
+    q->n--;
+    return true;
+}
+
+void mrs_hal_init(void)
+{
+    SYST_CSR = 0u;
+    g_rx.head = 0u;
+    g_rx.n = 0u;
+    g_tx.head = 0u;
+    g_tx.n = 0u;
+    g_current_ref = 0;
+    g_ticks = 0u;
+}
+
+bool mrs_hal_read_sensors(mrs_sensors_t *s)
+{
+    (void)s; /* the samples arrive as CAN frames (canio.h) */
+    return false;
+}
+
+void mrs_hal_set_current(int32_t current_q16)
+{
+    g_current_ref = current_q16;
+}
+
+void mrs_hal_start_tick(uint32_t period_us)
+{
+    uint32_t cycles = (MRS_BOARD_CPU_HZ / 1000000u) * period_us;
+    if ((cycles == 0u) || (cycles > (SYST_RVR_MAX + 1u))) {
+        cycles = SYST_RVR_MAX + 1u;
+    }
+    g_reload = cycles;
+    SYST_RVR = cycles - 1u;
+    SYST_CVR = 0u;
+    SYST_CSR = SYST_CSR_ENABLE | SYST_CSR_TICKINT | SYST_CSR_CLKSOURCE;
+}
+
+bool mrs_hal_can_receive(mrs_can_frame_t *f)
+{
+    return fifo_get(&g_rx, f);
+}
+
+bool mrs_hal_can_transmit(const mrs_can_frame_t *f)
+{
+    return fifo_put(&g_tx, f);
+}
+
+uint32_t mrs_hal_cycles(void)
+{
+    /* SysTick counts down from the reload value within each period */
+    return (g_ticks * g_reload) + (g_reload - 1u - SYST_CVR);
+}
+
+bool mrs_board_can_inject(const mrs_can_frame_t *f)
+{
+    return fifo_put(&g_rx, f);
+}
+
+bool mrs_board_can_take(mrs_can_frame_t *f)
+{
+    return fifo_get(&g_tx, f);
+}
+
+int32_t mrs_board_current(void)
+{
+    return g_current_ref;
+}
+
+void SysTick_Handler(void);
+void SysTick_Handler(void)
+{
+    g_ticks++;
+    mrs_board_on_tick();
+}

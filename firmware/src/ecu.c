@@ -1,0 +1,53 @@
+/**
+ * @file ecu.c
+ * @brief One complete control period of the CAN-connected ECU; see ecu.h.
+ */
+#include "mrs/ecu.h"
+
+#include <stddef.h>
+#include <string.h>
+
+#include "mrs/supervisor.h"
+
+mrs_status_t mrs_ecu_init(mrs_ecu_t *e, const mrs_controller_cfg_t *cfg, uint8_t max_delta, uint16_t status_every)
+{
+    if (e == NULL) {
+        return MRS_ERR_NULL;
+    }
+    (void)memset(e, 0, sizeof *e);
+    if (status_every == 0u) {
+        return MRS_ERR_CONFIG;
+    }
+    e->status_every = status_every;
+    mrs_canio_init(&e->io, max_delta);
+    return mrs_controller_init(&e->ctrl, cfg);
+}
+
+mrs_e2e_status_t mrs_ecu_rx(mrs_ecu_t *e, uint32_t id, const uint8_t data[8])
+{
+    if ((e == NULL) || (data == NULL)) {
+        return MRS_E2E_NO_NEW_DATA;
+    }
+    return mrs_canio_rx_frame(&e->io, id, data);
+}
+
+mrs_status_t mrs_ecu_period(mrs_ecu_t *e, mrs_ecu_tx_t *tx)
+{
+    if ((e == NULL) || (tx == NULL)) {
+        return MRS_ERR_NULL;
+    }
+    mrs_sensors_t s;
+    mrs_canio_sample(&e->io, &s);
+    const mrs_status_t st = mrs_controller_step(&e->ctrl, &s, &e->out);
+    if (st != MRS_OK) {
+        return st;
+    }
+    const uint8_t mode = (e->out.state == MRS_STATE_RUN) ? MRS_ECU_MODE_RUN : MRS_ECU_MODE_FAILSAFE;
+    mrs_canio_current_frame(&e->io, e->out.current, mode, tx->current);
+    tx->status_due = (e->period % e->status_every) == 0u;
+    if (tx->status_due) {
+        mrs_canio_status_frame(&e->io, &e->out, tx->status);
+    }
+    e->period++;
+    return MRS_OK;
+}
