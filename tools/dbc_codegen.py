@@ -20,7 +20,7 @@ from pathlib import Path
 from mrseat.coefdesign import ACC_FRAC, CUR_FRAC, FORCE_FRAC, POS_FRAC, VEL_FRAC, coef
 from mrseat.tools.generated import sync
 
-GENERATOR_VERSION = 1
+GENERATOR_VERSION = 2
 
 #: the firmware Q format (fraction bits) of each physical signal; None: plain integer
 Q_FORMATS = {
@@ -45,6 +45,34 @@ def conversions(db) -> dict:
     return out
 
 
+def _le_bytes(start: int, length: int):
+    """Per byte a little-endian (Intel) field touches: (byte, the field's bit offset at that byte's bit 0)."""
+    if start < 0 or length < 1 or length > 32 or start + length > 64:
+        raise ValueError(f"field at bit {start}, {length} bits, does not fit a 32-bit value in 8 bytes")
+    return [(j, 8 * j - start) for j in range(start // 8, (start + length - 1) // 8 + 1)]
+
+
+def _get_expr(start: int, length: int) -> str:
+    """C expression for the unsigned field: one shift per byte, no loop (the step's cost budget)."""
+    terms = [f"((uint32_t)src[{j}] << {off}u)" if off > 0 else f"((uint32_t)src[{j}] >> {-off}u)" if off < 0
+             else f"(uint32_t)src[{j}]" for j, off in _le_bytes(start, length)]
+    mask = (1 << length) - 1
+    return "((" + " | ".join(terms) + f") & 0x{mask:X}u)"
+
+
+def _pack_lines(start: int, length: int, val: str) -> list[str]:
+    """C statements OR-ing the field into the zeroed frame, byte by byte."""
+    out = []
+    mask = (1 << length) - 1
+    for j, off in _le_bytes(start, length):
+        lo, hi = max(start, 8 * j) - 8 * j, min(start + length, 8 * j + 8) - 8 * j
+        bm = ((1 << (hi - lo)) - 1) << lo
+        shifted = f"(({val} & 0x{mask:X}u) >> {off}u)" if off > 0 else f"(({val} & 0x{mask:X}u) << {-off}u)" \
+            if off < 0 else f"({val} & 0x{mask:X}u)"
+        out.append(f"    dst[{j}] = (uint8_t)(dst[{j}] | (uint8_t)({shifted} & 0x{bm:02X}u));")
+    return out
+
+
 def render(path: Path | None = None) -> dict[str, str]:
     import cantools
 
@@ -59,19 +87,6 @@ def render(path: Path | None = None) -> dict[str, str]:
            "#include <stdint.h>", "", '#include "mrs/fixed.h"', "",
            f"#define MRS_FRAMES_DBC_HASH \"{h}\"", ""]
     src = [banner % "mrs_frames.c", '#include "mrs_frames.h"', "",
-           "static uint32_t get_bits(const uint8_t *d, uint32_t start, uint32_t len)",
-           "{", "    uint32_t v = 0u;",
-           "    for (uint32_t i = 0u; i < len; i++) {",
-           "        const uint32_t b = start + i;",
-           "        v |= (uint32_t)((d[b >> 3] >> (b & 7u)) & 1u) << i;",
-           "    }", "    return v;", "}", "",
-           "static void set_bits(uint8_t *d, uint32_t start, uint32_t len, uint32_t v)",
-           "{", "    for (uint32_t i = 0u; i < len; i++) {",
-           "        const uint32_t b = start + i;",
-           "        const uint8_t m = (uint8_t)(1u << (b & 7u));",
-           "        if (((v >> i) & 1u) != 0u) {", "            d[b >> 3] = (uint8_t)(d[b >> 3] | m);",
-           "        } else {", "            d[b >> 3] = (uint8_t)(d[b >> 3] & (uint8_t)~m);", "        }",
-           "    }", "}", "",
            "static int32_t sign_extend(uint32_t v, uint32_t len)",
            "{", "    const uint32_t m = 1u << (len - 1u);",
            "    return (int32_t)(v ^ m) - (int32_t)m;", "}", ""]
@@ -106,14 +121,14 @@ def render(path: Path | None = None) -> dict[str, str]:
         src.append("        dst[k] = 0u;")
         src.append("    }")
         for s in msg.signals:
-            val = f"(uint32_t)src->{s.name.lower()}"
-            src.append(f"    set_bits(dst, {s.start}u, {s.length}u, {val} & 0x{(1 << s.length) - 1:X}u);")
+            src.append(f"    /* {s.name}: bits {s.start}..{s.start + s.length - 1} */")
+            src += _pack_lines(s.start, s.length, f"(uint32_t)src->{s.name.lower()}")
         src.append("}")
         src.append("")
         src.append(f"void mrs_frame_{low}_unpack(mrs_frame_{low}_t *dst, const uint8_t src[8])")
         src.append("{")
         for s in msg.signals:
-            g = f"get_bits(src, {s.start}u, {s.length}u)"
+            g = _get_expr(s.start, s.length)
             if s.is_signed:
                 src.append(f"    dst->{s.name.lower()} = sign_extend({g}, {s.length}u);")
             else:

@@ -34,11 +34,23 @@ def _q30(x: float) -> int:
     return int(math.floor(x * 2**30 + 0.5))
 
 
+def _crc8_j1850_table() -> list[int]:
+    """CRC-8 SAE J1850 (polynomial 0x1D, MSB first) of each byte value with start 0: the E2E Profile 1 table."""
+    out = []
+    for v in range(256):
+        c = v
+        for _ in range(8):
+            c = ((c << 1) ^ 0x1D) & 0xFF if c & 0x80 else (c << 1) & 0xFF
+        out.append(c)
+    return out
+
+
 def tables() -> dict[str, list[int]]:
     return {
         "mrs_tab_exp_int_q30": [_q30(math.exp(-k)) for k in range(EXP_INT_N)],
         "mrs_tab_exp_frac_q30": [_q30(math.exp(-i / FRAC_N)) for i in range(FRAC_N + 1)],
         "mrs_tab_log1p_q30": [_q30(math.log1p(i / FRAC_N)) for i in range(FRAC_N + 1)],
+        "mrs_tab_crc8_j1850": _crc8_j1850_table(),
     }
 
 
@@ -74,11 +86,19 @@ extern const int32_t mrs_tab_exp_int_q30[MRS_EXP_INT_N] MRS_TABLE_ATTR;
 extern const int32_t mrs_tab_exp_frac_q30[MRS_TABLE_FRAC_N + 1] MRS_TABLE_ATTR;
 /** ln(1 + i/256), i = 0..256, Q2.30, rounded to nearest. */
 extern const int32_t mrs_tab_log1p_q30[MRS_TABLE_FRAC_N + 1] MRS_TABLE_ATTR;
+/** CRC-8 SAE J1850 (polynomial 0x1D) of each byte value, start 0: crc' = tab[crc ^ byte] (e2e.c). */
+extern const uint8_t mrs_tab_crc8_j1850[256] MRS_TABLE_ATTR;
 
 #endif /* MRS_TABLES_H */
 """
     lines = [_banner("mrs_tables.c", h), '#include "mrs_tables.h"\n']
     for name, vals in t.items():
+        if name == "mrs_tab_crc8_j1850":
+            lines.append(f"const uint8_t {name}[256] MRS_TABLE_ATTR = {{")
+            for i in range(0, len(vals), 12):
+                lines.append("    " + ", ".join(f"0x{v:02X}u" for v in vals[i:i + 12]) + ",")
+            lines.append("};\n")
+            continue
         size = "MRS_EXP_INT_N" if name == "mrs_tab_exp_int_q30" else "MRS_TABLE_FRAC_N + 1"
         lines.append(f"const int32_t {name}[{size}] MRS_TABLE_ATTR = {{")
         for i in range(0, len(vals), 6):

@@ -7,6 +7,8 @@
 #                  the cross-compile gate for Cortex-M4/M0+ (tests/test_cross.py)
 #   clang, libclang-rt-14-dev
 #                  the libFuzzer target (tests/test_fuzz.py)
+#   qemu-system-arm, cppcheck
+#                  the on-target tests and cost (tests/test_target.py), the MISRA check
 #   qemu-system-x86
 #                  the SocketCAN guest (tests/test_guest.py, python -m mrseat.hil.guest)
 set -euo pipefail
@@ -18,6 +20,8 @@ command -v make >/dev/null 2>&1 || need+=(make)
 command -v arm-none-eabi-gcc >/dev/null 2>&1 || need+=(gcc-arm-none-eabi libnewlib-arm-none-eabi)
 command -v clang >/dev/null 2>&1 || need+=(clang)
 command -v qemu-system-x86_64 >/dev/null 2>&1 || need+=(qemu-system-x86)
+command -v qemu-system-arm >/dev/null 2>&1 || need+=(qemu-system-arm)
+command -v cppcheck >/dev/null 2>&1 || need+=(cppcheck)
 if ! ls /usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a >/dev/null 2>&1; then
   need+=(libclang-rt-14-dev)
 fi

@@ -14,7 +14,7 @@ int32_t mrs_anfis_eval(const mrs_anfis_model_t *m, const int32_t in[MRS_ANFIS_IN
     for (uint32_t j = 0u; j < (uint32_t)MRS_ANFIS_INPUTS; j++) {
         u[j] = mrs_clamp_s32(in[j], m->lo[j], m->hi[j]);
     }
-    int32_t mu[MRS_ANFIS_MAX_MFS];
+    int32_t mu[MRS_ANFIS_MAX_MFS] = {0};
     const uint32_t nmf = (m->n_mfs <= MRS_ANFIS_MAX_MFS) ? m->n_mfs : MRS_ANFIS_MAX_MFS;
     for (uint32_t k = 0u; k < nmf; k++) {
         const int32_t d = mrs_sub_sat_s32(u[m->mf_input[k]], m->mf_center[k]);
@@ -31,7 +31,9 @@ int32_t mrs_anfis_eval(const mrs_anfis_model_t *m, const int32_t in[MRS_ANFIS_IN
         const uint8_t *mf = &m->rule_mf[r * (uint32_t)MRS_ANFIS_INPUTS];
         int32_t w = (int32_t)1 << 30;
         for (uint32_t j = 0u; j < (uint32_t)MRS_ANFIS_INPUTS; j++) {
-            w = (int32_t)mrs_rshift_round_s64((int64_t)w * (int64_t)mu[mf[j]], 30u);
+            const uint32_t i = mf[j]; /* a model indexing past its MFs gets a zero grade, never a stray read */
+            const int32_t g = (i < nmf) ? mu[i] : 0;
+            w = (int32_t)mrs_rshift_round_s64((int64_t)w * (int64_t)g, 30u);
         }
         int32_t f = m->rule_bias[r];
         const mrs_coef_t *a = &m->rule_coef[r * (uint32_t)MRS_ANFIS_INPUTS];

@@ -53,13 +53,16 @@ int32_t mrs_damper_limit(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *
     return mrs_clamp_s32(f, lo, hi);
 }
 
-static uint32_t isqrt64(uint64_t x)
+static uint32_t isqrt64(uint64_t x_in)
 {
-    uint64_t r = 0u;
-    uint64_t bit = (uint64_t)1 << 62;
-    while (bit > x) {
-        bit >>= 2;
+    uint64_t x = x_in;
+    if (x == 0u) {
+        return 0u;
     }
+    uint64_t r = 0u;
+    /* start at the highest power of 4 not above x (one count-leading-zeros instead of a loop) */
+    const uint32_t top = 63u - (uint32_t)__builtin_clzll(x);
+    uint64_t bit = (uint64_t)1 << (top & ~1u);
     while (bit != 0u) {
         if (x >= r + bit) {
             x -= r + bit;

@@ -4,13 +4,12 @@
  */
 #include "mrs/e2e.h"
 
-static uint8_t crc8_step(uint8_t crc, uint8_t byte)
+#include "mrs_tables.h"
+
+/* One byte of CRC-8 SAE J1850: a lookup in the generated 256-byte table (tools/gen_tables.py). */
+static inline uint8_t crc8_step(uint8_t crc, uint8_t byte)
 {
-    uint32_t c = (uint32_t)crc ^ (uint32_t)byte;
-    for (uint32_t b = 0u; b < 8u; b++) {
-        c = ((c & 0x80u) != 0u) ? (((c << 1) ^ 0x1Du) & 0xFFu) : ((c << 1) & 0xFFu);
-    }
-    return (uint8_t)c;
+    return mrs_tab_crc8_j1850[(uint8_t)(crc ^ byte)];
 }
 
 uint8_t mrs_crc8_j1850(const uint8_t *d, size_t n, uint8_t start, uint8_t xorout)

@@ -28,8 +28,8 @@ typedef struct {
     uint32_t n;    /* frames held */
 } fifo_t;
 
-static fifo_t g_rx;
-static fifo_t g_tx;
+static fifo_t g_board_rx;
+static fifo_t g_board_tx;
 static volatile int32_t g_current_ref; /* the driver's reference register, Q15.16 A */
 static volatile uint32_t g_ticks;      /* SysTick periods since mrs_hal_start_tick */
 static uint32_t g_reload;              /* SysTick reload + 1, processor cycles per period */
@@ -58,10 +58,10 @@ static bool fifo_get(fifo_t *q, mrs_can_frame_t *f)
 void mrs_hal_init(void)
 {
     SYST_CSR = 0u;
-    g_rx.head = 0u;
-    g_rx.n = 0u;
-    g_tx.head = 0u;
-    g_tx.n = 0u;
+    g_board_rx.head = 0u;
+    g_board_rx.n = 0u;
+    g_board_tx.head = 0u;
+    g_board_tx.n = 0u;
     g_current_ref = 0;
     g_ticks = 0u;
 }
@@ -91,12 +91,12 @@ void mrs_hal_start_tick(uint32_t period_us)
 
 bool mrs_hal_can_receive(mrs_can_frame_t *f)
 {
-    return fifo_get(&g_rx, f);
+    return fifo_get(&g_board_rx, f);
 }
 
 bool mrs_hal_can_transmit(const mrs_can_frame_t *f)
 {
-    return fifo_put(&g_tx, f);
+    return fifo_put(&g_board_tx, f);
 }
 
 uint32_t mrs_hal_cycles(void)
@@ -107,12 +107,12 @@ uint32_t mrs_hal_cycles(void)
 
 bool mrs_board_can_inject(const mrs_can_frame_t *f)
 {
-    return fifo_put(&g_rx, f);
+    return fifo_put(&g_board_rx, f);
 }
 
 bool mrs_board_can_take(mrs_can_frame_t *f)
 {
-    return fifo_get(&g_tx, f);
+    return fifo_get(&g_board_tx, f);
 }
 
 int32_t mrs_board_current(void)

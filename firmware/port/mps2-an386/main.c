@@ -15,7 +15,9 @@
  * (all values 0, E2E-protected, counters running). After MRS_RUN_PERIODS
  * periods the image prints a summary over semihosting and exits with status
  * 0 if every period ran, every CURRENT frame was queued and the controller
- * is in MRS_STATE_RUN; 1 otherwise. The bit-exact check of the same step
+ * is in MRS_STATE_RUN; 1 otherwise. It also reports the stack's high-water
+ * mark (the stack is painted before the timer starts), which
+ * tools/target_cost.py adds to the static RAM in the README's table. The bit-exact check of the same step
  * against the host build is done by the C test programs (firmware/tests/).
  */
 #include <stdbool.h>
@@ -34,6 +36,11 @@
 #ifndef MRS_RUN_PERIODS
 #define MRS_RUN_PERIODS 2000u /**< periods the image runs before it reports (1 s at 2 kHz) */
 #endif
+
+#define MRS_STACK_PAINT_BYTES 4096u /**< stack bytes painted to find the high-water mark */
+#define MRS_STACK_PATTERN 0xA5A5A5A5u
+
+extern uint32_t __stack_top[]; /* linker script */
 
 static mrs_ecu_t g_ecu;
 static volatile uint32_t g_periods;
@@ -94,13 +101,36 @@ void mrs_board_on_tick(void)
     g_periods++;
 }
 
-static void put_u32(const char *label, uint32_t v)
+/* Paint the unused stack below this function's frame. */
+static __attribute__((noinline)) void stack_paint(void)
 {
+    uint32_t here = 0u;
+    uint32_t *p = (uint32_t *)((uintptr_t)__stack_top - MRS_STACK_PAINT_BYTES);
+    uint32_t *const stop = (uint32_t *)(((uintptr_t)&here - 64u) & ~(uintptr_t)3u);
+    while (p < stop) {
+        *p = MRS_STACK_PATTERN;
+        p++;
+    }
+}
+
+/* Bytes of stack ever used, from the top of RAM down to the deepest overwritten word. */
+static uint32_t stack_peak(void)
+{
+    const uint32_t *p = (const uint32_t *)((uintptr_t)__stack_top - MRS_STACK_PAINT_BYTES);
+    while ((p < __stack_top) && (*p == MRS_STACK_PATTERN)) {
+        p++;
+    }
+    return (uint32_t)((uintptr_t)__stack_top - (uintptr_t)p);
+}
+
+static void put_u32(const char *label, uint32_t value)
+{
+    uint32_t v = value;
     char buf[48];
     char digits[11];
     size_t n = 0u;
     do {
-        digits[n] = (char)('0' + (char)(v % 10u));
+        digits[n] = "0123456789"[v % 10u];
         n++;
         v /= 10u;
     } while ((v != 0u) && (n < sizeof digits));
@@ -125,6 +155,7 @@ int main(int argc, char **argv)
         mrs_sh_write0("mrseat: the default configuration was refused\n");
         return 1;
     }
+    stack_paint();
     mrs_hal_start_tick(MRS_CONFIG_DEFAULT_PERIOD_US);
     while (g_periods < MRS_RUN_PERIODS) {
         __asm__ volatile("wfi");
@@ -136,6 +167,7 @@ int main(int argc, char **argv)
     put_u32("mrseat: state ", g_ecu.out.state);
     put_u32("mrseat: faults ", g_ecu.out.faults);
     put_u32("mrseat: errors ", g_errors);
+    put_u32("mrseat: stack peak bytes ", stack_peak());
     const bool ok = (g_periods == MRS_RUN_PERIODS) && (g_current_frames == MRS_RUN_PERIODS) && (g_errors == 0u) &&
                     (g_ecu.out.state == MRS_STATE_RUN);
     mrs_sh_write0(ok ? "mrseat: ok\n" : "mrseat: FAILED\n");

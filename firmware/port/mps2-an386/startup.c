@@ -41,6 +41,7 @@ typedef void (*mrs_vector_t)(void);
 
 #define MRS_N_VECTORS (16 + 32)
 
+extern const mrs_vector_t mrs_vectors[MRS_N_VECTORS];
 __attribute__((section(".isr_vector"), used)) const mrs_vector_t mrs_vectors[MRS_N_VECTORS] = {
     (mrs_vector_t)(uintptr_t)__stack_top, /* initial SP */
     Reset_Handler,     NMI_Handler,     HardFault_Handler,

@@ -1,0 +1,163 @@
+"""On target: the QEMU board port (Cortex-M4 on mps2-an386, the M0+ build on microbit), cost, MISRA.
+
+Needs arm-none-eabi-gcc, qemu-system-arm and cppcheck. CI sets MRS_REQUIRE_TARGET=1, which turns a
+missing tool into a failure; elsewhere these tests skip and say how to install it.
+"""
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mrseat.tools import config_codegen, misra_check, qemu_run, target_cost
+
+REPO = Path(__file__).resolve().parents[1]
+VEC = REPO / "tests" / "vectors"
+
+
+def _need(*tools):
+    missing = [t for t in tools if shutil.which(t) is None]
+    if missing:
+        if os.environ.get("MRS_REQUIRE_TARGET") == "1":
+            pytest.fail(f"MRS_REQUIRE_TARGET=1 but {', '.join(missing)} not installed")
+        pytest.skip(f"{', '.join(missing)} not installed: apt-get install gcc-arm-none-eabi libnewlib-arm-none-eabi "
+                    "qemu-system-arm cppcheck")
+
+
+def test_default_config_is_fresh():
+    assert config_codegen.sync(config_codegen.render(), config_codegen.default_dir(), check=True) == []
+
+
+def test_ecu_vectors_through_cffi():
+    """The complete period in C (mrs_ecu_period) on the host equals the Python-orchestrated sequence."""
+    from mrseat.firmware import ffi, lib
+    from mrseat.hil import frames
+
+    lines = (VEC / "ecu_frames.csv").read_text().splitlines()
+    assert lines[0].startswith("# Generated")
+    rows = [ln.split(",") for ln in lines if not ln.startswith("#")][1:]
+    e = ffi.new("mrs_ecu_t *")
+    assert lib.mrs_ecu_init(e, ffi.addressof(lib.mrs_config_default), 2, 200) == lib.MRS_OK
+    tx = ffi.new("mrs_ecu_tx_t *")
+    ids = (frames.message("SENSOR").frame_id, frames.message("FORCE").frame_id)
+    states = []
+    for k, (s, f, cur, st, state, faults) in enumerate(rows):
+        for fid, col in zip(ids, (s, f)):
+            if col != "-":
+                lib.mrs_ecu_rx(e, fid, bytes.fromhex(col))
+        assert lib.mrs_ecu_period(e, tx) == lib.MRS_OK
+        assert bytes(tx.current) == bytes.fromhex(cur), k
+        assert bool(tx.status_due) == (st != "-")
+        if st != "-":
+            assert bytes(tx.status) == bytes.fromhex(st), k
+        assert (e.out.state, e.out.faults) == (int(state), int(faults)), k
+        states.append(int(state))
+    assert len(rows) == 1200 and 1 in states and 2 in states  # runs, goes to fail-safe and recovers
+
+
+def test_ecu_rejects_bad_arguments():
+    from mrseat.firmware import ffi, lib
+
+    e = ffi.new("mrs_ecu_t *")
+    assert lib.mrs_ecu_init(e, ffi.addressof(lib.mrs_config_default), 2, 0) == lib.MRS_ERR_CONFIG
+    assert lib.mrs_ecu_init(ffi.NULL, ffi.addressof(lib.mrs_config_default), 2, 1) == lib.MRS_ERR_NULL
+    assert lib.mrs_ecu_period(e, ffi.NULL) == lib.MRS_ERR_NULL
+
+
+def test_qemu_run_command_line():
+    cmd = qemu_run.command("mps2-an386", "a.elf", ["ecu", "/x/y,z.csv"])
+    assert cmd[:3] == ["qemu-system-arm", "-M", "mps2-an386"] and "-nic" in cmd and cmd[cmd.index("-nic") + 1] == "none"
+    assert "arg=/x/y,,z.csv" in cmd[cmd.index("-semihosting-config") + 1]
+    with pytest.raises(ValueError, match="space"):
+        qemu_run.command("mps2-an386", "a.elf", ["a b"])
+    with pytest.raises(ValueError, match="unknown machine"):
+        qemu_run.command("virt", "a.elf", [])
+
+
+def test_map_parser(tmp_path):
+    m = tmp_path / "x.map"
+    m.write_text("Discarded input sections\n .text.gone\n                0x0 0x40 libmrs_firmware.a(adrc.c.obj)\n"
+                 "Linker script and memory map\n"
+                 " .text.mrs_adrc_update\n                0x00000100      0x120 ../../libmrs_firmware.a(adrc.c.obj)\n"
+                 " .rodata        0x00000300       0x10 ../../libmrs_firmware.a(adrc.c.obj)\n"
+                 " .bss.g_ecu     0x20000000      0x200 CMakeFiles/mrseat_mps2.dir/main.c.obj\n"
+                 " .data          0x20000200        0x8 CMakeFiles/mrseat_mps2.dir/main.c.obj\n")
+    assert target_cost.map_sizes(m) == {"adrc": (0x130, 0), "main": (8, 0x208)}
+
+
+def test_trace_counter(tmp_path):
+    log = tmp_path / "t.log"
+    lines = ["Trace 0: 0x7f [00800408/00000100/00000110/ff000201] mrs_mark_begin"]
+    lines += [f"Trace 0: 0x7f [00800408/{0x200 + 2 * i:08x}/00000110/ff000201] f" for i in range(7)]
+    lines += ["Trace 0: 0x7f [00800408/00000102/00000110/ff000201] mrs_mark_end"]
+    lines += ["Trace 0: 0x7f [00800408/00000300/00000110/ff000201] g"]  # outside the marks
+    log.write_text("\n".join(lines * 2) + "\n")
+    counts, per_fn = target_cost.count_between_marks(log, 0x100, 0x102)
+    assert counts == [7, 7] and per_fn == {"f": 14}
+
+
+def test_misra_deviations_are_enforced(tmp_path):
+    devs = misra_check.load_deviations(REPO / "firmware" / "misra-deviations.txt")
+    assert devs and all(d.reason for d in devs)
+    new = misra_check.Finding("firmware/src/adrc.c", 1, "14.4", "misra violation")
+    covered = misra_check.Finding("firmware/src/adrc.c", 2, "15.5", "misra violation")
+    assert misra_check.check([new, covered], devs) == [new]
+    bad = tmp_path / "d.txt"
+    bad.write_text("15.5 firmware/*\n")
+    with pytest.raises(misra_check.MisraError, match="REASON"):
+        misra_check.load_deviations(bad)
+
+
+def test_misra_no_new_findings(capsys):
+    _need("cppcheck")
+    assert misra_check.main([]) == 0, capsys.readouterr()
+    assert " 0 new" in capsys.readouterr().out
+
+
+def _build(cpu, b):
+    subprocess.run(["cmake", "-S", str(REPO), "-B", str(b), f"-DCMAKE_TOOLCHAIN_FILE={REPO}/firmware/cmake/arm-none-eabi.cmake",
+                    f"-DMRS_CPU={cpu}", "-DCMAKE_BUILD_TYPE=Release", "-DMRS_BOARD=qemu", "-DMRS_BUILD_TESTS=ON"],
+                   check=True, capture_output=True)
+    r = subprocess.run(["cmake", "--build", str(b), "-j2"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("cpu", ["cortex-m4", "cortex-m0plus"])
+def test_vectors_bit_exact_on_target(cpu, tmp_path):
+    """ctest of the cross build: the same C test programs and vector files as the host, run in QEMU."""
+    _need("arm-none-eabi-gcc", "qemu-system-arm")
+    b = tmp_path / cpu
+    _build(cpu, b)
+    r = subprocess.run(["ctest", "--test-dir", str(b), "--output-on-failure"], capture_output=True, text=True,
+                       timeout=900)
+    assert r.returncode == 0, r.stdout[-4000:]
+    assert "100% tests passed, 0 tests failed out of 11" in r.stdout
+    # a corrupted expected value fails on target: the comparison really happens there
+    lines = (VEC / "ecu_frames.csv").read_text().splitlines()
+    i = next(k for k, ln in enumerate(lines) if not ln.startswith("#")) + 5
+    cols = lines[i].split(",")
+    cols[2] = ("1" if cols[2][0] != "1" else "2") + cols[2][1:]
+    lines[i] = ",".join(cols)
+    bad = tmp_path / "bad.csv"
+    bad.write_text("\n".join(lines) + "\n")
+    elf = b / "firmware" / "tests" / "test_controllers.elf"
+    machine = target_cost.TARGETS[cpu]
+    r = subprocess.run(["python3", str(REPO / "tools" / "qemu_run.py"), "--machine", machine, "--", str(elf), "ecu",
+                        str(bad)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 1 and "1199 passed, 1 failed" in r.stdout
+
+
+@pytest.mark.slow
+def test_cost_on_cortex_m4_within_memory_budget(tmp_path):
+    """The cost tool runs; flash and RAM are within budget (the instruction budget is reported, see README)."""
+    _need("arm-none-eabi-gcc", "qemu-system-arm")
+    tc = target_cost.measure("cortex-m4", tmp_path, "Release")
+    assert len(tc.counts["ecu"]) == 1200  # every period was caught between the marks
+    assert min(tc.counts["ecu"]) > 100 and np.median(tc.counts["anfis"]) > np.median(tc.counts["ecu"]) / 2
+    assert tc.flash() <= target_cost.BUDGET_FLASH and tc.ram() <= target_cost.BUDGET_RAM
+    assert 0 < tc.stack < 2048
+    table = target_cost.render([tc], "Release", "gcc")
+    assert "| cortex-m4 (mps2-an386) |" in table and "**total**" in table

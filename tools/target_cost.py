@@ -1,0 +1,288 @@
+"""Measure the firmware on the emulated targets: instructions per step, flash and RAM per module.
+
+    python -m mrseat.tools.target_cost [--build-type Release] [--work DIR] [--readme README.md]
+
+For Cortex-M4 (QEMU mps2-an386) and Cortex-M0+ (the ARMv6-M build, run on QEMU's Cortex-M0 microbit):
+
+1. configures and builds the QEMU board port (``-DMRS_BOARD=qemu -DMRS_BUILD_TESTS=ON``) with the
+   arm-none-eabi toolchain file;
+2. runs the C test program on the shared vector files in QEMU with an instruction trace
+   (``tools/qemu_run.py --trace``: one log line per executed instruction, limited to the firmware's
+   code and the libgcc/libc routines it calls) and counts the instructions between the program's
+   ``mrs_mark_begin()`` and ``mrs_mark_end()`` calls, i.e. per sample of:
+
+   - ``ecu``: the complete control period, ``mrs_ecu_rx`` of the SENSOR and FORCE frames (E2E check,
+     decode, conversions) + ``mrs_ecu_period`` (sample, supervisor, absolute-motion estimate,
+     hysteresis observer, ADRC, limiter, analytic inverse, CURRENT frame, STATUS every 200 periods),
+     on ``tests/vectors/ecu_frames.csv`` (a closed loop with dropped, corrupted and repeated frames);
+   - ``controller``: ``mrs_controller_step`` alone, on ``controller_adrc.csv`` (sensor faults injected);
+   - ``anfis``: one evaluation of the compiled ANFIS inverse (32 rules), on ``anfis_default.csv``;
+
+   "typical" is the median over the samples, "worst" the maximum;
+3. reads the image's linker map (``mrseat_mps2.elf.map``) for flash (.text, .rodata, .data image) and
+   static RAM (.data, .bss) per module, and runs the image for its stack high-water mark.
+
+Prints one table per target and, with ``--readme``, writes them into README.md between the
+``<!-- target-cost:begin -->`` and ``<!-- target-cost:end -->`` markers. Counts are exact and
+repeatable for the same compiler and inputs (QEMU counts instructions, not cycles; on a real M4 most
+take one cycle, loads two, and a 64-bit division in libgcc tens).
+Budgets (issue 6): 1 000 instructions per step, 32 KiB flash including tables, 2 KiB RAM.
+"""
+from __future__ import annotations
+
+import argparse
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+VECTORS = REPO / "tests" / "vectors"
+QEMU_RUN = REPO / "tools" / "qemu_run.py"
+TARGETS = {"cortex-m4": "mps2-an386", "cortex-m0plus": "microbit"}
+KINDS = {"ecu": "ecu_frames.csv", "controller": "controller_adrc.csv", "anfis": "anfis_default.csv"}
+MAX_ROWS = {"anfis": 400, "controller": 1500}  # the first rows only, to keep the traces short
+BUDGET_INSTR, BUDGET_FLASH, BUDGET_RAM = 1000, 32 * 1024, 2 * 1024
+BEGIN, END = "<!-- target-cost:begin -->", "<!-- target-cost:end -->"
+
+
+class CostError(RuntimeError):
+    pass
+
+
+@dataclass
+class TargetCost:
+    cpu: str
+    machine: str
+    counts: dict[str, list[int]] = field(default_factory=dict)
+    modules: dict[str, tuple[int, int]] = field(default_factory=dict)  # name -> (flash, ram) bytes
+    stack: int = 0
+    top: dict[str, float] = field(default_factory=dict)  # per-function instructions per ecu step
+
+    def flash(self) -> int:
+        return sum(f for f, _ in self.modules.values())
+
+    def ram(self) -> int:
+        return sum(r for _, r in self.modules.values()) + self.stack
+
+
+def _run(cmd, **kw):
+    r = subprocess.run(cmd, capture_output=True, text=True, **kw)
+    if r.returncode != 0:
+        raise CostError(f"{' '.join(map(str, cmd))} failed ({r.returncode}):\n{r.stdout[-2000:]}{r.stderr[-2000:]}")
+    return r.stdout
+
+
+def build(cpu: str, build_dir: Path, build_type: str) -> None:
+    _run(["cmake", "-S", str(REPO), "-B", str(build_dir), f"-DCMAKE_TOOLCHAIN_FILE={REPO}/firmware/cmake/arm-none-eabi.cmake",
+          f"-DMRS_CPU={cpu}", f"-DCMAKE_BUILD_TYPE={build_type}", "-DMRS_BOARD=qemu", "-DMRS_BUILD_TESTS=ON"])
+    _run(["cmake", "--build", str(build_dir), "-j2"])
+
+
+def symbols(elf: Path) -> dict[str, int]:
+    out = _run(["arm-none-eabi-nm", str(elf)])
+    syms = {}
+    for ln in out.splitlines():
+        parts = ln.split()
+        if len(parts) == 3:
+            syms[parts[2]] = int(parts[0], 16)
+    return syms
+
+
+_TRACE = re.compile(r"\[[0-9a-f]+/([0-9a-f]+)/[0-9a-f]+/[0-9a-f]+\]\s*(\S*)")
+
+
+def count_between_marks(log: Path, begin: int, end: int) -> tuple[list[int], dict[str, int]]:
+    """Instructions executed between each begin mark and the next end mark, and per function in all."""
+    counts, per_fn = [], {}
+    n = None
+    with open(log) as f:
+        for line in f:
+            m = _TRACE.search(line)
+            if m is None:
+                continue
+            pc = int(m.group(1), 16)
+            if pc == begin:
+                n = 0
+            elif pc == end:
+                if n is not None:
+                    counts.append(n)
+                n = None
+            elif n is not None:
+                n += 1
+                per_fn[m.group(2)] = per_fn.get(m.group(2), 0) + 1
+    return counts, per_fn
+
+
+def trace_kind(machine: str, elf: Path, kind: str, work: Path) -> tuple[list[int], dict[str, int]]:
+    s = symbols(elf)
+    for name in ("__mrs_text_start", "__mrs_text_end", "mrs_mark_begin", "mrs_mark_end"):
+        if name not in s:
+            raise CostError(f"{elf}: symbol {name} missing")
+    log = work / f"trace-{machine}-{kind}.log"
+    vec = VECTORS / KINDS[kind]
+    if kind in MAX_ROWS:  # a shortened copy: the comment and coefficient lines, the header, the first rows
+        lines = vec.read_text().splitlines(keepends=True)
+        head = next(i for i, ln in enumerate(lines) if not ln.startswith("#"))
+        vec = work / KINDS[kind]
+        vec.write_text("".join(lines[:head + 1 + MAX_ROWS[kind]]))
+    rng = f"0x{s['__mrs_text_start']:x}..0x{s['__mrs_text_end']:x},0x{s['mrs_mark_begin'] & ~1:x}+0x40"
+    r = subprocess.run([sys.executable, str(QEMU_RUN), "--machine", machine, "--trace", str(log), "--trace-range", rng,
+                        "--", str(elf), kind, str(vec)], capture_output=True, text=True, timeout=900)
+    if r.returncode != 0 or " 0 failed" not in r.stdout:
+        raise CostError(f"{kind} on {machine} did not pass:\n{r.stdout}{r.stderr}")
+    counts, per_fn = count_between_marks(log, s["mrs_mark_begin"] & ~1, s["mrs_mark_end"] & ~1)
+    log.unlink()
+    if not counts:
+        raise CostError(f"{kind} on {machine}: no marked samples in the trace")
+    return counts, per_fn
+
+
+_SECTION = re.compile(r"^ (\.[\w.$]+|COMMON)\s*(?:\n\s+|\s+)(0x[0-9a-f]+)\s+(0x[0-9a-f]+)\s+(\S.*)$", re.M)
+
+
+def _module(src: str) -> str:
+    """The module name of a map-file input: 'libmrs_firmware.a(adrc.c.obj)' -> 'adrc'."""
+    m = re.search(r"\(([^)]+)\)$", src)
+    name = m.group(1) if m else Path(src).name
+    return re.sub(r"\.(c\.obj|c\.o|o|obj)$", "", name)
+
+
+def map_sizes(map_file: Path) -> dict[str, tuple[int, int]]:
+    """Flash and static RAM bytes per module from a GNU ld map (only what the link kept)."""
+    text = map_file.read_text()
+    at = text.find("Linker script and memory map")
+    if at < 0:
+        raise CostError(f"{map_file}: not a GNU ld map file")
+    mods: dict[str, list[int]] = {}
+    for sec, addr, size, src in _SECTION.findall(text[at:]):
+        n = int(size, 16)
+        if n == 0 or src.startswith("load address") or "linker stubs" in src:
+            continue
+        mod = _module(src.strip())
+        f_r = mods.setdefault(mod, [0, 0])
+        if sec.startswith((".text", ".rodata", ".isr_vector", ".ARM")):
+            f_r[0] += n
+        elif sec.startswith(".data"):
+            f_r[0] += n
+            f_r[1] += n
+        elif sec.startswith((".bss", "COMMON")):
+            f_r[1] += n
+    return {k: (v[0], v[1]) for k, v in mods.items() if v[0] or v[1]}
+
+
+def image_stack(machine: str, elf: Path) -> int:
+    r = subprocess.run([sys.executable, str(QEMU_RUN), "--machine", machine, "--", str(elf)], capture_output=True,
+                       text=True, timeout=300)
+    m = re.search(r"stack peak bytes (\d+)", r.stdout + r.stderr)  # QEMU prints SYS_WRITE0 on stderr
+    if r.returncode != 0 or m is None:
+        raise CostError(f"the image did not run on {machine}:\n{r.stdout}{r.stderr}")
+    return int(m.group(1))
+
+
+def measure(cpu: str, work: Path, build_type: str) -> TargetCost:
+    machine = TARGETS[cpu]
+    b = work / f"build-{cpu}"
+    build(cpu, b, build_type)
+    tc = TargetCost(cpu, machine)
+    tests = b / "firmware" / "tests" / "test_controllers.elf"
+    for kind in KINDS:
+        tc.counts[kind], per_fn = trace_kind(machine, tests, kind, work)
+        if kind == "ecu":
+            tc.top = {k: v / len(tc.counts[kind]) for k, v in sorted(per_fn.items(), key=lambda kv: -kv[1])}
+    image = b / "firmware" / "port" / "mps2-an386" / "mrseat_mps2.elf"
+    tc.modules = map_sizes(Path(str(image) + ".map"))
+    tc.stack = image_stack(machine, image)
+    return tc
+
+
+def _group(mod: str) -> str:
+    """A module of ours (firmware/src, firmware/generated, the port) or the toolchain's run-time library."""
+    ours = {p.stem for d in ("src", "generated", "port/mps2-an386") for p in (REPO / "firmware" / d).glob("*.c")}
+    return mod if mod in ours else "libgcc / libc"
+
+
+def render(results: list[TargetCost], build_type: str, compiler: str) -> str:
+    lines = [f"Measured by `python -m mrseat.tools.target_cost` ({compiler}, CMAKE_BUILD_TYPE={build_type}, "
+             "QEMU 7.2 instruction trace).", "",
+             "Instructions per call (typical = median, worst = maximum over the vector file's samples):", "",
+             "| target | complete step (`ecu`), typical | worst | `mrs_controller_step`, typical | worst "
+             "| ANFIS eval, typical | worst | budget |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in results:
+        c = r.counts
+        cells = []
+        for k in ("ecu", "controller", "anfis"):
+            cells += [f"{int(statistics.median(c[k]))}", f"{max(c[k])}"]
+        lines.append(f"| {r.cpu} ({r.machine}) | " + " | ".join(cells) + f" | {BUDGET_INSTR} |")
+    lines += ["", "Where the complete step's instructions go (per step, typical run, the largest):", "",
+              "| function | " + " | ".join(r.cpu for r in results) + " |", "|---|" + "---:|" * len(results)]
+    names = list(results[0].top)[:12]
+    for n in names:
+        lines.append(f"| `{n}` | " + " | ".join(f"{r.top.get(n, 0.0):.0f}" for r in results) + " |")
+    lines += ["", "Flash and static RAM of the flashable image (`mrseat_mps2.elf`, from its map file), bytes:", "",
+              "| module | " + " | ".join(f"{r.cpu} flash | RAM" for r in results) + " |",
+              "|---|" + "---:|---:|" * len(results)]
+    groups: dict[str, dict[str, tuple[int, int]]] = {}
+    for r in results:
+        for mod, (f, ram) in r.modules.items():
+            g = groups.setdefault(_group(mod), {})
+            f0, r0 = g.get(r.cpu, (0, 0))
+            g[r.cpu] = (f0 + f, r0 + ram)
+    for g in sorted(groups, key=lambda k: (k == "libgcc / libc", -groups[k].get(results[0].cpu, (0, 0))[0])):
+        lines.append(f"| {g} | " + " | ".join(f"{groups[g].get(r.cpu, (0, 0))[0]} | {groups[g].get(r.cpu, (0, 0))[1]}"
+                                              for r in results) + " |")
+    lines.append("| stack (high-water mark) | " + " | ".join(f"- | {r.stack}" for r in results) + " |")
+    lines.append("| **total** | " + " | ".join(f"**{r.flash()}** | **{r.ram()}**" for r in results) + " |")
+    lines.append(f"| budget | " + " | ".join(f"{BUDGET_FLASH} | {BUDGET_RAM}" for _ in results) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def write_readme(readme: Path, table: str) -> None:
+    text = readme.read_text()
+    a, b = text.find(BEGIN), text.find(END)
+    if a < 0 or b < a:
+        raise CostError(f"{readme}: markers {BEGIN} ... {END} not found")
+    readme.write_text(text[:a + len(BEGIN)] + "\n" + table + text[b:])
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m mrseat.tools.target_cost", description=__doc__.splitlines()[0])
+    ap.add_argument("--build-type", default="Release", help="CMAKE_BUILD_TYPE of the measured build")
+    ap.add_argument("--work", type=Path, default=None, help="build folder (default: a temporary one)")
+    ap.add_argument("--cpu", choices=list(TARGETS), action="append", help="only this target (repeatable)")
+    ap.add_argument("--readme", type=Path, default=None, help="write the tables into this README")
+    a = ap.parse_args(argv)
+    for tool in ("arm-none-eabi-gcc", "qemu-system-arm", "cmake"):
+        if shutil.which(tool) is None:
+            print(f"error: {tool} not found (apt-get install gcc-arm-none-eabi libnewlib-arm-none-eabi "
+                  "qemu-system-arm cmake)", file=sys.stderr)
+            return 2
+    cpus = a.cpu or list(TARGETS)
+    with tempfile.TemporaryDirectory(prefix="mrs-cost-") as tmp:
+        work = a.work or Path(tmp)
+        work.mkdir(parents=True, exist_ok=True)
+        try:
+            results = [measure(cpu, work, a.build_type) for cpu in cpus]
+        except (CostError, subprocess.TimeoutExpired) as e:
+            print(f"error: {e}", file=sys.stderr)
+            return 1
+    compiler = _run(["arm-none-eabi-gcc", "--version"]).splitlines()[0]
+    table = render(results, a.build_type, compiler)
+    print(table)
+    if a.readme is not None:
+        try:
+            write_readme(a.readme, table)
+        except CostError as e:
+            print(f"error: {e}", file=sys.stderr)
+            return 1
+        print(f"wrote the tables into {a.readme}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
