@@ -1,0 +1,58 @@
+"""``mrseat identify``: Bouc-Wen parameters from constant-current test-rig records (paper Sect. 2).
+
+    mrseat identify DATA.csv [DATA2.csv ...] [-o OUT] [--mode levels|joint]
+                    [--x-col x --v-col v --i-col current --f-col force --t-col t]
+                    [--x-scale 1 --v-scale 1 --i-scale 1 --f-scale 1] [--fs HZ] [--A 55.237]
+
+Each CSV holds one or several constant-current levels (split where the current changes). The
+columns are named by the options and scaled to mm, mm/s, A and N (e.g. ``--x-col D --x-scale 10``
+for displacement in cm). Writes OUT/damper.json (a damper preset: ``mrseat simulate --damper
+OUT/damper.json``), OUT/fit.json (parameters per level, NRMSE and R^2 per test) and OUT/fig4.png.
+See :mod:`mrseat.identify` for the model and its assumptions.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("identify", help="fit Bouc-Wen parameters to test-rig data",
+                       description=__doc__.splitlines()[0])
+    p.add_argument("data", nargs="+", type=Path, help="CSV file(s) with displacement, velocity, current, force")
+    p.add_argument("-o", "--out", type=Path, default=Path("mrseat-identify"), help="output folder [mrseat-identify]")
+    p.add_argument("--mode", choices=("levels", "joint"), default="levels",
+                   help="per level then quadratics in I (levels), or all parameters over all tests (joint)")
+    for col, default, unit in (("x", "x", "mm"), ("v", "v", "mm/s"), ("i", "current", "A"), ("f", "force", "N")):
+        p.add_argument(f"--{col}-col", default=default, help=f"column name [{default}]")
+        p.add_argument(f"--{col}-scale", type=float, default=1.0, help=f"factor from the column's unit to {unit} [1]")
+    p.add_argument("--t-col", default="t", help="time column, for the rate when --fs is not given [t]")
+    p.add_argument("--fs", type=float, default=None, help="sample rate [Hz] (default: from the time column)")
+    p.add_argument("--A", type=float, default=55.237,
+                   help="Bouc-Wen A, held fixed (alpha and A are not separately identifiable for n = 1) [55.237]")
+    p.add_argument("--settle", type=float, default=None,
+                   help="seconds at the start of each test left out of the fit [10 %% of the test]")
+    p.add_argument("--name", default="identified", help="preset name written into damper.json")
+    p.set_defaults(func=run)
+
+
+def run(a) -> int:
+    from .. import identify as idf
+
+    tests = []
+    for path in a.data:
+        tests += idf.read_csv(path, a.x_col, a.v_col, a.i_col, a.f_col, a.t_col, a.x_scale, a.v_scale,
+                              a.i_scale, a.f_scale, fs=a.fs)
+    res = idf.identify(tests, mode=a.mode, A=a.A, name=a.name, settle=a.settle)
+    written = idf.write_results(res, tests, a.out, ", ".join(str(p) for p in a.data))
+    p = res.params
+    print(f"Bouc-Wen ({res.mode}), n = 1, A = {p.A:g} (held):")
+    print(f"  c0(I)    = {p.c0_poly[0]:.4f} + {p.c0_poly[1]:.4f} I + {p.c0_poly[2]:.4f} I^2  N s/mm")
+    print(f"  alpha(I) = {p.alpha_poly[0]:.3f} + {p.alpha_poly[1]:.3f} I + {p.alpha_poly[2]:.3f} I^2  N/mm")
+    print(f"  k0 = {p.k0:.4f} N/mm, x0 = {p.x0:.4f} mm, beta = {p.beta:.4f}, gamma = {p.gamma:.4f} 1/mm")
+    print(f"{'test':24s} {'I [A]':>6s} {'NRMSE':>7s} {'R2':>7s}")
+    for q in res.quality:
+        print(f"{q['test']:24s} {q['current']:6.3f} {q['nrmse']:7.4f} {q['r2']:7.4f}")
+    for w in written:
+        print(f"wrote {w}")
+    return 0
+
