@@ -35,14 +35,11 @@ def _q30(x: float) -> int:
 
 
 def _crc8_j1850_table() -> list[int]:
-    """CRC-8 SAE J1850 (polynomial 0x1D, MSB first) of each byte value with start 0: the E2E Profile 1 table."""
-    out = []
-    for v in range(256):
-        c = v
-        for _ in range(8):
-            c = ((c << 1) ^ 0x1D) & 0xFF if c & 0x80 else (c << 1) & 0xFF
-        out.append(c)
-    return out
+    """CRC-8 SAE J1850 (polynomial 0x1D, MSB first) of each byte value with start 0: the E2E Profile 1
+    table, the same one the Python E2E (``mrseat.hil.e2e``) computes with."""
+    from mrseat.hil.e2e import _table
+
+    return _table()
 
 
 def tables() -> dict[str, list[int]]:
