@@ -99,3 +99,114 @@ def test_bad_csv_gives_one_clear_error(tmp_path, content, message):
 def test_missing_file_is_an_error(tmp_path):
     r = _cli(tmp_path / "none.csv")
     assert r.returncode == 2 and "cannot read" in r.stderr
+
+
+# -- records with a varying command (driven mode) -------------------------------------------------
+
+from pathlib import Path  # noqa: E402
+
+from mrseat import spencer  # noqa: E402
+from mrseat.damper_kernels import bouc_wen_force  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[1]
+DYKE = REPO.parent / "shared" / "data" / "dyke-mr-damper" / "ranran_50.csv"
+
+
+def _multisine(fs, dur, parts):
+    t = np.arange(0, dur, 1 / fs)
+    x, v = np.zeros_like(t), np.zeros_like(t)
+    for f, a, ph in parts:
+        x += a * np.sin(2 * np.pi * f * t + ph)
+        v += a * 2 * np.pi * f * np.cos(2 * np.pi * f * t + ph)
+    return x, v
+
+
+def _switched(rng, n, levels, hold):
+    return np.repeat(rng.choice(levels, size=n // hold + 1), hold)[:n]
+
+
+def test_compiled_recursion_equals_the_plant_model():
+    p = BoucWenParams.preset("table2")
+    x, v = _multisine(1000.0, 2.0, ((1.0, 8, 0.0), (3.3, 2, 1.0)))
+    ref = simulate_force(p, x, v, 0.8)[0]
+    got = bouc_wen_force(x, v, np.full_like(x, 0.8), 1e-3, 0.0, np.array(p.c0_poly), np.array(p.alpha_poly), p.k0,
+                         p.x0, p.beta, p.gamma, p.A)
+    assert np.max(np.abs(got - ref)) < 1e-9
+
+
+def test_driven_bouc_wen_recovers_the_lag_and_the_current_dependence():
+    """Table 2 with a 5 ms driver lag, a switched command and 1 % noise. Tolerances: tau 2 %; alpha(u) 1 %
+    and c0(u) 3 % at 0, 0.75, 1.5 A; gamma 1 %; k0 2 %; NRMSE on the held-out part < 0.5 %."""
+    rng = np.random.default_rng(3)
+    x, v = _multisine(2000.0, 10.0, ((0.7, 8, 0.1), (1.9, 3, 1.0), (4.3, 1.5, 2.0), (9.1, 0.6, 0.5)))
+    cmd = _switched(rng, len(x), [0.0, 0.5, 1.0, 1.5], 200)
+    p = BoucWenParams.preset("table2").with_(tau=0.005)
+    rec = idf.Record("synthetic", x, v, cmd, np.zeros_like(x), 2000.0)
+    f = idf.simulate_driven(p, rec)
+    rec.force = f + 0.01 * np.std(f) * rng.standard_normal(len(f))
+    r = idf.fit_bouc_wen_driven(rec)
+    q = r.params
+    assert q.tau == pytest.approx(0.005, rel=0.02)
+    for u in (0.0, 0.75, 1.5):
+        assert q.alpha(u) == pytest.approx(p.alpha(u), rel=0.01)
+        assert q.c0(u) == pytest.approx(p.c0(u), rel=0.03)
+    assert q.gamma == pytest.approx(p.gamma, rel=0.01) and q.k0 == pytest.approx(p.k0, rel=0.02)
+    assert r.check["nrmse"] < 0.005
+
+
+def test_spencer_fit_recovers_its_model_from_a_perturbed_start():
+    """Spencer et al. 1997's values, a switched 0 / 2.25 V command, 1 % noise; the start is off by
+    +-20 % in every fitted parameter. Tolerances: eta 2 %, alpha_a, alpha_b, c0a, c1a 5 %; NRMSE < 0.5 %
+    on the held-out part (k1 and x0 trade off along the force offset -k1 x0 and are not checked)."""
+    rng = np.random.default_rng(4)
+    x, v = _multisine(3000.0, 3.0, ((1.1, 3, 0.1), (3.7, 1.5, 1.0), (8.3, 0.7, 2.0)))
+    cmd = _switched(rng, len(x), [0.0, 2.25], 150)
+    p = spencer.SPENCER_1997
+    f = spencer.simulate(p, x, v, cmd, 3000.0)
+    rec = idf.Record("synthetic", x, v, cmd, f + 0.01 * np.std(f) * rng.standard_normal(len(f)), 3000.0)
+    w = p.vector() * np.where(np.arange(14) % 2 == 0, 1.2, 0.8)
+    w[11], w[12] = p.A, p.n
+    r = idf.fit_spencer(rec, start=spencer.SpencerParams.from_vector(w))
+    q = r.params
+    assert q.eta == pytest.approx(p.eta, rel=0.02)
+    for k in ("alpha_a", "alpha_b", "c0a", "c1a"):
+        assert getattr(q, k) == pytest.approx(getattr(p, k), rel=0.05), k
+    assert r.check["nrmse"] < 0.005 < r.start["check"]["nrmse"]
+
+
+def test_cli_driven_mode(tmp_path):
+    rng = np.random.default_rng(5)
+    x, v = _multisine(1000.0, 4.0, ((0.9, 6, 0.0), (2.7, 2, 1.0)))
+    cmd = _switched(rng, len(x), [0.0, 1.0], 100)
+    p = BoucWenParams.preset("table2").with_(tau=0.01)
+    f = idf.simulate_driven(p, idf.Record("s", x, v, cmd, x, 1000.0))
+    data = tmp_path / "rig.csv"
+    data.write_text("time,D,V,Y,F\n" + "".join(f"{k / 1000:.4f},{x[k] / 10:.6f},{v[k] / 10:.6f},{cmd[k]:.3f},{f[k]:.3f}\n"
+                                             for k in range(len(x))))
+    r = _cli(data, "--mode", "driven", "--x-col", "D", "--x-scale", "10", "--v-col", "V", "--v-scale", "10",
+             "--i-col", "Y", "--f-col", "F", "--t-col", "time", "-o", tmp_path / "out")
+    assert r.returncode == 0, r.stderr
+    assert "better on the held-out part" in r.stdout
+    for name in ("damper.json", "spencer.json", "fit.json", "fig4.png"):
+        assert (tmp_path / "out" / name).is_file()
+    q = BoucWenParams.preset(tmp_path / "out" / "damper.json")
+    assert q.tau == pytest.approx(0.01, rel=0.05)
+    r = _cli(data, data, "--mode", "driven", "--i-col", "Y")
+    assert r.returncode == 2 and "one record" in r.stderr
+    r = _cli(data, "--mode", "driven", "--stride", "0", "--x-col", "D", "--v-col", "V", "--i-col", "Y", "--f-col", "F",
+             "--t-col", "time")
+    assert r.returncode == 2 and "stride" in r.stderr
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not DYKE.is_file(), reason="the shared Dyke data set is not beside this checkout")
+def test_dyke_record_both_models(tmp_path):
+    """The real voltage-driven record: both models fit it to R^2 > 0.95 on the held-out 30 %."""
+    r = _cli(DYKE, "--mode", "driven", "--x-col", "D", "--x-scale", "10", "--v-col", "V", "--v-scale", "10",
+             "--i-col", "Y", "--f-col", "F", "-o", tmp_path / "dyke")
+    assert r.returncode == 0, r.stderr
+    fit = json.loads((tmp_path / "dyke" / "fit.json").read_text())
+    assert fit["fs"] == pytest.approx(3004.8) and fit["samples"] == 74068
+    for m in ("bouc-wen", "spencer"):
+        assert fit["models"][m]["check"]["r2"] > 0.95, m
+    assert fit["better_on_check"] in ("bouc-wen", "spencer")

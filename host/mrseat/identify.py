@@ -58,6 +58,18 @@ class Test:
 
 
 @dataclass
+class Record:
+    """A record with a varying command: x [mm], v [mm/s], cmd [A or V, as the driver takes it], force [N]."""
+
+    name: str
+    x: np.ndarray
+    v: np.ndarray
+    cmd: np.ndarray
+    force: np.ndarray
+    fs: float
+
+
+@dataclass
 class LevelFit:
     test: str
     current: float
@@ -88,15 +100,14 @@ def _floats(path, rows, cols):
     return np.array(out)
 
 
-def read_csv(path, x_col="x", v_col="v", i_col="current", f_col="force", t_col: str | None = "t",
-             x_scale=1.0, v_scale=1.0, i_scale=1.0, f_scale=1.0, fs: float | None = None,
-             level_tol: float = 1e-3) -> list[Test]:
-    """Tests from one CSV: columns by name, each scaled to mm, mm/s, A, N.
+def read_columns(path, cols: list[str], t_col: str | None = "t", fs: float | None = None,
+                 min_samples: int = MIN_SAMPLES):
+    """The named columns of a CSV as float arrays (a dict) and the sample rate.
 
-    A file may hold several constant-current levels one after the other: it is split where the
-    current changes by more than ``level_tol`` A. The rate comes from ``fs``, else from the time
-    column ``t_col``. Raises IdentifyError with the file and line on a missing column, a
-    non-numeric row or fewer than MIN_SAMPLES samples in a level.
+    The rate comes from ``fs``, else from an ``fs`` column's first row, else from the median step of
+    the time column ``t_col`` (``t_col=None``: the rate may stay unknown, NaN). Raises IdentifyError
+    with the file and line on a missing column, a non-numeric row or fewer than ``min_samples``.
+    Also read by :func:`mrseat.anfis.data.from_csv`.
     """
     path = Path(path)
     try:
@@ -107,30 +118,68 @@ def read_csv(path, x_col="x", v_col="v", i_col="current", f_col="force", t_col: 
     if not rows:
         raise IdentifyError(f"{path}: empty file")
     header = [h.strip() for h in rows[0]]
-    need = [x_col, v_col, i_col, f_col] + ([t_col] if fs is None else [])
+    has_fs_col = "fs" in header
+    need = list(cols) + ([t_col] if fs is None and not has_fs_col and t_col is not None else [])
     for c in need:
         if c is None or c not in header:
             raise IdentifyError(f"{path}: no column {c!r} (columns: {', '.join(h for h in header if h)})"
                                 + ("; give --fs or a time column" if c == t_col else ""))
     body = [(i + 2, r) for i, r in enumerate(rows[1:]) if any(c.strip() for c in r)]
     a = _floats(path, body, [header.index(c) for c in need])
-    if len(a) < MIN_SAMPLES:
-        raise IdentifyError(f"{path}: only {len(a)} samples; need at least {MIN_SAMPLES}")
+    if len(a) < min_samples:
+        raise IdentifyError(f"{path}: only {len(a)} samples; need at least {min_samples}")
+    if fs is None and "fs" in header and body and header.index("fs") < len(body[0][1]):
+        try:  # a rate column (the Dyke records: the rate on the first row only) beats a rounded time column
+            fs = float(body[0][1][header.index("fs")])
+        except ValueError:
+            fs = None
+    if fs is None and t_col is None:
+        return {c: a[:, j] for j, c in enumerate(cols)}, float("nan")
     if fs is None:
-        dt = np.diff(a[:, 4])
+        dt = np.diff(a[:, len(cols)])
         if np.any(dt <= 0):
             raise IdentifyError(f"{path}: the time column {t_col!r} does not increase")
         fs = 1.0 / float(np.median(dt))
-    x, v, cur, f = a[:, 0] * x_scale, a[:, 1] * v_scale, a[:, 2] * i_scale, a[:, 3] * f_scale
+    if not (fs > 0 and math.isfinite(fs)):
+        raise IdentifyError(f"the sample rate must be positive, got {fs}")
+    return {c: a[:, j] for j, c in enumerate(cols)}, float(fs)
+
+
+def read_csv(path, x_col="x", v_col="v", i_col="current", f_col="force", t_col: str | None = "t",
+             x_scale=1.0, v_scale=1.0, i_scale=1.0, f_scale=1.0, fs: float | None = None,
+             level_tol: float = 1e-3) -> list[Test]:
+    """Constant-current tests from one CSV: columns by name, each scaled to mm, mm/s, A, N.
+
+    A file may hold several constant-current levels one after the other: it is split where the
+    current changes by more than ``level_tol`` A. Errors as :func:`read_columns`, and for a level
+    shorter than MIN_SAMPLES.
+    """
+    path = Path(path)
+    c, fs = read_columns(path, [x_col, v_col, i_col, f_col], t_col, fs)
+    x, v, cur, f = c[x_col] * x_scale, c[v_col] * v_scale, c[i_col] * i_scale, c[f_col] * f_scale
     cuts = [0] + [k for k in range(1, len(cur)) if abs(cur[k] - cur[k - 1]) > level_tol] + [len(cur)]
     tests = []
     for j, (lo, hi) in enumerate(zip(cuts[:-1], cuts[1:])):
         if hi - lo < MIN_SAMPLES:
             raise IdentifyError(f"{path}: the level starting on line {lo + 2} has only {hi - lo} samples; "
-                                f"need at least {MIN_SAMPLES} at a constant current")
+                                f"need at least {MIN_SAMPLES} at a constant current (a record with a varying "
+                                "command: --mode driven)")
         name = path.stem if len(cuts) == 2 else f"{path.stem}#{j + 1}"
         tests.append(Test(name, x[lo:hi], v[lo:hi], float(np.median(cur[lo:hi])), f[lo:hi], fs))
     return tests
+
+
+def read_record(path, x_col="x", v_col="v", u_col="current", f_col="force", t_col: str | None = "t",
+                x_scale=1.0, v_scale=1.0, u_scale=1.0, f_scale=1.0, fs: float | None = None,
+                stride: int = 1) -> "Record":
+    """One record with a varying command (current or driver voltage), for ``mode="driven"``."""
+    if stride < 1:
+        raise IdentifyError(f"stride must be >= 1, got {stride}")
+    path = Path(path)
+    c, fs = read_columns(path, [x_col, v_col, u_col, f_col], t_col, fs)
+    sl = slice(None, None, stride)
+    return Record(path.stem, c[x_col][sl] * x_scale, c[v_col][sl] * v_scale, c[u_col][sl] * u_scale,
+                  c[f_col][sl] * f_scale, fs / stride)
 
 
 def _model(p: dict, x, v, current_a=None, A: float = 55.237):
@@ -272,4 +321,208 @@ def write_results(res: Identification, tests: list[Test], out: Path, source: str
     fig.tight_layout()
     fig.savefig(written[2], dpi=110)
     plt.close(fig)
+    return written
+
+
+# -- records with a varying command (voltage- or current-driven, with the driver's lag) --------------
+
+@dataclass
+class DrivenFit:
+    """One model fitted to one record. ``fit`` / ``check``: NRMSE and R^2 on the fitted part and on the
+    held-out end of the record (``check_fraction``), the model run over the whole record."""
+
+    model: str
+    params: object  # BoucWenParams or mrseat.spencer.SpencerParams
+    fit: dict
+    check: dict
+    seconds: float
+    nfev: int
+    force: np.ndarray  # the model's force over the whole record [N]
+    start: dict = field(default_factory=dict)  # quality of the start (Spencer: the published values)
+
+
+def _parts(rec: Record, settle: float | None, check_fraction: float) -> tuple[slice, slice]:
+    if not 0.0 <= check_fraction < 0.9:
+        raise IdentifyError(f"check fraction must be in [0, 0.9), got {check_fraction}")
+    n = len(rec.x)
+    k0 = int(round((0.02 * n / rec.fs if settle is None else settle) * rec.fs))
+    k1 = int(round(n * (1.0 - check_fraction)))
+    if k1 - k0 < MIN_SAMPLES:
+        raise IdentifyError(f"{rec.name}: {k1 - k0} samples left to fit after the settle time; need {MIN_SAMPLES}")
+    return slice(k0, k1), slice(k1, n)
+
+
+def _q(fm, f, part: slice) -> dict:
+    if part.stop is None or part.stop - (part.start or 0) < 2:
+        return {}
+    nr, r2 = quality(fm[part], f[part])
+    return {"nrmse": nr, "r2": r2, "rmse_N": float(np.sqrt(np.mean((fm[part] - f[part]) ** 2)))}
+
+
+def _bw_design(rec: Record, beta: float, gamma: float, eta: float, A: float) -> np.ndarray:
+    from .damper_kernels import bouc_wen_states
+
+    u, z = bouc_wen_states(np.ascontiguousarray(rec.x), np.ascontiguousarray(rec.cmd), 1.0 / rec.fs, eta, beta,
+                           gamma, A)
+    v = rec.v
+    return np.column_stack([v, u * v, u * u * v, z, u * z, u * u * z, rec.x, np.ones_like(v)])
+
+
+def fit_bouc_wen_driven(rec: Record, A: float = 55.237, settle: float | None = None, check_fraction: float = 0.3,
+                        name: str = "identified") -> DrivenFit:
+    """The paper's Bouc-Wen (n = 1, A held) with c0, alpha quadratic in the lagged command u, u' = -eta (u - cmd).
+
+    Given (beta, gamma, eta) the force is linear in the other eight coefficients (c0 and alpha
+    polynomials, k0, the offset -k0 x0), so those come from a linear least-squares solve inside the
+    residual (variable projection; k0 is left free, so a negative value says what the data say) and ``least_squares`` searches only beta, gamma, eta, from a few
+    starts; the best is kept.
+    """
+    import time
+
+    from scipy.optimize import least_squares
+
+    t0 = time.perf_counter()
+    fit, check = _parts(rec, settle, check_fraction)
+    f = rec.force
+    scale = float(np.std(f[fit])) or 1.0
+    nfev = 0
+
+    def solve(th):
+        M = _bw_design(rec, th[0], th[1], th[2], A)
+        coef, *_ = np.linalg.lstsq(M[fit], f[fit], rcond=None)
+        return M, coef
+
+    def res(th):
+        M, coef = solve(th)
+        return (M[fit] @ coef - f[fit]) / scale
+
+    lo, hi = np.array([1e-4, 1e-4, 1.0]), np.array([50.0, 50.0, 5000.0])
+    best = None
+    for g0 in (0.3, 1.0, 3.0):
+        for eta0 in (50.0, 300.0):
+            r = least_squares(res, np.array([0.3 * g0, g0, eta0]), bounds=(lo, hi), x_scale=np.array([g0, g0, eta0]),
+                              method="trf", max_nfev=60)
+            nfev += r.nfev
+            if best is None or r.cost < best.cost:
+                best = r
+    M, coef = solve(best.x)
+    beta, gamma, eta = (float(v) for v in best.x)
+    k0 = float(coef[6])
+    x0 = -float(coef[7]) / k0 if abs(k0) > 1e-9 else 0.0
+    p = BoucWenParams(tuple(float(c) for c in coef[0:3]), tuple(float(c) for c in coef[3:6]), k0, x0, beta, gamma,
+                      1.0, A, current_max=float(max(np.max(rec.cmd), 1e-3)), tau=1.0 / eta, name=name)
+    fm = simulate_driven(p, rec)  # the preset's own forward model (equals M @ coef up to rounding)
+    return DrivenFit("bouc-wen", p, _q(fm, f, fit), _q(fm, f, check), time.perf_counter() - t0, nfev, fm)
+
+
+def simulate_driven(p: BoucWenParams, rec: Record) -> np.ndarray:
+    """The paper model's force along a record, the command lagged by tau (compiled recursion)."""
+    from .damper_kernels import bouc_wen_force
+
+    eta = 1.0 / p.tau if p.tau > 0 else 0.0
+    return bouc_wen_force(np.ascontiguousarray(rec.x), np.ascontiguousarray(rec.v), np.ascontiguousarray(rec.cmd),
+                          1.0 / rec.fs, eta, np.array(p.c0_poly), np.array(p.alpha_poly), p.k0, p.x0, p.beta,
+                          p.gamma, p.A)
+
+
+SPENCER_FREE = ("alpha_a", "alpha_b", "c0a", "c0b", "c1a", "c1b", "k0", "k1", "x0", "gamma", "beta", "eta")
+
+
+def fit_spencer(rec: Record, start=None, settle: float | None = None, check_fraction: float = 0.3,
+                max_nfev: int = 100, max_step: float = 1.0) -> DrivenFit:
+    """Spencer et al. (1997), all parameters but A and n (held, as alpha and A trade off exactly as in
+    the paper's model), from ``start`` (default: their published values) by bounded least squares.
+
+    The fit integrates with RK4 sub-steps of at most ``max_step`` (z-rate x step, 1.0: within 0.4 % of
+    the force range of 0.5 on the Dyke record) for speed; the reported quality uses 0.5."""
+    import time
+
+    from scipy.optimize import least_squares
+
+    from . import spencer
+
+    t0 = time.perf_counter()
+    p0 = start or spencer.SPENCER_1997
+    fit, check = _parts(rec, settle, check_fraction)
+    idx = [spencer.NAMES.index(k) for k in SPENCER_FREE]
+    base = p0.vector()
+    f = rec.force
+    scale = float(np.std(f[fit])) or 1.0
+    lo = np.array([-1e3 if k == "x0" else (1.0 if k == "eta" else 0.0) for k in SPENCER_FREE])
+    hi = np.array([1e4 if k == "eta" else 1e5 for k in SPENCER_FREE])
+    v0 = np.clip(base[idx], lo + 1e-9, hi - 1e-9)
+    end = fit.stop
+
+    def full(v):
+        w = base.copy()
+        w[idx] = v
+        return w
+
+    def res(v):
+        w = full(v)
+        fm = spencer.simulate(spencer.SpencerParams.from_vector(w), rec.x[:end], rec.v[:end], rec.cmd[:end], rec.fs,
+                              max_step=max_step)
+        return (fm[fit] - f[fit]) / scale
+
+    r = least_squares(res, v0, bounds=(lo, hi), x_scale=np.maximum(np.abs(v0), 1e-2), method="trf",
+                      max_nfev=max_nfev)
+    p = spencer.SpencerParams.from_vector(full(r.x))
+    fm = spencer.simulate(p, rec.x, rec.v, rec.cmd, rec.fs)
+    f0 = spencer.simulate(p0, rec.x, rec.v, rec.cmd, rec.fs)
+    return DrivenFit("spencer", p, _q(fm, f, fit), _q(fm, f, check), time.perf_counter() - t0, int(r.nfev), fm,
+                     start={"fit": _q(f0, f, fit), "check": _q(f0, f, check)})
+
+
+def write_driven(rec: Record, fits: list[DrivenFit], out: Path, source: str) -> list[Path]:
+    """damper.json (the paper model, usable by the plant), spencer.json, fit.json and fig4.png."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    report = {"record": rec.name, "source": source, "fs": rec.fs, "samples": len(rec.x), "models": {}}
+    for ft in fits:
+        if ft.model == "bouc-wen":
+            d = ft.params.to_dict()
+            d["source"] = (f"mrseat identify (driven, n = 1, A held at {ft.params.A:g}; the 'current' is the "
+                           f"record's command, lag tau = 1/eta) from {source}")
+            path = out / "damper.json"
+        else:
+            d = ft.params.to_dict()
+            d["source"] = f"mrseat identify (driven, Spencer et al. 1997, A and n held) from {source}"
+            path = out / "spencer.json"
+        path.write_text(json.dumps(d, indent=2) + "\n")
+        written.append(path)
+        report["models"][ft.model] = {"fit": ft.fit, "check": ft.check, "seconds": ft.seconds, "nfev": ft.nfev}
+        if ft.start:
+            report["models"][ft.model]["start"] = ft.start
+    if len(fits) > 1:
+        better = min(fits, key=lambda ft: ft.check.get("nrmse", ft.fit["nrmse"]))
+        report["better_on_check"] = better.model
+    (out / "fit.json").write_text(json.dumps(report, indent=2) + "\n")
+    written.append(out / "fit.json")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    n = len(rec.x)
+    lo = int(n * 0.85)
+    w = slice(lo, min(n, lo + int(1.0 * rec.fs)))  # one second of the held-out part
+    t = np.arange(n)[w] / rec.fs
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4.5))
+    ax[0].plot(t, rec.force[w], "k.", ms=1.5, label="measured")
+    ax[1].plot(rec.x[w], rec.force[w], "k.", ms=1.5)
+    ax[2].plot(rec.v[w], rec.force[w], "k.", ms=1.5)
+    for ft in fits:
+        lab = f"{ft.model} (check NRMSE {ft.check.get('nrmse', float('nan')):.3f})"
+        ax[0].plot(t, ft.force[w], "-", lw=1, label=lab)
+        ax[1].plot(rec.x[w], ft.force[w], "-", lw=0.8)
+        ax[2].plot(rec.v[w], ft.force[w], "-", lw=0.8)
+    ax[0].set(xlabel="time [s]", ylabel="force [N]", title="force, 1 s of the held-out part")
+    ax[1].set(xlabel="displacement [mm]", ylabel="force [N]", title="force vs displacement")
+    ax[2].set(xlabel="velocity [mm/s]", ylabel="force [N]", title="force vs velocity")
+    ax[0].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "fig4.png", dpi=110)
+    plt.close(fig)
+    written.append(out / "fig4.png")
     return written

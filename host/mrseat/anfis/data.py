@@ -135,36 +135,11 @@ def from_csv(path, x_col: str = "D", v_col: str = "V", f_col: str = "F", u_col: 
     velocity V in cm (scaled to m), force F in N, the driver voltage Y as the command.
     The hysteresis state is not measured: ``z`` is zero (train with the paper's inputs).
     """
-    import csv
+    from ..identify import read_columns
 
-    path = str(path)
-    try:
-        with open(path, newline="") as fh:
-            rows = list(csv.reader(fh))
-    except OSError as exc:
-        raise ValueError(f"cannot read {path}: {exc.strerror}") from None
-    if not rows:
-        raise ValueError(f"{path}: empty file")
-    header = [h.strip() for h in rows[0]]
-    cols = {}
-    for name in (x_col, v_col, f_col, u_col):
-        if name not in header:
-            raise ValueError(f"{path}: no column {name!r} (columns: {', '.join(h for h in header if h)})")
-        cols[name] = header.index(name)
-    fs_col = header.index("fs") if "fs" in header else None
-    body = [(i + 2, r) for i, r in enumerate(rows[1:]) if any(c.strip() for c in r)]
-    need = [cols[c] for c in (x_col, v_col, f_col, u_col)]
-    vals = []
-    for lineno, r in body[::stride]:
-        try:
-            vals.append([float(r[k]) for k in need])
-        except (ValueError, IndexError):
-            raise ValueError(f"{path}:{lineno}: non-numeric or short row") from None
-    arr = np.array(vals)
-    if len(arr) < 100:
-        raise ValueError(f"{path}: only {len(arr)} samples; need at least 100")
-    first = body[0][1] if body else []
-    fs = float(first[fs_col]) / stride if fs_col is not None and first[fs_col].strip() else float("nan")
+    c, fs = read_columns(path, [x_col, v_col, f_col, u_col], t_col=None, min_samples=100)
+    arr = np.column_stack([c[x_col], c[v_col], c[f_col], c[u_col]])[::stride]
+    fs = fs / stride
     x, v, f, u = arr[:, 0] * x_scale, arr[:, 1] * v_scale, arr[:, 2] * f_scale, arr[:, 3]
     U = np.column_stack([x[1:], v[1:], v[:-1], f[1:], f[:-1]])
     return DataSet(U, u[1:], x[1:], v[1:], np.zeros(len(u) - 1), f[1:], fs, INPUT_NAMES)

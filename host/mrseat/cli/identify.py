@@ -1,10 +1,13 @@
 """``mrseat identify``: Bouc-Wen parameters from constant-current test-rig records (paper Sect. 2).
 
-    mrseat identify DATA.csv [DATA2.csv ...] [-o OUT] [--mode levels|joint]
+    mrseat identify DATA.csv [DATA2.csv ...] [-o OUT] [--mode levels|joint|driven] [--model both]
                     [--x-col x --v-col v --i-col current --f-col force --t-col t]
                     [--x-scale 1 --v-scale 1 --i-scale 1 --f-scale 1] [--fs HZ] [--A 55.237]
 
-Each CSV holds one or several constant-current levels (split where the current changes). The
+``levels`` / ``joint``: each CSV holds one or several constant-current levels (split where the
+current changes). ``driven``: one record whose command (current, or the driver's voltage) varies; the
+paper's Bouc-Wen and Spencer et al.'s modified Bouc-Wen are fitted with the driver's first-order lag,
+on the first 70 % of the record, and checked on the rest (OUT/damper.json, OUT/spencer.json). The
 columns are named by the options and scaled to mm, mm/s, A and N (e.g. ``--x-col D --x-scale 10``
 for displacement in cm). Writes OUT/damper.json (a damper preset: ``mrseat simulate --damper
 OUT/damper.json``), OUT/fit.json (parameters per level, NRMSE and R^2 per test) and OUT/fig4.png.
@@ -20,9 +23,16 @@ def add_parser(sub) -> None:
                        description=__doc__.splitlines()[0])
     p.add_argument("data", nargs="+", type=Path, help="CSV file(s) with displacement, velocity, current, force")
     p.add_argument("-o", "--out", type=Path, default=Path("mrseat-identify"), help="output folder [mrseat-identify]")
-    p.add_argument("--mode", choices=("levels", "joint"), default="levels",
-                   help="per level then quadratics in I (levels), or all parameters over all tests (joint)")
-    for col, default, unit in (("x", "x", "mm"), ("v", "v", "mm/s"), ("i", "current", "A"), ("f", "force", "N")):
+    p.add_argument("--mode", choices=("levels", "joint", "driven"), default="levels",
+                   help="per level then quadratics in I (levels), all parameters over all tests (joint), or one "
+                        "record with a varying command and the driver's lag (driven)")
+    p.add_argument("--model", choices=("both", "bouc-wen", "spencer"), default="both",
+                   help="driven mode: which model(s) to fit [both]")
+    p.add_argument("--check-fraction", type=float, default=0.3,
+                   help="driven mode: the end of the record held out to check the fit [0.3]")
+    p.add_argument("--stride", type=int, default=1, help="driven mode: use every N-th sample [1]")
+    for col, default, unit in (("x", "x", "mm"), ("v", "v", "mm/s"), ("i", "current", "A (V for a voltage-driven "
+                                                                                  "record)"), ("f", "force", "N")):
         p.add_argument(f"--{col}-col", default=default, help=f"column name [{default}]")
         p.add_argument(f"--{col}-scale", type=float, default=1.0, help=f"factor from the column's unit to {unit} [1]")
     p.add_argument("--t-col", default="t", help="time column, for the rate when --fs is not given [t]")
@@ -38,6 +48,8 @@ def add_parser(sub) -> None:
 def run(a) -> int:
     from .. import identify as idf
 
+    if a.mode == "driven":
+        return run_driven(a)
     tests = []
     for path in a.data:
         tests += idf.read_csv(path, a.x_col, a.v_col, a.i_col, a.f_col, a.t_col, a.x_scale, a.v_scale,
@@ -56,3 +68,47 @@ def run(a) -> int:
         print(f"wrote {w}")
     return 0
 
+
+
+def run_driven(a) -> int:
+    from .. import identify as idf
+
+    if len(a.data) != 1:
+        raise idf.IdentifyError("driven mode takes one record")
+    rec = idf.read_record(a.data[0], a.x_col, a.v_col, a.i_col, a.f_col, a.t_col, a.x_scale, a.v_scale, a.i_scale,
+                          a.f_scale, fs=a.fs, stride=a.stride)
+    fits = []
+    if a.model in ("both", "bouc-wen"):
+        fits.append(idf.fit_bouc_wen_driven(rec, A=a.A, settle=a.settle, check_fraction=a.check_fraction, name=a.name))
+    if a.model in ("both", "spencer"):
+        fits.append(idf.fit_spencer(rec, settle=a.settle, check_fraction=a.check_fraction))
+    written = idf.write_driven(rec, fits, a.out, str(a.data[0]))
+    print(f"{rec.name}: {len(rec.x)} samples at {rec.fs:g} Hz; fit on the first {1 - a.check_fraction:.0%}, "
+          f"checked on the rest")
+    print(f"{'model':10s} {'fit NRMSE':>10s} {'fit R2':>7s} {'check NRMSE':>12s} {'check R2':>9s} {'time [s]':>9s}")
+    for ft in fits:
+        c = ft.check or {"nrmse": float("nan"), "r2": float("nan")}
+        print(f"{ft.model:10s} {ft.fit['nrmse']:10.4f} {ft.fit['r2']:7.4f} {c['nrmse']:12.4f} {c['r2']:9.4f} "
+              f"{ft.seconds:9.1f}")
+    for ft in fits:
+        if ft.start:
+            c = ft.start["check"] or {"nrmse": float("nan"), "r2": float("nan")}
+            print(f"{'(start)':10s} {ft.start['fit']['nrmse']:10.4f} {ft.start['fit']['r2']:7.4f} {c['nrmse']:12.4f} "
+                  f"{c['r2']:9.4f}   {ft.model} at its start (Spencer et al. 1997's published values)")
+    for ft in fits:
+        if ft.model == "bouc-wen":
+            p = ft.params
+            print(f"bouc-wen: c0(u) = {p.c0_poly[0]:.4f} + {p.c0_poly[1]:.4f} u + {p.c0_poly[2]:.4f} u^2 N s/mm; "
+                  f"alpha(u) = {p.alpha_poly[0]:.3f} + {p.alpha_poly[1]:.3f} u + {p.alpha_poly[2]:.3f} u^2 N/mm;")
+            print(f"          k0 = {p.k0:.4f} N/mm, x0 = {p.x0:.3f} mm, beta = {p.beta:.4g}, gamma = {p.gamma:.4f} "
+                  f"1/mm, A = {p.A:g} (held), driver lag tau = {1e3 * p.tau:.2f} ms")
+        else:
+            p = ft.params
+            print("spencer:  " + ", ".join(f"{k} = {getattr(p, k):.4g}" for k in idf.SPENCER_FREE)
+                  + f" (A = {p.A:g}, n = {p.n:g} held)")
+    if len(fits) > 1:
+        best = min(fits, key=lambda ft: ft.check.get("nrmse", ft.fit["nrmse"]))
+        print(f"better on the held-out part: {best.model}")
+    for w in written:
+        print(f"wrote {w}")
+    return 0

@@ -1,0 +1,71 @@
+"""The modified Bouc-Wen model of Spencer, Dyke, Sain and Carlson (1997), the second damper model of
+the identification (``mrseat identify``), compared there with the paper's Bouc-Wen.
+
+    F     = c1 ydot + k1 (x - x0)
+    ydot  = (alpha z + c0 xdot + k0 (x - y)) / (c0 + c1)
+    zdot  = -gamma |xdot - ydot| z |z|^(n-1) - beta (xdot - ydot) |z|^n + A (xdot - ydot)
+    alpha = alpha_a + alpha_b u,  c0 = c0a + c0b u,  c1 = c1a + c1b u,  udot = -eta (u - v)
+
+Spencer, B. F., Dyke, S. J., Sain, M. K., Carlson, J. D., "Phenomenological model for
+magnetorheological dampers", J. Eng. Mech. 123(3), 230-238, 1997, doi:10.1061/(ASCE)0733-9399(1997)123:3(230).
+Units here: x, y, z [mm], F [N], v the driver command [V], t [s]. The published values (their
+Table 1, in cm) are :data:`SPENCER_1997`, converted to mm; they are the identification's start for
+the Dyke data set, which was recorded on the same damper. The plant simulates the paper's Bouc-Wen only;
+a Spencer fit is reported and saved (``spencer.json``), not simulated in the closed loop.
+"""
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+NAMES = ("alpha_a", "alpha_b", "c0a", "c0b", "c1a", "c1b", "k0", "k1", "x0", "gamma", "beta", "A", "n", "eta")
+UNITS = ("N/mm", "N/(mm V)", "N s/mm", "N s/(mm V)", "N s/mm", "N s/(mm V)", "N/mm", "N/mm", "mm", "1/mm^n",
+         "1/mm^n", "1", "1", "1/s")
+FORMAT = "mrseat-spencer/1"
+
+
+@dataclass(frozen=True)
+class SpencerParams:
+    """Spencer et al. (1997) parameters in mm, N, s, V (see the module docstring for the equations)."""
+
+    alpha_a: float
+    alpha_b: float
+    c0a: float
+    c0b: float
+    c1a: float
+    c1b: float
+    k0: float
+    k1: float
+    x0: float
+    gamma: float
+    beta: float
+    A: float
+    n: float
+    eta: float
+
+    def vector(self) -> np.ndarray:
+        return np.array([getattr(self, k) for k in NAMES], dtype=float)
+
+    @classmethod
+    def from_vector(cls, v) -> "SpencerParams":
+        return cls(*(float(x) for x in v))
+
+    def to_dict(self) -> dict:
+        return {"format": FORMAT, "model": "spencer-1997",
+                "parameters": {k: {"value": val, "unit": u} for (k, val), u in zip(asdict(self).items(), UNITS)}}
+
+
+# Spencer et al. 1997, Table 1 (cm -> mm: N/cm / 10 = N/mm, N s/cm / 10, cm * 10, cm^-2 / 100)
+SPENCER_1997 = SpencerParams(alpha_a=14.0, alpha_b=69.5, c0a=2.10, c0b=0.350, c1a=28.3, c1b=0.295, k0=4.69,
+                             k1=0.500, x0=143.0, gamma=3.63, beta=3.63, A=301.0, n=2.0, eta=190.0)
+
+
+def simulate(p: SpencerParams, x_mm, v_mm, cmd, fs: float, max_step: float = 0.5) -> np.ndarray:
+    """Force [N] along a record: displacement [mm], velocity [mm/s], command [V] sampled at fs [Hz]."""
+    from .damper_kernels import spencer_force
+
+    x = np.ascontiguousarray(x_mm, dtype=float)
+    v = np.ascontiguousarray(v_mm, dtype=float)
+    u = np.ascontiguousarray(np.broadcast_to(np.asarray(cmd, dtype=float), x.shape))
+    return spencer_force(x, v, u, 1.0 / fs, p.vector(), max_step)
