@@ -79,6 +79,9 @@ def test_cli_writes_a_preset_the_plant_reads(tmp_path):
                         "--duration", "1", "--controllers", "passive", "--out", str(tmp_path / "sim")],
                        capture_output=True, text=True)
     assert s.returncode == 0, s.stderr
+    d = subprocess.run([sys.executable, "-m", "mrseat", "firmware", "design", "--damper",
+                        str(tmp_path / "out" / "damper.json")], capture_output=True, text=True)
+    assert d.returncode == 0 and "damper.c0_v" in d.stdout, d.stderr  # the firmware's limiter/inverse coefficients
 
 
 @pytest.mark.parametrize("content, message", [
