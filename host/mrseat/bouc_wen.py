@@ -207,6 +207,9 @@ def _hyst_exact_n1(A: float, beta: float, gamma: float, z: float, dx: float) -> 
         u0 = -z / A
     else:
         arg = 1.0 - k1 * z / A  # > 1 for a real crossing
+        if arg <= 0.0:  # beta > gamma and |z| beyond A/|k1|: no crossing, z runs away (an unstable fit)
+            z_eq = A / k1
+            return z_eq + (z - z_eq) * math.exp(-k1 * dx)
         u0 = math.log(arg) / k1
     if (dx - u0) * s <= 0.0:  # no crossing within dx
         if abs(k1) < 1e-12:

@@ -3,7 +3,8 @@ both behind a first-order driver lag, along a whole sampled record.
 
 A least-squares fit evaluates a model over a record of ~10^5 samples hundreds of times (finite-
 difference Jacobians), so the recursions are compiled with numba (``cache=True``: the machine code is
-kept in ``__pycache__`` after the first call). Units: x [mm], v [mm/s], command [V or A], F [N],
+kept in ``__pycache__`` after the first call; ``nogil=True``: the columns of a finite-difference Jacobian
+run on threads, one per core). Units: x [mm], v [mm/s], command [V or A], F [N],
 dt [s]. The command reaches the fluid through u' = -eta (u - cmd), held constant over each sample
 (ZOH), so u_k = cmd_{k-1} + (u_{k-1} - cmd_{k-1}) e^(-eta dt); eta = inf (or 0 <= ... see callers)
 means no lag. The first sample starts from u = cmd_0, z = 0 (and y = x_0 for Spencer).
@@ -15,54 +16,20 @@ import math
 import numpy as np
 from numba import njit
 
-
-@njit(cache=True)
-def _hyst_n1(A, beta, gamma, z, dx):
-    """Exact n = 1 Bouc-Wen hysteresis update over a monotonic dx (mrseat.bouc_wen._hyst_exact_n1)."""
-    if dx == 0.0:
-        return z
-    s = 1.0 if dx > 0.0 else -1.0
-    if z == 0.0 or (z > 0.0) == (s > 0.0):
-        k = (gamma + beta) * s
-        z_eq = A / k
-        return z_eq + (z - z_eq) * math.exp(-k * dx)
-    k1 = (gamma - beta) * s
-    if abs(k1) < 1e-12:
-        u0 = -z / A
-    else:
-        arg = 1.0 - k1 * z / A
-        if arg <= 0.0:  # z never reaches 0 on this branch (beta > gamma): follow it
-            z_eq = A / k1
-            return z_eq + (z - z_eq) * math.exp(-k1 * dx)
-        u0 = math.log(arg) / k1
-    if (dx - u0) * s <= 0.0:
-        if abs(k1) < 1e-12:
-            return z + A * dx
-        z_eq = A / k1
-        return z_eq + (z - z_eq) * math.exp(-k1 * dx)
-    k2 = (gamma + beta) * s
-    return (A / k2) * (1.0 - math.exp(-k2 * (dx - u0)))
+from .bouc_wen import _hyst_exact_n1
 
 
-@njit(cache=True)
+# the plant's exact n = 1 update, compiled as it is (one source for both)
+_hyst_n1 = njit(cache=True, nogil=True)(_hyst_exact_n1)
+
+
 def bouc_wen_force(x, v, cmd, dt, eta, c0p, alp, k0, x0, beta, gamma, A):
     """Paper Eq. 1 (n = 1): F = c0(u) v + k0 (x - x0) + alpha(u) z, c0 and alpha quadratic in u."""
-    n = x.shape[0]
-    f = np.empty(n)
-    a = math.exp(-eta * dt) if eta > 0.0 else 0.0
-    u = cmd[0]
-    z = 0.0
-    for k in range(n):
-        if k > 0:
-            u = cmd[k - 1] + (u - cmd[k - 1]) * a
-            z = _hyst_n1(A, beta, gamma, z, x[k] - x[k - 1])
-        c0 = c0p[0] + u * (c0p[1] + u * c0p[2])
-        al = alp[0] + u * (alp[1] + u * alp[2])
-        f[k] = c0 * v[k] + k0 * (x[k] - x0) + al * z
-    return f
+    u, z = bouc_wen_states(x, cmd, dt, eta, beta, gamma, A)
+    return (c0p[0] + u * (c0p[1] + u * c0p[2])) * v + k0 * (x - x0) + (alp[0] + u * (alp[1] + u * alp[2])) * z
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _spencer_rates(p, u, xk, vk, y, z):
     alpha = p[0] + p[1] * u
     c0 = p[2] + p[3] * u
@@ -76,7 +43,7 @@ def _spencer_rates(p, u, xk, vk, y, z):
     return ydot, zdot
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def spencer_force(x, v, cmd, dt, p, max_step):
     """Spencer et al. (1997), Eq. 8-10, with p = (alpha_a, alpha_b, c0a, c0b, c1a, c1b, k0, k1, x0,
     gamma, beta, A, n, eta): F = c1(u) ydot + k1 (x - x0); y and z by RK4 in time over sub-steps small
@@ -119,7 +86,7 @@ def spencer_force(x, v, cmd, dt, p, max_step):
     return f
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def bouc_wen_states(x, cmd, dt, eta, beta, gamma, A):
     """The lagged command u and the hysteresis z (n = 1) along a record: the paper model's force is
     linear in its other parameters given these two (variable projection, mrseat.identify)."""

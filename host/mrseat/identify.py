@@ -27,6 +27,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -458,13 +459,34 @@ def fit_spencer(rec: Record, start=None, settle: float | None = None, check_frac
         w[idx] = v
         return w
 
-    def res(v):
+    last: dict = {}
+
+    def sim(v):
         w = full(v)
         fm = spencer.simulate(spencer.SpencerParams.from_vector(w), rec.x[:end], rec.v[:end], rec.cmd[:end], rec.fs,
                               max_step=max_step)
         return (fm[fit] - f[fit]) / scale
 
-    r = least_squares(res, v0, bounds=(lo, hi), x_scale=np.maximum(np.abs(v0), 1e-2), method="trf",
+    def res(v):
+        r_ = sim(v)
+        last["v"], last["r"] = v.copy(), r_  # least_squares asks for the Jacobian at the point it just evaluated
+        return r_
+
+    def jac(v):
+        """Forward differences (scipy's 2-point step, kept inside the bounds), the columns on threads:
+        the compiled recursion releases the GIL, so each core runs one simulation at a time."""
+        from concurrent.futures import ThreadPoolExecutor
+
+        h = np.sqrt(np.finfo(float).eps) * np.maximum(1.0, np.abs(v))
+        h = np.where(v + h > hi, -h, h)
+        cols = [v + np.eye(len(v))[i] * h[i] for i in range(len(v))]
+        known = "v" in last and np.array_equal(last["v"], v)
+        with ThreadPoolExecutor(max_workers=max(1, min(len(cols), os.cpu_count() or 1))) as ex:
+            rs = list(ex.map(sim, cols if known else [v, *cols]))
+        r0 = last["r"] if known else rs.pop(0)
+        return np.column_stack([(ri - r0) / hi_ for ri, hi_ in zip(rs, h)])
+
+    r = least_squares(res, v0, jac=jac, bounds=(lo, hi), x_scale=np.maximum(np.abs(v0), 1e-2), method="trf",
                       max_nfev=max_nfev)
     p = spencer.SpencerParams.from_vector(full(r.x))
     fm = spencer.simulate(p, rec.x, rec.v, rec.cmd, rec.fs)

@@ -4,11 +4,12 @@
 
 One run, one process, side by side:
 
-- the cost of one model evaluation over the record: the plant's pure-Python Bouc-Wen recursion
+- the cost of one model evaluation over the record (best of several): the plant's pure-Python Bouc-Wen recursion
   (``mrseat.bouc_wen.simulate_force``) against the compiled one (``mrseat.damper_kernels``), and the
   Spencer model's compiled RK4 recursion;
 - the wall time of each fit as ``mrseat identify --mode driven`` runs it (the numba compilation is
-  timed apart; it is cached in ``__pycache__`` after the first run);
+  timed apart; it is cached in ``__pycache__`` after the first run). Spencer's Jacobian columns run on
+  one thread per core (2 here);
 - the fit quality on the held-out 30 %.
 """
 from __future__ import annotations
@@ -42,17 +43,20 @@ def main(argv=None) -> int:
     print(f"numba compile / cache load: {time.perf_counter() - t0:.2f} s")
 
     print("\none evaluation of a model over the whole record:")
-    t0 = time.perf_counter()
-    simulate_force(p, rec.x, rec.v, 1.0)
-    t_py = time.perf_counter() - t0
-    t0 = time.perf_counter()
+    t_py = float("inf")
+    for _ in range(3):  # best of three
+        t0 = time.perf_counter()
+        simulate_force(p, rec.x, rec.v, 1.0)
+        t_py = min(t_py, time.perf_counter() - t0)
+    t_nb = t_sp = float("inf")
     for _ in range(10):
+        t0 = time.perf_counter()
         idf.simulate_driven(p, rec)
-    t_nb = (time.perf_counter() - t0) / 10
-    t0 = time.perf_counter()
+        t_nb = min(t_nb, time.perf_counter() - t0)
     for _ in range(3):
+        t0 = time.perf_counter()
         spencer.simulate(spencer.SPENCER_1997, rec.x, rec.v, rec.cmd, rec.fs)
-    t_sp = (time.perf_counter() - t0) / 3
+        t_sp = min(t_sp, time.perf_counter() - t0)
     print(f"  Bouc-Wen, pure Python (plant)   {1e3 * t_py:8.1f} ms")
     print(f"  Bouc-Wen, compiled              {1e3 * t_nb:8.1f} ms   ({t_py / t_nb:.0f}x)")
     print(f"  Spencer, compiled (RK4)         {1e3 * t_sp:8.1f} ms")
