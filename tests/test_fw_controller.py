@@ -1,5 +1,4 @@
 """The whole firmware controller: bit-exact vectors, safety properties, accuracy against float."""
-import math
 from pathlib import Path
 
 import numpy as np

@@ -6,14 +6,14 @@ from hypothesis import given, strategies as st
 
 from mrseat import firmware
 from mrseat.hil import frames
-from mrseat.tools import dbc_codegen
+from mrseat.tools import dbc_codegen, generated
 
 ffi, lib = firmware.ffi, firmware.lib
 GEN = Path(__file__).resolve().parents[1] / "firmware" / "generated"
 
 
 def test_generated_codec_is_fresh():
-    assert dbc_codegen.sync(dbc_codegen.render(), GEN, check=True) == []
+    assert generated.sync(dbc_codegen.render(), GEN, check=True) == []
 
 
 def _raw_strategy(name):

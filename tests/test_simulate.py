@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from mrseat.controllers import make
-from mrseat.simulate import Scenario, ScenarioError, compare, evaluate_run, run_closed_loop
+from mrseat.simulate import Scenario, ScenarioError, compare, run_closed_loop
 
 REQUIRED = ("a_rms_operator", "aw_operator", "vdv_operator", "a_rms_seat", "aw_seat", "seat_factor",
             "travel_rms", "travel_peak", "force_rms", "current_mean")

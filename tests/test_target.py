@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mrseat.tools import config_codegen, misra_check, qemu_run, target_cost
+from mrseat.tools import config_codegen, generated, misra_check, qemu_run, target_cost
 
 REPO = Path(__file__).resolve().parents[1]
 VEC = REPO / "tests" / "vectors"
@@ -27,7 +27,7 @@ def _need(*tools):
 
 
 def test_default_config_is_fresh():
-    assert config_codegen.sync(config_codegen.render(), config_codegen.default_dir(), check=True) == []
+    assert generated.sync(config_codegen.render(), config_codegen.default_dir(), check=True) == []
 
 
 def test_ecu_vectors_through_cffi():

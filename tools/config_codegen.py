@@ -13,11 +13,10 @@ byte-identical, and ``--check`` (run by the tests) fails on a stale file.
 """
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
-from mrseat.tools.generated import sync
+from mrseat.tools.generated import generator_main
 
 T_CONTROL = 5e-4  # s, the control period of the image (2 kHz)
 
@@ -66,18 +65,7 @@ def default_dir() -> Path:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m mrseat.tools.config_codegen", description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=Path, default=None, help="output folder (default: firmware/generated/)")
-    ap.add_argument("--check", action="store_true", help="fail if a file differs from what would be generated")
-    a = ap.parse_args(argv)
-    folder = a.out or default_dir()
-    stale = sync(render(), folder, check=a.check)
-    if stale:
-        print("error: stale generated files (regenerate with: python -m mrseat.tools.config_codegen): "
-              + ", ".join(stale), file=sys.stderr)
-        return 1
-    print(f"{folder}: up to date" if a.check else f"wrote {len(render())} files to {folder}")
-    return 0
+    return generator_main("mrseat.tools.config_codegen", __doc__, render, default_dir(), argv)
 
 
 if __name__ == "__main__":

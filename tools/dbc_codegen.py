@@ -12,13 +12,12 @@ the generator version and a hash of the DBC; regeneration is byte-identical.
 """
 from __future__ import annotations
 
-import argparse
 import hashlib
 import sys
 from pathlib import Path
 
 from mrseat.coefdesign import ACC_FRAC, CUR_FRAC, FORCE_FRAC, POS_FRAC, VEL_FRAC, coef
-from mrseat.tools.generated import sync
+from mrseat.tools.generated import generator_main
 
 GENERATOR_VERSION = 2
 
@@ -140,17 +139,8 @@ def render(path: Path | None = None) -> dict[str, str]:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m mrseat.tools.dbc_codegen", description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=Path, default=None)
-    ap.add_argument("--check", action="store_true")
-    a = ap.parse_args(argv)
-    out = a.out or Path(__file__).resolve().parents[1] / "firmware" / "generated"
-    stale = sync(render(), out, check=a.check)
-    if stale:
-        print("error: stale frame codec (run python -m mrseat.tools.dbc_codegen): " + ", ".join(stale), file=sys.stderr)
-        return 1
-    print(f"{out}: up to date" if a.check else f"wrote {out}/mrs_frames.h, mrs_frames.c")
-    return 0
+    return generator_main("mrseat.tools.dbc_codegen", __doc__, render,
+                          Path(__file__).resolve().parents[1] / "firmware" / "generated", argv)
 
 
 if __name__ == "__main__":

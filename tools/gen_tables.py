@@ -16,13 +16,12 @@ another format). CI fails when the committed files differ from a fresh run.
 """
 from __future__ import annotations
 
-import argparse
 import hashlib
 import math
 import sys
 from pathlib import Path
 
-from mrseat.tools.generated import sync
+from mrseat.tools.generated import generator_main
 
 GENERATOR_VERSION = 1
 TABLES_FORMAT = 1
@@ -109,18 +108,7 @@ def default_dir() -> Path:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m mrseat.tools.gen_tables", description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=Path, default=None)
-    ap.add_argument("--check", action="store_true", help="fail if the committed files are stale")
-    a = ap.parse_args(argv)
-    out = a.out or default_dir()
-    stale = sync(render(), out, check=a.check)
-    if stale:
-        print("error: stale generated files (run python -m mrseat.tools.gen_tables): " + ", ".join(stale),
-              file=sys.stderr)
-        return 1
-    print(f"{out}: up to date" if a.check else f"wrote {out}/mrs_tables.h, mrs_tables.c")
-    return 0
+    return generator_main("mrseat.tools.gen_tables", __doc__, render, default_dir(), argv)
 
 
 if __name__ == "__main__":

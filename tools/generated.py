@@ -23,3 +23,28 @@ def sync(files: dict[str, str], folder: Path, check: bool = False) -> list[str]:
             folder.mkdir(parents=True, exist_ok=True)
             p.write_text(text)
     return stale
+
+
+def generator_main(module: str, doc: str, render, default_dir: Path, argv=None) -> int:
+    """The command line every generator shares: ``[--out DIR] [--check]``.
+
+    ``render()`` gives ``{name: text}``; without ``--check`` the files are written into DIR (default
+    ``default_dir``), with it nothing is written and a stale or missing file exits 1 with the
+    regeneration command.
+    """
+    import argparse
+    import sys
+
+    ap = argparse.ArgumentParser(prog=f"python -m {module}", description=doc.splitlines()[0])
+    ap.add_argument("--out", type=Path, default=None, help=f"output folder (default: {default_dir})")
+    ap.add_argument("--check", action="store_true", help="fail if a file differs from what would be generated")
+    a = ap.parse_args(argv)
+    folder = a.out or default_dir
+    files = render()
+    stale = sync(files, folder, check=a.check)
+    if stale:
+        print(f"error: stale generated files (regenerate with: python -m {module}): " + ", ".join(stale),
+              file=sys.stderr)
+        return 1
+    print(f"{folder}: up to date" if a.check else f"wrote {', '.join(files)} to {folder}")
+    return 0

@@ -112,7 +112,7 @@ def main(argv=None) -> int:
     for d in devs:
         print(f"deviation {d.rule:6s} {d.glob:36s} covers {d.used:3d} finding(s)")
         if d.used == 0:
-            print(f"  note: covers nothing now; it can be removed")
+            print("  note: covers nothing now; it can be removed")
     for f in bad:
         print(f"{f.path}:{f.line}: {f.rule}: {f.message}  -- not covered by a deviation", file=sys.stderr)
     print(f"{len(findings)} finding(s), {len(findings) - len(bad)} covered by {len(devs)} deviation(s), "

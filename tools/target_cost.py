@@ -238,7 +238,7 @@ def render(results: list[TargetCost], build_type: str, compiler: str) -> str:
                                               for r in results) + " |")
     lines.append("| stack (high-water mark) | " + " | ".join(f"- | {r.stack}" for r in results) + " |")
     lines.append("| **total** | " + " | ".join(f"**{r.flash()}** | **{r.ram()}**" for r in results) + " |")
-    lines.append(f"| budget | " + " | ".join(f"{BUDGET_FLASH} | {BUDGET_RAM}" for _ in results) + " |")
+    lines.append("| budget | " + " | ".join(f"{BUDGET_FLASH} | {BUDGET_RAM}" for _ in results) + " |")
     return "\n".join(lines) + "\n"
 
 

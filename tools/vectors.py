@@ -20,14 +20,13 @@ only, so every file regenerates byte-identically; CI fails on a stale file.
 """
 from __future__ import annotations
 
-import argparse
 import hashlib
 import random
 import sys
 from pathlib import Path
 
 from mrseat import fixedpoint as fx
-from mrseat.tools.generated import sync
+from mrseat.tools.generated import generator_main
 
 GENERATOR_VERSION = 2
 SEED = 20250214
@@ -408,18 +407,8 @@ def default_dir() -> Path:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m mrseat.tools.vectors", description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=Path, default=None, help="output folder (default: tests/vectors/)")
-    ap.add_argument("--check", action="store_true", help="fail if a file differs from what would be generated")
-    args = ap.parse_args(argv)
-    folder = args.out or default_dir()
-    stale = sync({name: fn() for name, fn in all_files().items()}, folder, check=args.check)
-    if stale:
-        print("error: stale vector files (regenerate with: python -m mrseat.tools.vectors): " + ", ".join(stale),
-              file=sys.stderr)
-        return 1
-    print(f"{folder}: up to date" if args.check else f"wrote {len(all_files())} files to {folder}")
-    return 0
+    return generator_main("mrseat.tools.vectors", __doc__, lambda: {name: fn() for name, fn in all_files().items()},
+                          default_dir(), argv)
 
 
 if __name__ == "__main__":
