@@ -100,8 +100,14 @@ def test_bad_csv_gives_one_clear_error(tmp_path, content, message):
 
 
 def test_missing_file_is_an_error(tmp_path):
-    r = _cli(tmp_path / "none.csv")
+    r = _cli(tmp_path / "none.csv", "-o", tmp_path / "out")
     assert r.returncode == 2 and "cannot read" in r.stderr
+
+
+def test_unwritable_output_fails_before_the_fit(tmp_path):
+    (tmp_path / "file").write_text("x")
+    r = _cli(tmp_path / "none.csv", "-o", tmp_path / "file" / "out")
+    assert r.returncode == 2 and "cannot create the output folder" in r.stderr
 
 
 # -- records with a varying command (driven mode) -------------------------------------------------

@@ -382,6 +382,8 @@ def fit_bouc_wen_driven(rec: Record, A: float = 55.237, settle: float | None = N
 
     from scipy.optimize import least_squares
 
+    if not (0.0 < A <= TABLE1_BOUNDS["A"][1]):
+        raise IdentifyError(f"A must be in (0, {TABLE1_BOUNDS['A'][1]:g}], got {A:g}")
     t0 = time.perf_counter()
     fit, check = _parts(rec, settle, check_fraction)
     f = rec.force

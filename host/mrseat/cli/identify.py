@@ -48,6 +48,10 @@ def add_parser(sub) -> None:
 def run(a) -> int:
     from .. import identify as idf
 
+    try:  # before the fit, so an unwritable folder costs no fitting time
+        a.out.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise idf.IdentifyError(f"cannot create the output folder {a.out}: {e.strerror}") from None
     if a.mode == "driven":
         return run_driven(a)
     tests = []
