@@ -15,7 +15,8 @@ For Cortex-M4 (QEMU mps2-an386) and Cortex-M0+ (the ARMv6-M build, run on QEMU's
      decode, conversions) + ``mrs_ecu_period`` (sample, supervisor, absolute-motion estimate,
      hysteresis observer, ADRC, limiter, analytic inverse, CURRENT frame, STATUS every 200 periods),
      on ``tests/vectors/ecu_frames.csv`` (a closed loop with dropped, corrupted and repeated frames);
-   - ``controller``: ``mrs_controller_step`` alone, on ``controller_adrc.csv`` (sensor faults injected);
+   - ``controller``: ``mrs_controller_step`` alone, on ``controller_adrc.csv`` (sensor faults injected),
+     and the same with the PID law (``controller_pid.csv``): the law's share of the step;
    - ``anfis``: one evaluation of the compiled ANFIS inverse (32 rules), on ``anfis_default.csv``;
 
    "typical" is the median over the samples, "worst" the maximum;
@@ -44,8 +45,10 @@ REPO = Path(__file__).resolve().parents[1]
 VECTORS = REPO / "tests" / "vectors"
 QEMU_RUN = REPO / "tools" / "qemu_run.py"
 TARGETS = {"cortex-m4": "mps2-an386", "cortex-m0plus": "microbit"}
-KINDS = {"ecu": "ecu_frames.csv", "controller": "controller_adrc.csv", "anfis": "anfis_default.csv"}
-MAX_ROWS = {"anfis": 400, "controller": 1500}  # the first rows only, to keep the traces short
+# measured name -> (the test program's kind, vector file)
+KINDS = {"ecu": ("ecu", "ecu_frames.csv"), "controller": ("controller", "controller_adrc.csv"),
+         "controller-pid": ("controller", "controller_pid.csv"), "anfis": ("anfis", "anfis_default.csv")}
+MAX_ROWS = {"anfis": 400, "controller": 1500, "controller-pid": 1500}  # the first rows only: shorter traces
 BUDGET_INSTR, BUDGET_FLASH, BUDGET_RAM = 1000, 32 * 1024, 2 * 1024
 BEGIN, END = "<!-- target-cost:begin -->", "<!-- target-cost:end -->"
 
@@ -124,15 +127,16 @@ def trace_kind(machine: str, elf: Path, kind: str, work: Path) -> tuple[list[int
         if name not in s:
             raise CostError(f"{elf}: symbol {name} missing")
     log = work / f"trace-{machine}-{kind}.log"
-    vec = VECTORS / KINDS[kind]
+    prog_kind, vec_name = KINDS[kind]
+    vec = VECTORS / vec_name
     if kind in MAX_ROWS:  # a shortened copy: the comment and coefficient lines, the header, the first rows
         lines = vec.read_text().splitlines(keepends=True)
         head = next(i for i, ln in enumerate(lines) if not ln.startswith("#"))
-        vec = work / KINDS[kind]
+        vec = work / vec_name
         vec.write_text("".join(lines[:head + 1 + MAX_ROWS[kind]]))
     rng = f"0x{s['__mrs_text_start']:x}..0x{s['__mrs_text_end']:x},0x{s['mrs_mark_begin'] & ~1:x}+0x40"
     r = subprocess.run([sys.executable, str(QEMU_RUN), "--machine", machine, "--trace", str(log), "--trace-range", rng,
-                        "--", str(elf), kind, str(vec)], capture_output=True, text=True, timeout=900)
+                        "--", str(elf), prog_kind, str(vec)], capture_output=True, text=True, timeout=900)
     if r.returncode != 0 or " 0 failed" not in r.stdout:
         raise CostError(f"{kind} on {machine} did not pass:\n{r.stdout}{r.stderr}")
     counts, per_fn = count_between_marks(log, s["mrs_mark_begin"] & ~1, s["mrs_mark_end"] & ~1)
@@ -210,13 +214,13 @@ def render(results: list[TargetCost], build_type: str, compiler: str) -> str:
     lines = [f"Measured by `python -m mrseat.tools.target_cost` ({compiler}, CMAKE_BUILD_TYPE={build_type}, "
              "QEMU 7.2 instruction trace).", "",
              "Instructions per call (typical = median, worst = maximum over the vector file's samples):", "",
-             "| target | complete step (`ecu`), typical | worst | `mrs_controller_step`, typical | worst "
-             "| ANFIS eval, typical | worst | budget |",
-             "|---|---:|---:|---:|---:|---:|---:|---:|"]
+             "| target | complete step (`ecu`), typical | worst | `mrs_controller_step` (ADRC), typical | worst "
+             "| `mrs_controller_step` (PID), typical | worst | ANFIS eval, typical | worst | budget |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in results:
         c = r.counts
         cells = []
-        for k in ("ecu", "controller", "anfis"):
+        for k in ("ecu", "controller", "controller-pid", "anfis"):
             cells += [f"{int(statistics.median(c[k]))}", f"{max(c[k])}"]
         lines.append(f"| {r.cpu} ({r.machine}) | " + " | ".join(cells) + f" | {BUDGET_INSTR} |")
     lines += ["", "Where the complete step's instructions go (per step, typical run, the largest):", "",
