@@ -26,6 +26,8 @@ C_OPS = {
     "shr_round": lambda a, b, c, d: lib.mrs_shr_round_s32(a, b),
     "clamp": lambda a, b, c, d: lib.mrs_clamp_s32(a, b, c),
     "mac_shift": lambda a, b, c, d: lib.mrs_mac_shift_s32(a, b, c, d),
+    "isqrt_u64": lambda a, b, c, d: lib.mrs_isqrt_u64(a),
+    "div_s64": lambda a, b, c, d: lib.mrs_div_s64(a, b),
 }
 
 
@@ -108,3 +110,29 @@ def test_generated_tables_are_fresh():
     for name, text in gen_tables.render().items():
         assert (gen / name).read_text() == text, f"stale {name}: run python -m mrseat.tools.gen_tables"
         assert "do not edit" in text and "Regenerate: python -m mrseat.tools.gen_tables" in text
+
+
+@given(st.integers(0, 2**64 - 1))
+def test_isqrt_is_exact_over_the_whole_uint64_range(x):
+    """mrs_isqrt_u64 (Newton step with a digit-wise 64/32 division) equals math.isqrt everywhere."""
+    import math
+
+    assert lib.mrs_isqrt_u64(x) == math.isqrt(x)
+
+
+@given(st.integers(0, 2**32 - 1), st.sampled_from([-1, 0, 1]))
+def test_isqrt_at_perfect_squares(r, d):
+    import math
+
+    x = r * r + d
+    if 0 <= x < 2**64:
+        assert lib.mrs_isqrt_u64(x) == math.isqrt(x)
+
+
+@given(st.integers(-(2**63) + 1, 2**63 - 1), st.integers(-(2**63) + 1, 2**63 - 1).filter(lambda d: d != 0),
+       st.integers(0, 62))
+def test_div_s64_is_cs_division(n, d, sh):
+    """mrs_div_s64 truncates toward zero like C's `/`, for any divisor size (small ones take the fast path)."""
+    d = (d >> sh) or 1
+    q = abs(n) // abs(d)
+    assert lib.mrs_div_s64(n, d) == (q if (n < 0) == (d < 0) else -q)

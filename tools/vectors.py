@@ -21,6 +21,7 @@ only, so every file regenerates byte-identically; CI fails on a stale file.
 from __future__ import annotations
 
 import hashlib
+import math
 import random
 import sys
 from pathlib import Path
@@ -43,6 +44,8 @@ OPS = {
     "shr_round": (fx.shr_round_s32, 2),
     "clamp": (fx.clamp_s32, 3),
     "mac_shift": (fx.mac_shift_s32, 4),
+    "isqrt_u64": (math.isqrt, 1),
+    "div_s64": (lambda n, d: (abs(n) // abs(d)) * (1 if (n < 0) == (d < 0) else -1), 2),  # C: toward zero
 }
 
 _EDGE32 = [0, 1, -1, 2, -2, fx.INT32_MAX, fx.INT32_MIN, fx.INT32_MAX - 1, fx.INT32_MIN + 1,
@@ -93,6 +96,25 @@ def _cases(rng: random.Random):
         lo, hi = sorted((b, c))
         rows.append(("clamp", a, lo, hi, 0))
         rows.append(("mac_shift", a, b, c, rng.randrange(0, 63)))
+    # integer square root over the int64 range the inverse uses (its discriminant is >= 0): edges,
+    # squares and their neighbours (where a root estimate is most easily off by one), random magnitudes
+    for x in (0, 1, 2, 3, 4, 15, 16, 17, (1 << 32) - 1, 1 << 32, (1 << 32) + 1, (1 << 62) - 1, 1 << 62,
+              (1 << 63) - 1, ((1 << 31) + 1) ** 2, ((1 << 31) + 1) ** 2 - 1):
+        rows.append(("isqrt_u64", x, 0, 0, 0))
+    for _ in range(1500):
+        r = rng.randrange(0, 1 << 31) | (1 << rng.randrange(0, 31))
+        for x in (r * r - 1, r * r, r * r + 1, r * r + 2 * r):
+            if 0 <= x < (1 << 63):
+                rows.append(("isqrt_u64", x, 0, 0, 0))
+        rows.append(("isqrt_u64", rng.randrange(0, 1 << rng.randrange(1, 64)) >> 1, 0, 0, 0))
+    # 64-bit division as the firmware uses it (dividends up to ~2^58, divisors of 1..33 bits, both signs)
+    for n in (0, 1, -1, 65535, -65536, (1 << 47) - 1, -(1 << 47), (1 << 62) + 12345, -(1 << 62) - 7):
+        for dv in (1, -1, 3, -7, 65536, (1 << 31) - 1, -(1 << 31), (1 << 32) - 1, 1 << 32, -(1 << 33) - 1):
+            rows.append(("div_s64", n, dv, 0, 0))
+    for _ in range(3000):
+        n = rng.randint(-(1 << 62), 1 << 62) >> rng.randrange(0, 62)
+        dv = (rng.randint(-(1 << 33), 1 << 33) >> rng.randrange(0, 33)) or 1
+        rows.append(("div_s64", n, dv, 0, 0))
     out = []
     for op, a, b, c, d in rows:
         fn, n = OPS[op]

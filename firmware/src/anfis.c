@@ -47,6 +47,6 @@ int32_t mrs_anfis_eval(const mrs_anfis_model_t *m, const int32_t in[MRS_ANFIS_IN
     if (den == 0) {
         return 0;
     }
-    const int64_t y = num / den;
+    const int64_t y = mrs_div_s64(num, den);
     return (int32_t)((y < 0) ? 0 : ((y > (int64_t)m->i_max) ? (int64_t)m->i_max : y));
 }

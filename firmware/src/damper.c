@@ -33,7 +33,7 @@ void mrs_damper_envelope(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *
     int32_t h = (f0 <= f1) ? f1 : f0;
     if (q->a != 0) {
         /* vertex I = -b / (2a), Q15.16 A */
-        const int64_t iv = (-(int64_t)q->b * 65536) / (2 * (int64_t)q->a);
+        const int64_t iv = mrs_div_s64(-(int64_t)q->b * 65536, 2 * (int64_t)q->a);
         if ((iv > 0) && (iv < (int64_t)c->i_max)) {
             const int32_t fv = mrs_damper_force(q, (int32_t)iv);
             l = (fv < l) ? fv : l;
@@ -51,28 +51,6 @@ int32_t mrs_damper_limit(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *
     int32_t hi;
     mrs_damper_envelope(c, q, &lo, &hi);
     return mrs_clamp_s32(f, lo, hi);
-}
-
-static uint32_t isqrt64(uint64_t x_in)
-{
-    uint64_t x = x_in;
-    if (x == 0u) {
-        return 0u;
-    }
-    uint64_t r = 0u;
-    /* start at the highest power of 4 not above x (one count-leading-zeros instead of a loop) */
-    const uint32_t top = 63u - (uint32_t)__builtin_clzll(x);
-    uint64_t bit = (uint64_t)1 << (top & ~1u);
-    while (bit != 0u) {
-        if (x >= r + bit) {
-            x -= r + bit;
-            r = (r >> 1) + bit;
-        } else {
-            r >>= 1;
-        }
-        bit >>= 2;
-    }
-    return (uint32_t)r;
 }
 
 static int abs_le(int64_t a, int64_t b) /* |a| <= |b| */
@@ -93,7 +71,7 @@ int32_t mrs_damper_inverse(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t
     const int64_t bb = (b < 0) ? -b : b;
     if (ab * 4096 <= bb) { /* a negligible over the current range: linear */
         if (b != 0) {
-            const int64_t r = (-k * 65536) / b;
+            const int64_t r = mrs_div_s64(-k * 65536, b);
             if ((r >= 0) && (r <= imax)) {
                 best = r;
             }
@@ -101,11 +79,11 @@ int32_t mrs_damper_inverse(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t
     } else {
         const int64_t disc = b * b - 4 * a * k; /* |a|, |b| <= 2^30, |k| < 2^32: fits */
         if (disc >= 0) {
-            const int64_t sq = (int64_t)isqrt64((uint64_t)disc);
+            const int64_t sq = (int64_t)mrs_isqrt_u64((uint64_t)disc);
             const int64_t qq = (b >= 0) ? -(b + sq) / 2 : -(b - sq) / 2;
             if (qq != 0) {
-                const int64_t r1 = (qq * 65536) / a;
-                const int64_t r2 = (k * 65536) / qq;
+                const int64_t r1 = mrs_div_s64(qq * 65536, a);
+                const int64_t r2 = mrs_div_s64(k * 65536, qq);
                 if ((r1 >= 0) && (r1 <= imax)) {
                     best = r1;
                 }

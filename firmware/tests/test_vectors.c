@@ -29,6 +29,8 @@ static int run_op(const char *op, long long a, long long b, long long c, long lo
     else if (strcmp(op, "shr_round") == 0) { *out = mrs_shr_round_s32(ia, (uint32_t)b); }
     else if (strcmp(op, "clamp") == 0) { *out = mrs_clamp_s32(ia, ib, ic); }
     else if (strcmp(op, "mac_shift") == 0) { *out = mrs_mac_shift_s32(ia, ib, ic, (uint32_t)d); }
+    else if (strcmp(op, "isqrt_u64") == 0) { *out = (long long)mrs_isqrt_u64((uint64_t)a); }
+    else if (strcmp(op, "div_s64") == 0) { *out = (long long)mrs_div_s64((int64_t)a, (int64_t)b); }
     else { return -1; }
     return 0;
 }

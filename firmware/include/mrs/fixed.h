@@ -154,6 +154,23 @@ static inline int32_t mrs_clamp_s32(int32_t x, int32_t lo, int32_t hi)
 int32_t mrs_mac_shift_s32(int32_t acc, int32_t a, int32_t b, uint32_t shift);
 
 /**
+ * Integer square root: floor(sqrt(x)) for any uint64_t x, exact.
+ * One 16-bit root of the top word, one Newton step with a 64/32 division built from two 32/16 digit
+ * divisions (no libgcc 64-bit division), and a final correction by squaring; about 80 instructions on
+ * Cortex-M4 against ~400 for the bit-by-bit method. Checked against Python's math.isqrt on the shared
+ * vectors (tests/vectors/fixed_ops.csv, host and target) and on random values.
+ */
+uint32_t mrs_isqrt_u64(uint64_t x);
+
+/**
+ * n / d with C's truncation toward zero, for d != 0 (and not INT64_MIN / -1, which saturates).
+ * Equal to the `/` operator; faster on a 32-bit core when |d| < 2^32 (the firmware's divisors are
+ * currents and forces in Q15.16): one 32/32 division and a 64/32 step built from two 32/16 digit
+ * divisions instead of libgcc's general 64/64 routine. Other divisors use `/`.
+ */
+int64_t mrs_div_s64(int64_t n, int64_t d);
+
+/**
  * A real multiplier c held as a mantissa and a right shift: c = m * 2^-sh.
  * Designed in Python (mrseat.coefdesign) so that |m| is as large as fits in
  * 31 bits, which keeps ~31 significant bits for any magnitude of c.
