@@ -183,7 +183,7 @@ def read_record(path, x_col="x", v_col="v", u_col="current", f_col="force", t_co
                   c[f_col][sl] * f_scale, fs / stride)
 
 
-def _model(p: dict, x, v, current_a=None, A: float = 55.237):
+def _model(p: dict, x, v, A: float = 55.237):
     bw = BoucWenParams((p["c0"], 0.0, 0.0), (p["alpha"], 0.0, 0.0), p["k0"], p["x0"], p["beta"], p["gamma"],
                        1.0, A)
     return simulate_force(bw, x, v, 0.0)[0]
@@ -244,7 +244,7 @@ def _params_from(levels: list[LevelFit], A: float, name: str, current_max: float
 def _joint(tests: list[Test], p: BoucWenParams, settle: float | None) -> BoucWenParams:
     from scipy.optimize import least_squares
 
-    names = ["c0_0", "c0_1", "c0_2", "al_0", "al_1", "al_2", "k0", "x0", "beta", "gamma"]
+    # the ten parameters: c0 polynomial (3), alpha polynomial (3), k0, x0, beta, gamma
     v0 = np.array([*p.c0_poly, *p.alpha_poly, p.k0, p.x0, p.beta, p.gamma])
     b = TABLE1_BOUNDS
     lo = np.array([-np.inf] * 6 + [b["k0"][0], b["x0"][0], b["beta"][0], b["gamma"][0]])
@@ -264,7 +264,6 @@ def _joint(tests: list[Test], p: BoucWenParams, settle: float | None) -> BoucWen
         return np.concatenate(out)
 
     r = least_squares(res, v0, bounds=(lo, hi), method="trf", x_scale=np.maximum(np.abs(v0), 1e-2), max_nfev=200)
-    assert len(names) == len(r.x)
     return build(r.x)
 
 
