@@ -20,13 +20,18 @@ C_OPS = {
     "sub": lambda a, b, c, d: lib.mrs_sub_sat_s32(a, b),
     "neg": lambda a, b, c, d: lib.mrs_neg_sat_s32(a),
     "mul_shift": lambda a, b, c, d: lib.mrs_mul_shift_s32(a, b, c),
+    "mul_coef": lambda a, b, c, d: lib.mrs_mul_coef(a, (b, c)),
     "mul_q31": lambda a, b, c, d: lib.mrs_mul_q31(a, b),
     "mul_q15": lambda a, b, c, d: lib.mrs_mul_q15(a, b),
     "shl": lambda a, b, c, d: lib.mrs_shl_sat_s32(a, b),
     "shr_round": lambda a, b, c, d: lib.mrs_shr_round_s32(a, b),
     "clamp": lambda a, b, c, d: lib.mrs_clamp_s32(a, b, c),
     "mac_shift": lambda a, b, c, d: lib.mrs_mac_shift_s32(a, b, c, d),
+    "add_s64": lambda a, b, c, d: lib.mrs_add_sat_s64(a, b),
+    "sub_s64": lambda a, b, c, d: lib.mrs_sub_sat_s64(a, b),
+    "scale_s64": lambda a, b, c, d: lib.mrs_scale_s64(a, b),
     "isqrt_u64": lambda a, b, c, d: lib.mrs_isqrt_u64(a),
+    "isqrt_u32": lambda a, b, c, d: lib.mrs_isqrt_u32(a),
     "div_s64": lambda a, b, c, d: lib.mrs_div_s64(a, b),
 }
 
@@ -66,6 +71,11 @@ def test_products_never_wrap(a, b, sh):
         assert got == fx.INT32_MIN
     else:
         assert abs(got - exact) <= 0.5
+
+
+@given(a=I32, m=I32, sh=st.integers(0, 62))
+def test_coefficient_product_is_the_shifted_product(a, m, sh):
+    assert lib.mrs_mul_coef(a, (m, sh)) == fx.mul_shift_s32(a, m, sh)
 
 
 @given(a=I32, b=I32)
@@ -118,6 +128,14 @@ def test_isqrt_is_exact_over_the_whole_uint64_range(x):
     import math
 
     assert lib.mrs_isqrt_u64(x) == math.isqrt(x)
+
+
+@given(st.integers(0, 2**32 - 1))
+def test_isqrt_u32_is_exact(x):
+    """mrs_isqrt_u32 (table seed, one Newton step) equals math.isqrt; it was also checked on all 2^32 inputs."""
+    import math
+
+    assert lib.mrs_isqrt_u32(x) == math.isqrt(x)
 
 
 @given(st.integers(0, 2**32 - 1), st.sampled_from([-1, 0, 1]))

@@ -134,7 +134,7 @@ def test_vectors_bit_exact_on_target(cpu, tmp_path):
     r = subprocess.run(["ctest", "--test-dir", str(b), "--output-on-failure"], capture_output=True, text=True,
                        timeout=900)
     assert r.returncode == 0, r.stdout[-4000:]
-    assert "100% tests passed, 0 tests failed out of 11" in r.stdout
+    assert "100% tests passed, 0 tests failed out of 12" in r.stdout
     # a corrupted expected value fails on target: the comparison really happens there
     lines = (VEC / "ecu_frames.csv").read_text().splitlines()
     i = next(k for k, ln in enumerate(lines) if not ln.startswith("#")) + 5

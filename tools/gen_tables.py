@@ -7,7 +7,11 @@ Tables (all ``const``, Q2.30 values, rounded to nearest):
 - ``mrs_tab_exp_int_q30[k] = exp(-k)`` for k = 0..MRS_EXP_INT_N-1;
 - ``mrs_tab_exp_frac_q30[i] = exp(-i / 256)`` for i = 0..256 (linear interpolation between entries:
   error below 1.9e-6 relative);
-- ``mrs_tab_log1p_q30[i] = ln(1 + i / 256)`` for i = 0..256 (interpolation error below 1.9e-6).
+- ``mrs_tab_log1p_q30[i] = ln(1 + i / 256)`` for i = 0..256 (interpolation error below 1.9e-6);
+- ``mrs_tab_isqrt_seed[i] = round(sqrt((i + 64.5) 2^24))`` (at most 65535) for i = 0..191: the seed of
+  the integer square root of a normalised 32-bit value m in [2^30, 2^32), taken at m >> 24 = i + 64;
+  one Newton step from it lands on floor(sqrt(m)) or one above (``firmware/src/fixed.c``);
+- ``mrs_tab_crc8_j1850``: CRC-8 SAE J1850 of each byte value (E2E Profile 1).
 
 The banner states the generator, its version and the command; there is no
 timestamp, so regeneration is byte-identical. ``MRS_TABLES_FORMAT`` guards
@@ -23,8 +27,9 @@ from pathlib import Path
 
 from mrseat.tools.generated import generator_main
 
-GENERATOR_VERSION = 1
-TABLES_FORMAT = 1
+GENERATOR_VERSION = 2
+TABLES_FORMAT = 2
+ISQRT_SEED_N = 192
 EXP_INT_N = 32
 FRAC_N = 256
 
@@ -47,6 +52,7 @@ def tables() -> dict[str, list[int]]:
         "mrs_tab_exp_frac_q30": [_q30(math.exp(-i / FRAC_N)) for i in range(FRAC_N + 1)],
         "mrs_tab_log1p_q30": [_q30(math.log1p(i / FRAC_N)) for i in range(FRAC_N + 1)],
         "mrs_tab_crc8_j1850": _crc8_j1850_table(),
+        "mrs_tab_isqrt_seed": [min(65535, round(math.sqrt((i + 64.5) * 2**24))) for i in range(ISQRT_SEED_N)],
     }
 
 
@@ -84,6 +90,10 @@ extern const int32_t mrs_tab_exp_frac_q30[MRS_TABLE_FRAC_N + 1] MRS_TABLE_ATTR;
 extern const int32_t mrs_tab_log1p_q30[MRS_TABLE_FRAC_N + 1] MRS_TABLE_ATTR;
 /** CRC-8 SAE J1850 (polynomial 0x1D) of each byte value, start 0: crc' = tab[crc ^ byte] (e2e.c). */
 extern const uint8_t mrs_tab_crc8_j1850[256] MRS_TABLE_ATTR;
+/** Entries of mrs_tab_isqrt_seed. */
+#define MRS_ISQRT_SEED_N {ISQRT_SEED_N}
+/** round(sqrt((i + 64.5) 2^24)), at most 65535: the Newton seed of the square root at m >> 24 = i + 64 (fixed.c). */
+extern const uint16_t mrs_tab_isqrt_seed[MRS_ISQRT_SEED_N] MRS_TABLE_ATTR;
 
 #endif /* MRS_TABLES_H */
 """
@@ -93,6 +103,12 @@ extern const uint8_t mrs_tab_crc8_j1850[256] MRS_TABLE_ATTR;
             lines.append(f"const uint8_t {name}[256] MRS_TABLE_ATTR = {{")
             for i in range(0, len(vals), 12):
                 lines.append("    " + ", ".join(f"0x{v:02X}u" for v in vals[i:i + 12]) + ",")
+            lines.append("};\n")
+            continue
+        if name == "mrs_tab_isqrt_seed":
+            lines.append(f"const uint16_t {name}[MRS_ISQRT_SEED_N] MRS_TABLE_ATTR = {{")
+            for i in range(0, len(vals), 10):
+                lines.append("    " + ", ".join(f"{v}u" for v in vals[i:i + 10]) + ",")
             lines.append("};\n")
             continue
         size = "MRS_EXP_INT_N" if name == "mrs_tab_exp_int_q30" else "MRS_TABLE_FRAC_N + 1"

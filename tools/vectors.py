@@ -38,13 +38,18 @@ OPS = {
     "sub": (fx.sub_sat_s32, 2),
     "neg": (fx.neg_sat_s32, 1),
     "mul_shift": (fx.mul_shift_s32, 3),
+    "mul_coef": (fx.mul_shift_s32, 3),  # mrs_mul_coef(a, {b, c}): the same value, computed by words
     "mul_q31": (fx.mul_q31, 2),
     "mul_q15": (fx.mul_q15, 2),
     "shl": (fx.shl_sat_s32, 2),
     "shr_round": (fx.shr_round_s32, 2),
     "clamp": (fx.clamp_s32, 3),
     "mac_shift": (fx.mac_shift_s32, 4),
+    "add_s64": (fx.add_sat_s64, 2),
+    "sub_s64": (fx.sub_sat_s64, 2),
+    "scale_s64": (fx.scale_s64, 2),
     "isqrt_u64": (math.isqrt, 1),
+    "isqrt_u32": (math.isqrt, 1),
     "div_s64": (lambda n, d: (abs(n) // abs(d)) * (1 if (n < 0) == (d < 0) else -1), 2),  # C: toward zero
 }
 
@@ -107,6 +112,18 @@ def _cases(rng: random.Random):
             if 0 <= x < (1 << 63):
                 rows.append(("isqrt_u64", x, 0, 0, 0))
         rows.append(("isqrt_u64", rng.randrange(0, 1 << rng.randrange(1, 64)) >> 1, 0, 0, 0))
+    # the 32-bit root (table seed, one Newton step): every seed interval's ends and middle, squares
+    for i in range(64, 256):
+        for x in ((i << 24), (i << 24) + (1 << 23), ((i + 1) << 24) - 1):
+            for sh in (0, 2, 8, 16, 30):
+                if (x >> sh) > 0:
+                    rows.append(("isqrt_u32", x >> sh, 0, 0, 0))
+    for x in (0, 1, 2, 3, 4, 0xFFFFFFFF, 0xFFFE0001, 0xFFFE0000):
+        rows.append(("isqrt_u32", x, 0, 0, 0))
+    for _ in range(1000):
+        r = rng.randrange(1, 1 << 16)
+        for x in (r * r - 1, r * r):
+            rows.append(("isqrt_u32", x, 0, 0, 0))
     # 64-bit division as the firmware uses it (dividends up to ~2^58, divisors of 1..33 bits, both signs)
     for n in (0, 1, -1, 65535, -65536, (1 << 47) - 1, -(1 << 47), (1 << 62) + 12345, -(1 << 62) - 7):
         for dv in (1, -1, 3, -7, 65536, (1 << 31) - 1, -(1 << 31), (1 << 32) - 1, 1 << 32, -(1 << 33) - 1):
@@ -115,6 +132,33 @@ def _cases(rng: random.Random):
         n = rng.randint(-(1 << 62), 1 << 62) >> rng.randrange(0, 62)
         dv = (rng.randint(-(1 << 33), 1 << 33) >> rng.randrange(0, 33)) or 1
         rows.append(("div_s64", n, dv, 0, 0))
+    # mrs_mul_coef computes mul_shift on the product's two 32-bit words (fixed.h): the same value on
+    # every mul_shift row, and on every shift 0..62 at the words' edges (rounding carry, saturation)
+    rows += [("mul_coef",) + r[1:] for r in rows if r[0] == "mul_shift"]
+    for sh in range(63):
+        for a in (fx.INT32_MAX, fx.INT32_MIN, 1 << 30, -(1 << 30) - 1, 46341, -3):
+            for m in (fx.INT32_MAX, fx.INT32_MIN + 1, fx.INT32_MIN, 1 << 30, -1, 1 << 16):
+                rows.append(("mul_coef", a, m, sh, 0))
+    # the 64-bit sums and scalings of the observer (overflow-checked adds, shifts on the two words)
+    e64 = [0, 1, -1, fx.INT64_MAX, fx.INT64_MIN, fx.INT64_MAX - 1, fx.INT64_MIN + 1, 1 << 62, -(1 << 62),
+           (1 << 32) - 1, -(1 << 32), 0x7FFFFFFF80000000, -0x7FFFFFFF80000000]
+    for a in e64:
+        for b in e64:
+            rows.append(("add_s64", a, b, 0, 0))
+            rows.append(("sub_s64", a, b, 0, 0))
+    for a in (0, 1, -1, (1 << 62) - 1, -(1 << 62), 3 << 40, -(3 << 40) - 1, 0x1234567890AB, fx.INT64_MAX,
+              fx.INT64_MIN):
+        for n in range(-31, 63):
+            if n > 0 and abs(a) >= (1 << 62):
+                continue  # a rounding right shift needs |x| < 2^62 (fixed.h)
+            rows.append(("scale_s64", a, n, 0, 0))
+    for _ in range(2000):
+        a = rng.randint(fx.INT64_MIN, fx.INT64_MAX) >> rng.randrange(0, 63)
+        b = rng.randint(fx.INT64_MIN, fx.INT64_MAX) >> rng.randrange(0, 3)
+        rows.append(("add_s64", a, b, 0, 0))
+        rows.append(("sub_s64", a, b, 0, 0))
+        x = rng.randint(-(1 << 62) + 1, (1 << 62) - 1) >> rng.randrange(0, 40)
+        rows.append(("scale_s64", x, rng.randrange(-31, 63), 0, 0))
     out = []
     for op, a, b, c, d in rows:
         fn, n = OPS[op]

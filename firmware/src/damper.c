@@ -25,17 +25,35 @@ int32_t mrs_damper_force(const mrs_damper_quad_t *q, int32_t current)
     return mrs_add_sat_s32(mrs_mul_shift_s32(t, current, 16u), q->c);
 }
 
+/* Significant bits the inverse and the vertex keep of the largest of their coefficients. */
+#define MRS_NORM_BITS 14u
+
+/* The right shift that brings a magnitude (or an OR of magnitudes) below 2^MRS_NORM_BITS. */
+static uint32_t norm_shift(uint32_t m)
+{
+    const uint32_t bits = (m == 0u) ? 0u : (32u - (uint32_t)__builtin_clz(m));
+    return (bits > MRS_NORM_BITS) ? (bits - MRS_NORM_BITS) : 0u;
+}
+
+/* |v| for |v| < 2^32. */
+static uint32_t mag(int64_t v)
+{
+    return (uint32_t)((v < 0) ? -v : v);
+}
+
 void mrs_damper_envelope(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t *lo, int32_t *hi)
 {
     const int32_t f0 = q->c;
     const int32_t f1 = mrs_damper_force(q, c->i_max);
     int32_t l = (f0 <= f1) ? f0 : f1;
     int32_t h = (f0 <= f1) ? f1 : f0;
-    if (q->a != 0) {
-        /* vertex I = -b / (2a), Q15.16 A */
-        const int64_t iv = mrs_div_s64(-(int64_t)q->b * 65536, 2 * (int64_t)q->a);
-        if ((iv > 0) && (iv < (int64_t)c->i_max)) {
-            const int32_t fv = mrs_damper_force(q, (int32_t)iv);
+    /* vertex I = -b / (2a), Q15.16 A, from a and b normalised to 14 bits (32-bit division) */
+    const uint32_t s = norm_shift(mag(q->a) | mag(q->b));
+    const int32_t an = q->a >> s;
+    if (an != 0) {
+        const int32_t iv = (-(q->b >> s) * 65536) / (2 * an);
+        if ((iv > 0) && (iv < c->i_max)) {
+            const int32_t fv = mrs_damper_force(q, iv);
             l = (fv < l) ? fv : l;
             h = (fv > h) ? fv : h;
         }
@@ -53,41 +71,56 @@ int32_t mrs_damper_limit(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *
     return mrs_clamp_s32(f, lo, hi);
 }
 
-static int abs_le(int64_t a, int64_t b) /* |a| <= |b| */
+/* One Newton step on the full-precision quadratic, kept only if it brings F(I) closer to f. */
+static int32_t polish(const mrs_damper_quad_t *q, int32_t i, int32_t f, int32_t imax)
 {
-    const int64_t aa = (a < 0) ? -a : a;
-    const int64_t bb = (b < 0) ? -b : b;
-    return aa <= bb;
+    const int32_t e = mrs_sub_sat_s32(mrs_damper_force(q, i), f);              /* Q15.16 N */
+    const int32_t d = mrs_add_sat_s32(mrs_mul_shift_s32(q->a, i, 15u), q->b); /* dF/dI, Q15.16 N/A */
+    if ((e == 0) || (e <= -(1 << 22)) || (e >= (1 << 22)) || ((d < 65536) && (d > -65536))) {
+        return i; /* exact, or too far or too flat for one step */
+    }
+    const int32_t i1 = mrs_clamp_s32(i - ((e * 256) / (d / 256)), 0, imax);
+    const int32_t e1 = mrs_sub_sat_s32(mrs_damper_force(q, i1), f);
+    const int32_t ae = (e < 0) ? -e : e;
+    const int32_t ae1 = (e1 < 0) ? mrs_neg_sat_s32(e1) : e1;
+    return (ae1 < ae) ? i1 : i;
 }
 
 int32_t mrs_damper_inverse(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t f_desired)
 {
-    const int64_t a = q->a;
-    const int64_t b = q->b;
-    const int64_t k = (int64_t)q->c - (int64_t)f_desired; /* |k| < 2^31 + 2^30 */
-    const int64_t imax = c->i_max;
-    int64_t best = -1;
-    const int64_t ab = (a < 0) ? -a : a;
-    const int64_t bb = (b < 0) ? -b : b;
-    if (ab * 4096 <= bb) { /* a negligible over the current range: linear */
-        if (b != 0) {
-            const int64_t r = mrs_div_s64(-k * 65536, b);
-            if ((r >= 0) && (r <= imax)) {
+    const int64_t k = (int64_t)q->c - (int64_t)f_desired; /* |k| < 2^32 */
+    const int32_t imax = c->i_max;
+    /* a, b, k normalised to 14 bits: the discriminant and the quotients fit 32 bits */
+    const uint32_t s = norm_shift(mag(q->a) | mag(q->b) | mag(k));
+    const int32_t an = q->a >> s;
+    const int32_t bn = q->b >> s;
+    const int32_t kn = (int32_t)(k >> s);
+    /* roots a little outside [0, i_max] count (the 14-bit closed form may miss by that much): clamped, then
+     * polished; the smallest one counts */
+    const int32_t r_lo = -(imax >> 6);
+    const int32_t r_hi = imax + (imax >> 6);
+    int32_t best = INT32_MAX;
+    if (mag(q->a) <= (mag(q->b) >> 12)) { /* a negligible over the current range: linear */
+        if (bn != 0) {
+            const int32_t r = (-kn * 65536) / bn;
+            if ((r >= r_lo) && (r <= r_hi)) {
                 best = r;
             }
         }
     } else {
-        const int64_t disc = b * b - 4 * a * k; /* |a|, |b| <= 2^30, |k| < 2^32: fits */
+        const int32_t disc = (bn * bn) - (4 * an * kn); /* |.| < 2^28 + 2^30 */
         if (disc >= 0) {
-            const int64_t sq = (int64_t)mrs_isqrt_u64((uint64_t)disc);
-            const int64_t qq = (b >= 0) ? -(b + sq) / 2 : -(b - sq) / 2;
+            const int32_t sq = (int32_t)mrs_isqrt_u32((uint32_t)disc);
+            const int32_t qq = (bn >= 0) ? (-(bn + sq) / 2) : (-(bn - sq) / 2); /* |qq| < 2^15 */
             if (qq != 0) {
-                const int64_t r1 = mrs_div_s64(qq * 65536, a);
-                const int64_t r2 = mrs_div_s64(k * 65536, qq);
-                if ((r1 >= 0) && (r1 <= imax)) {
-                    best = r1;
+                if (an != 0) {
+                    const int32_t r1 = (qq * 65536) / an;
+                    if ((r1 >= r_lo) && (r1 <= r_hi)) {
+                        best = r1;
+                    }
                 }
-                if ((r2 >= 0) && (r2 <= imax) && ((best < 0) || (r2 < best))) {
+                const int32_t r2 = (kn * 65536) / qq;
+                if ((r2 >= r_lo) && (r2 <= r_hi) && (r2 < best)) {
                     best = r2;
                 }
             } else {
@@ -95,9 +128,11 @@ int32_t mrs_damper_inverse(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t
             }
         }
     }
-    if (best >= 0) {
-        return (int32_t)best;
+    if (best != INT32_MAX) {
+        return polish(q, mrs_clamp_s32(best, 0, imax), f_desired, imax);
     }
-    const int64_t f_hi = (int64_t)mrs_damper_force(q, c->i_max) - (int64_t)f_desired;
-    return abs_le(k, f_hi) ? 0 : c->i_max;
+    const int64_t f_hi = (int64_t)mrs_damper_force(q, imax) - (int64_t)f_desired;
+    const uint64_t ak = (k < 0) ? (0u - (uint64_t)k) : (uint64_t)k;
+    const uint64_t ah = (f_hi < 0) ? (0u - (uint64_t)f_hi) : (uint64_t)f_hi;
+    return (ak <= ah) ? 0 : imax;
 }

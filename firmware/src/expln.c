@@ -7,7 +7,7 @@
 #include "mrs/fixed.h"
 #include "mrs_tables.h"
 
-#if MRS_TABLES_FORMAT != 1
+#if MRS_TABLES_FORMAT != 2
 #error "mrs_tables.h has another format: regenerate with python -m mrseat.tools.gen_tables"
 #endif
 

@@ -9,31 +9,36 @@
 
 #include <stdbool.h>
 
+#include "mrs_tables.h"
+
 int32_t mrs_mac_shift_s32(int32_t acc, int32_t a, int32_t b, uint32_t shift)
 {
     const int64_t p = mrs_rshift_round_s64((int64_t)a * (int64_t)b, shift);
     return mrs_sat_s32((int64_t)acc + p);
 }
 
-/* floor(sqrt(x)) for x < 2^32: bit by bit, 16 steps of 32-bit operations. */
-static uint32_t isqrt_u32(uint32_t x_in)
+/*
+ * floor(sqrt(x)) for x < 2^32: normalise to m = x 2^s in [2^30, 2^32) (s even), seed from the generated
+ * table at m >> 24, one Newton step, one correction. The integer Newton step never lands below
+ * floor(sqrt(m)) from any positive seed ((r + m / r) / 2 >= sqrt(m)); from these seeds it lands at most
+ * one above (tools/gen_tables.py), and floor(sqrt(x)) = floor(sqrt(m)) >> (s / 2).
+ */
+uint32_t mrs_isqrt_u32(uint32_t x)
 {
-    uint32_t x = x_in;
-    uint32_t r = 0u;
-    uint32_t bit = (uint32_t)1 << 30;
-    while (bit > x) {
-        bit >>= 2;
+    if (x == 0u) {
+        return 0u;
     }
-    while (bit != 0u) {
-        if (x >= r + bit) {
-            x -= r + bit;
-            r = (r >> 1) + bit;
-        } else {
-            r >>= 1;
-        }
-        bit >>= 2;
+    const uint32_t s = (uint32_t)__builtin_clz(x) & ~1u;
+    const uint32_t m = x << s;
+    uint32_t r = mrs_tab_isqrt_seed[(m >> 24) - 64u];
+    r = (r + (m / r)) >> 1;
+    if (r > 0xFFFFu) {
+        r = 0xFFFFu;
     }
-    return r;
+    if ((r * r) > m) {
+        r--;
+    }
+    return r >> (s >> 1);
 }
 
 /*
@@ -74,7 +79,7 @@ static uint32_t udiv_u64_u32_norm(uint64_t n, uint32_t v)
 uint32_t mrs_isqrt_u64(uint64_t x)
 {
     if ((x >> 32) == 0u) {
-        return isqrt_u32((uint32_t)x);
+        return mrs_isqrt_u32((uint32_t)x);
     }
     /* m = x 2^s in [2^62, 2^64) with s even; floor(sqrt(x)) = floor(sqrt(m)) >> (s/2) */
     const uint32_t s = (uint32_t)__builtin_clzll(x) & ~1u;
@@ -83,7 +88,7 @@ uint32_t mrs_isqrt_u64(uint64_t x)
     if (hi == 0xFFFFFFFFu) { /* m >= 2^64 - 2^32 > (2^32 - 1)^2: the root is 2^32 - 1 */
         return 0xFFFFFFFFu >> (s >> 1);
     }
-    const uint32_t h = isqrt_u32(hi); /* in [2^15, 2^16) */
+    const uint32_t h = mrs_isqrt_u32(hi); /* in [2^15, 2^16) */
     /* r0 > sqrt(m): (h + 1)^2 > hi, so (h + 1) 2^16 > sqrt((hi + 1) 2^32) > sqrt(m) */
     const uint32_t r0 = (h == 0xFFFFu) ? 0xFFFFFFFFu : ((h + 1u) << 16);
     /* one Newton step from above: r0 >= 2^31 and hi < r0 (hi < 2^32 - 1 here), so the quotient fits

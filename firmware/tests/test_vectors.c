@@ -23,12 +23,17 @@ static int run_op(const char *op, long long a, long long b, long long c, long lo
     else if (strcmp(op, "sub") == 0) { *out = mrs_sub_sat_s32(ia, ib); }
     else if (strcmp(op, "neg") == 0) { *out = mrs_neg_sat_s32(ia); }
     else if (strcmp(op, "mul_shift") == 0) { *out = mrs_mul_shift_s32(ia, ib, (uint32_t)c); }
+    else if (strcmp(op, "mul_coef") == 0) { *out = mrs_mul_coef(ia, (mrs_coef_t){ib, (uint32_t)c}); }
     else if (strcmp(op, "mul_q31") == 0) { *out = mrs_mul_q31(ia, ib); }
     else if (strcmp(op, "mul_q15") == 0) { *out = mrs_mul_q15((int16_t)a, (int16_t)b); }
     else if (strcmp(op, "shl") == 0) { *out = mrs_shl_sat_s32(ia, (uint32_t)b); }
     else if (strcmp(op, "shr_round") == 0) { *out = mrs_shr_round_s32(ia, (uint32_t)b); }
     else if (strcmp(op, "clamp") == 0) { *out = mrs_clamp_s32(ia, ib, ic); }
     else if (strcmp(op, "mac_shift") == 0) { *out = mrs_mac_shift_s32(ia, ib, ic, (uint32_t)d); }
+    else if (strcmp(op, "add_s64") == 0) { *out = (long long)mrs_add_sat_s64((int64_t)a, (int64_t)b); }
+    else if (strcmp(op, "sub_s64") == 0) { *out = (long long)mrs_sub_sat_s64((int64_t)a, (int64_t)b); }
+    else if (strcmp(op, "scale_s64") == 0) { *out = (long long)mrs_scale_s64((int64_t)a, (int32_t)b); }
+    else if (strcmp(op, "isqrt_u32") == 0) { *out = (long long)mrs_isqrt_u32((uint32_t)a); }
     else if (strcmp(op, "isqrt_u64") == 0) { *out = (long long)mrs_isqrt_u64((uint64_t)a); }
     else if (strcmp(op, "div_s64") == 0) { *out = (long long)mrs_div_s64((int64_t)a, (int64_t)b); }
     else { return -1; }

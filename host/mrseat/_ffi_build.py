@@ -32,6 +32,7 @@ int32_t mrs_shr_round_s32(int32_t a, uint32_t shift);
 int32_t mrs_clamp_s32(int32_t x, int32_t lo, int32_t hi);
 int32_t mrs_mac_shift_s32(int32_t acc, int32_t a, int32_t b, uint32_t shift);
 uint32_t mrs_isqrt_u64(uint64_t x);
+uint32_t mrs_isqrt_u32(uint32_t x);
 int64_t mrs_div_s64(int64_t n, int64_t d);
 
 typedef struct { int32_t m; uint32_t sh; } mrs_coef_t;

@@ -223,13 +223,21 @@ def damper_force(q, current: int) -> int:
     return fx.add_sat_s32(fx.mul_shift_s32(t, current, 16), k)
 
 
+NORM_BITS = 14  # significant bits the inverse and the vertex keep (damper.c)
+
+
+def _norm_shift(m: int) -> int:
+    return max(0, m.bit_length() - NORM_BITS)
+
+
 def damper_envelope(c: dict, q) -> tuple[int, int]:
-    a, b, _ = q
-    f0 = q[2]
+    a, b, f0 = q
     f1 = damper_force(q, c["i_max"])
     lo, hi = (f0, f1) if f0 <= f1 else (f1, f0)
-    if a != 0:
-        iv = cdiv(-b * 65536, 2 * a)
+    s = _norm_shift(abs(a) | abs(b))
+    an = a >> s
+    if an != 0:
+        iv = cdiv(-(b >> s) * 65536, 2 * an)
         if 0 < iv < c["i_max"]:
             fv = damper_force(q, iv)
             lo, hi = min(lo, fv), max(hi, fv)
@@ -242,34 +250,49 @@ def damper_limit(c: dict, q, v: int, f_demand: int) -> int:
     return fx.clamp_s32(f, lo, hi)
 
 
+def _polish(q, i: int, f: int, imax: int) -> int:
+    a, b, _ = q
+    e = fx.sub_sat_s32(damper_force(q, i), f)
+    d = fx.add_sat_s32(fx.mul_shift_s32(a, i, 15), b)
+    if e == 0 or not -(1 << 22) < e < (1 << 22) or -65536 < d < 65536:
+        return i
+    i1 = fx.clamp_s32(i - cdiv(e * 256, cdiv(d, 256)), 0, imax)
+    e1 = fx.sub_sat_s32(damper_force(q, i1), f)
+    return i1 if abs(e1) < abs(e) else i
+
+
 def damper_inverse(c: dict, q, f_desired: int) -> int:
     import math
 
     a, b, qc = q
     k = qc - f_desired
     imax = c["i_max"]
-    best = -1
-    if abs(a) * 4096 <= abs(b):
-        if b != 0:
-            r = cdiv(-k * 65536, b)
-            if 0 <= r <= imax:
+    s = _norm_shift(abs(a) | abs(b) | abs(k))
+    an, bn, kn = a >> s, b >> s, k >> s
+    r_lo, r_hi = -(imax >> 6), imax + (imax >> 6)  # roots a little outside count, clamped then polished
+    best = None
+    if abs(a) <= abs(b) >> 12:
+        if bn != 0:
+            r = cdiv(-kn * 65536, bn)
+            if r_lo <= r <= r_hi:
                 best = r
     else:
-        disc = b * b - 4 * a * k
+        disc = bn * bn - 4 * an * kn
         if disc >= 0:
             sq = math.isqrt(disc)
-            qq = cdiv(-(b + sq), 2) if b >= 0 else cdiv(-(b - sq), 2)
+            qq = cdiv(-(bn + sq), 2) if bn >= 0 else cdiv(-(bn - sq), 2)
             if qq != 0:
-                r1 = cdiv(qq * 65536, a)
-                r2 = cdiv(k * 65536, qq)
-                if 0 <= r1 <= imax:
-                    best = r1
-                if 0 <= r2 <= imax and (best < 0 or r2 < best):
+                if an != 0:
+                    r1 = cdiv(qq * 65536, an)
+                    if r_lo <= r1 <= r_hi:
+                        best = r1
+                r2 = cdiv(kn * 65536, qq)
+                if r_lo <= r2 <= r_hi and (best is None or r2 < best):
                     best = r2
             else:
                 best = 0
-    if best >= 0:
-        return best
+    if best is not None:
+        return _polish(q, fx.clamp_s32(best, 0, imax), f_desired, imax)
     f_hi = damper_force(q, imax) - f_desired
     return 0 if abs(k) <= abs(f_hi) else imax
 

@@ -17,10 +17,16 @@
  *
  * Scaling and overflow: x Q7.24 m, v Q11.20 m/s, zeta Q2.30, forces and
  * a, b, c Q15.16 (N, N/A, N/A^2), currents Q15.16 A. a, b, c are clamped to
- * +-2^30 (16 kN, far beyond any damper force) so that the discriminant
- * b^2 - 4ac fits int64. Square root: exact floor of the 64-bit integer root.
- * Divisions are C integer divisions (truncation toward zero) of int64 values;
- * on Cortex-M0+ they call the integer helper __aeabi_ldivmod (no floating point).
+ * +-2^30 (16 kN, far beyond any damper force).
+ * 32-bit arithmetic only (no 64-bit division, no 64-bit root): the vertex and the
+ * inverse first shift a, b (and k = c - F_desired) right by a common amount so
+ * that the largest keeps 14 significant bits; then b^2 - 4ak, the quotients
+ * (C integer division, truncation toward zero) and the root (mrs_isqrt_u32, exact
+ * floor) fit int32. The inverse's root then gets one Newton step on the unshifted
+ * quadratic, I -= (F(I) - F_desired) / F'(I), kept only if it brings F(I) closer
+ * to F_desired: the closed form gives ~14 bits, the step the rest (below 0.01 N of
+ * force error against the float model, tests/test_fw_controller.py).
+ * Shifting a negative value right rounds toward -infinity (fixed.h).
  */
 #ifndef MRS_DAMPER_H
 #define MRS_DAMPER_H

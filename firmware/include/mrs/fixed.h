@@ -18,12 +18,27 @@
  * C99; this file refuses to compile where it is not arithmetic (all GCC,
  * Clang and Arm compilers shift arithmetically).
  *
- * No floating point, no division, no allocation. Pure functions only.
+ * No floating point, no allocation; the only divisions are in mrs_isqrt_u32/u64 and mrs_div_s64.
+ * Pure functions only.
  */
 #ifndef MRS_FIXED_H
 #define MRS_FIXED_H
 
 #include <stdint.h>
+
+/*
+ * How the saturating sums are computed (the value is the same on every path, and the shared vectors
+ * check it on host and targets): with the DSP extension (Cortex-M4) the 32-bit ones are the QADD/QSUB
+ * instructions (ACLE), with GCC or Clang an overflow-checked add (add + branch on overflow), else the
+ * 64-bit sum saturated. MRS_FIXED_PORTABLE forces the last form (used by the tests).
+ */
+#if defined(__ARM_FEATURE_DSP) && (__ARM_FEATURE_DSP == 1) && !defined(MRS_FIXED_PORTABLE)
+#include <arm_acle.h>
+#define MRS_FIXED_ACLE_DSP 1
+#endif
+#if (defined(__GNUC__) || defined(__clang__)) && !defined(MRS_FIXED_PORTABLE)
+#define MRS_FIXED_BUILTIN_OVERFLOW 1
+#endif
 
 #ifdef __cplusplus
 extern "C" {
@@ -69,13 +84,33 @@ static inline int16_t mrs_sat_s16(int32_t x)
 /** a + b, saturated to int32_t (any common Q format). */
 static inline int32_t mrs_add_sat_s32(int32_t a, int32_t b)
 {
+#if defined(MRS_FIXED_ACLE_DSP)
+    return __qadd(a, b);
+#elif defined(MRS_FIXED_BUILTIN_OVERFLOW)
+    int32_t s;
+    if (__builtin_add_overflow(a, b, &s) != 0) {
+        return (a < 0) ? INT32_MIN : INT32_MAX;
+    }
+    return s;
+#else
     return mrs_sat_s32((int64_t)a + (int64_t)b);
+#endif
 }
 
 /** a - b, saturated to int32_t (any common Q format). */
 static inline int32_t mrs_sub_sat_s32(int32_t a, int32_t b)
 {
+#if defined(MRS_FIXED_ACLE_DSP)
+    return __qsub(a, b);
+#elif defined(MRS_FIXED_BUILTIN_OVERFLOW)
+    int32_t s;
+    if (__builtin_sub_overflow(a, b, &s) != 0) {
+        return (a < 0) ? INT32_MIN : INT32_MAX;
+    }
+    return s;
+#else
     return mrs_sat_s32((int64_t)a - (int64_t)b);
+#endif
 }
 
 /** -a, saturated (negating INT32_MIN gives INT32_MAX). */
@@ -163,6 +198,13 @@ int32_t mrs_mac_shift_s32(int32_t acc, int32_t a, int32_t b, uint32_t shift);
 uint32_t mrs_isqrt_u64(uint64_t x);
 
 /**
+ * Integer square root: floor(sqrt(x)) for any uint32_t x, exact. A seed from a generated table
+ * (mrs_tables.h), one Newton step with a 32/32 division and one correction: about 15 instructions on
+ * Cortex-M4. Checked like mrs_isqrt_u64.
+ */
+uint32_t mrs_isqrt_u32(uint32_t x);
+
+/**
  * n / d with C's truncation toward zero, for d != 0 (and not INT64_MIN / -1, which saturates).
  * Equal to the `/` operator; faster on a 32-bit core when |d| < 2^32 (the firmware's divisors are
  * currents and forces in Q15.16): one 32/32 division and a 64/32 step built from two 32/16 digit
@@ -180,15 +222,51 @@ typedef struct {
     uint32_t sh; /**< right shift, 0..62 */
 } mrs_coef_t;
 
-/** x * c with c = m 2^-sh: 32x32->64 product, round to nearest, saturate. */
+/**
+ * x * c with c = m 2^-sh: 32x32->64 product, round to nearest, saturate.
+ * The same value as mrs_mul_shift_s32(x, c.m, c.sh) for every input, computed on the product's two
+ * 32-bit words so that a 32-bit core needs no 64-bit shift by a variable count:
+ * - sh >= 32: round(p 2^-sh) = (hi + 2^(sh-33)) >> (sh - 32), or hi + (lo >> 31) for sh = 32, as the low
+ *   word cannot carry into the rounded result; |hi| <= 2^30, so nothing overflows and nothing saturates;
+ * - 1 <= sh <= 31: q = p + 2^(sh-1) (|p| <= 2^62: no overflow); q >> sh fits 32 bits iff
+ *   hi(q) >> (sh - 1) is 0 or -1, else it saturates to the sign of q.
+ */
 static inline int32_t mrs_mul_coef(int32_t x, mrs_coef_t c)
 {
-    return mrs_mul_shift_s32(x, c.m, c.sh);
+    const int64_t p = (int64_t)x * (int64_t)c.m;
+    if (c.sh >= 32u) {
+        const int32_t hi = (int32_t)(p >> 32);
+        const uint32_t t = c.sh - 32u;
+        if (t == 0u) {
+            return hi + (int32_t)((uint32_t)p >> 31);
+        }
+        return (hi + ((int32_t)1 << (t - 1u))) >> t;
+    }
+    if (c.sh == 0u) {
+        return mrs_sat_s32(p);
+    }
+    const int64_t q = p + (int64_t)((int32_t)1 << (c.sh - 1u));
+    const int32_t qh = (int32_t)(q >> 32);
+    const int32_t top = qh >> (c.sh - 1u);
+    if (top > 0) {
+        return INT32_MAX;
+    }
+    if (top < -1) {
+        return INT32_MIN;
+    }
+    return (int32_t)(((uint32_t)q >> c.sh) | ((uint32_t)qh << (32u - c.sh)));
 }
 
 /** a + b, saturated to int64_t. */
 static inline int64_t mrs_add_sat_s64(int64_t a, int64_t b)
 {
+#if defined(MRS_FIXED_BUILTIN_OVERFLOW)
+    int64_t s;
+    if (__builtin_add_overflow(a, b, &s) != 0) {
+        return (a < 0) ? INT64_MIN : INT64_MAX;
+    }
+    return s;
+#else
     if ((b > 0) && (a > INT64_MAX - b)) {
         return INT64_MAX;
     }
@@ -196,11 +274,19 @@ static inline int64_t mrs_add_sat_s64(int64_t a, int64_t b)
         return INT64_MIN;
     }
     return a + b;
+#endif
 }
 
 /** a - b, saturated to int64_t. */
 static inline int64_t mrs_sub_sat_s64(int64_t a, int64_t b)
 {
+#if defined(MRS_FIXED_BUILTIN_OVERFLOW)
+    int64_t s;
+    if (__builtin_sub_overflow(a, b, &s) != 0) {
+        return (a < 0) ? INT64_MIN : INT64_MAX;
+    }
+    return s;
+#else
     if ((b < 0) && (a > INT64_MAX + b)) {
         return INT64_MAX;
     }
@@ -208,6 +294,7 @@ static inline int64_t mrs_sub_sat_s64(int64_t a, int64_t b)
         return INT64_MIN;
     }
     return a - b;
+#endif
 }
 
 /**
@@ -217,6 +304,14 @@ static inline int64_t mrs_sub_sat_s64(int64_t a, int64_t b)
  */
 static inline int64_t mrs_scale_s64(int64_t x, int32_t n)
 {
+    if ((n > 0) && (n < 32)) {
+        /* the rounded shift on the two words: no 64-bit shift by a variable count on a 32-bit core */
+        const uint32_t r = (uint32_t)n;
+        const int64_t q = x + (int64_t)((int32_t)1 << (r - 1u));
+        const int32_t hi = (int32_t)(q >> 32);
+        const uint32_t lo = ((uint32_t)q >> r) | ((uint32_t)hi << (32u - r));
+        return ((int64_t)(hi >> r) * ((int64_t)1 << 32)) + (int64_t)lo;
+    }
     if (n > 0) {
         return mrs_rshift_round_s64(x, (uint32_t)n);
     }
