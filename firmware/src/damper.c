@@ -9,14 +9,20 @@
 mrs_damper_quad_t mrs_damper_motion(const mrs_damper_coeffs_t *c, int32_t x, int32_t v, int32_t zeta)
 {
     mrs_damper_quad_t q;
-    q.a = mrs_add_sat_s32(mrs_mul_coef(v, c->c0_v[2]), mrs_mul_coef(zeta, c->alpha_z[2]));
-    q.b = mrs_add_sat_s32(mrs_mul_coef(v, c->c0_v[1]), mrs_mul_coef(zeta, c->alpha_z[1]));
-    int32_t k = mrs_add_sat_s32(mrs_mul_coef(v, c->c0_v[0]), mrs_mul_coef(zeta, c->alpha_z[0]));
+    q.a = mrs_mul2_coef(v, c->c0_v[2], zeta, c->alpha_z[2]);
+    q.b = mrs_mul2_coef(v, c->c0_v[1], zeta, c->alpha_z[1]);
+    int32_t k = mrs_mul2_coef(v, c->c0_v[0], zeta, c->alpha_z[0]);
     k = mrs_add_sat_s32(k, mrs_sub_sat_s32(mrs_mul_coef(x, c->k0_x), c->k0_x0));
     q.a = mrs_clamp_s32(q.a, -MRS_QUAD_LIM, MRS_QUAD_LIM);
     q.b = mrs_clamp_s32(q.b, -MRS_QUAD_LIM, MRS_QUAD_LIM);
     q.c = mrs_clamp_s32(k, -MRS_QUAD_LIM, MRS_QUAD_LIM);
     return q;
+}
+
+bool mrs_damper_coeffs_ok(const mrs_damper_coeffs_t *c)
+{
+    return (c->c0_v[0].sh == c->alpha_z[0].sh) && (c->c0_v[1].sh == c->alpha_z[1].sh) &&
+           (c->c0_v[2].sh == c->alpha_z[2].sh) && (c->i_max > 0);
 }
 
 int32_t mrs_damper_force(const mrs_damper_quad_t *q, int32_t current)

@@ -25,6 +25,15 @@ uint8_t mrs_e2e_p01_crc(const uint8_t *frame, size_t len, uint16_t data_id)
 {
     uint8_t c = crc8_step(0x00u, (uint8_t)(data_id & 0xFFu));
     c = crc8_step(c, (uint8_t)(data_id >> 8));
+    if (len == 8u) { /* every frame of the ECU: straight-line, the same value as the loop */
+        c = crc8_step(c, frame[1]);
+        c = crc8_step(c, frame[2]);
+        c = crc8_step(c, frame[3]);
+        c = crc8_step(c, frame[4]);
+        c = crc8_step(c, frame[5]);
+        c = crc8_step(c, frame[6]);
+        return crc8_step(c, frame[7]);
+    }
     for (size_t k = 1u; k < len; k++) {
         c = crc8_step(c, frame[k]);
     }

@@ -37,6 +37,7 @@ int64_t mrs_div_s64(int64_t n, int64_t d);
 
 typedef struct { int32_t m; uint32_t sh; } mrs_coef_t;
 int32_t mrs_mul_coef(int32_t x, mrs_coef_t c);
+int32_t mrs_mul2_coef(int32_t x1, mrs_coef_t c1, int32_t x2, mrs_coef_t c2);
 int64_t mrs_add_sat_s64(int64_t a, int64_t b);
 int64_t mrs_sub_sat_s64(int64_t a, int64_t b);
 int64_t mrs_scale_s64(int64_t x, int32_t n);
@@ -94,6 +95,7 @@ typedef struct {
     mrs_coef_t c0_v[3]; mrs_coef_t alpha_z[3]; mrs_coef_t k0_x; int32_t k0_x0; int32_t i_max;
 } mrs_damper_coeffs_t;
 typedef struct { int32_t a; int32_t b; int32_t c; } mrs_damper_quad_t;
+bool mrs_damper_coeffs_ok(const mrs_damper_coeffs_t *c);
 mrs_damper_quad_t mrs_damper_motion(const mrs_damper_coeffs_t *c, int32_t x, int32_t v, int32_t zeta);
 int32_t mrs_damper_force(const mrs_damper_quad_t *q, int32_t current);
 void mrs_damper_envelope(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t *lo, int32_t *hi);

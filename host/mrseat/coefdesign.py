@@ -68,6 +68,23 @@ def coef(value: float, name: str = "coefficient") -> Coef:
     return Coef(m, sh)
 
 
+def coef_pair(v1: float, v2: float, names: tuple[str, str]) -> tuple[Coef, Coef]:
+    """Two coefficients with one shift (``mrs_mul2_coef``: x1 c1 + x2 c2 rounded once): the shift of the
+    larger, so that the larger keeps 31 bits and the smaller loses the difference of their exponents."""
+    c1, c2 = coef(v1, names[0]), coef(v2, names[1])
+    shifts = [c.sh for c, v in ((c1, v1), (c2, v2)) if v != 0.0]
+    if not shifts:
+        return c1, c2
+    sh = min(shifts)
+    out = []
+    for v, name in ((v1, names[0]), (v2, names[1])):
+        m = int(round(v * 2.0**sh))
+        if abs(m) > 2**31 - 1:
+            raise DesignError(f"{name} = {v:g} cannot be represented with shift {sh}")
+        out.append(Coef(m, sh))
+    return out[0], out[1]
+
+
 def q(value: float, frac_bits: int) -> int:
     """Round a physical value to an int32 with ``frac_bits`` fraction bits (saturated)."""
     x = int(round(value * 2.0**frac_bits))
@@ -209,9 +226,13 @@ def hysteresis_coeffs(p) -> dict:
 def damper_coeffs(p) -> dict:
     """Coefficients of ``mrs_damper_coeffs_t`` from BoucWenParams ``p`` (Table 2 units: mm, N)."""
     zsat = p.z_sat
+    # c0_v[k] and alpha_z[k] share their shift: the firmware sums their two products before rounding
+    pairs = [coef_pair(c * 1000.0 * 2.0 ** (FORCE_FRAC - VEL_FRAC), a * zsat * 2.0 ** (FORCE_FRAC - 30),
+                       (f"c0_{k}", f"alpha_{k}"))
+             for k, (c, a) in enumerate(zip(p.c0_poly, p.alpha_poly))]
     return {
-        "c0_v": [coef(c * 1000.0 * 2.0 ** (FORCE_FRAC - VEL_FRAC), f"c0_{k}") for k, c in enumerate(p.c0_poly)],
-        "alpha_z": [coef(a * zsat * 2.0 ** (FORCE_FRAC - 30), f"alpha_{k}") for k, a in enumerate(p.alpha_poly)],
+        "c0_v": [cv for cv, _ in pairs],
+        "alpha_z": [ca for _, ca in pairs],
         "k0_x": coef(p.k0 * 1000.0 * 2.0 ** (FORCE_FRAC - POS_FRAC), "k0_x"),
         "k0_x0": q(p.k0 * p.x0, FORCE_FRAC),
         "i_max": q(p.current_max, CUR_FRAC),

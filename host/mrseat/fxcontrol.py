@@ -209,9 +209,13 @@ QUAD_LIM = 1 << 30
 
 
 def damper_motion(c: dict, x: int, v: int, zeta: int) -> tuple[int, int, int]:
-    a = fx.add_sat_s32(mul_coef(v, c["c0_v"][2]), mul_coef(zeta, c["alpha_z"][2]))
-    b = fx.add_sat_s32(mul_coef(v, c["c0_v"][1]), mul_coef(zeta, c["alpha_z"][1]))
-    k = fx.add_sat_s32(mul_coef(v, c["c0_v"][0]), mul_coef(zeta, c["alpha_z"][0]))
+    def pair(k: int) -> int:  # mrs_mul2_coef: the exact sum of both products, rounded once
+        cv, ca = c["c0_v"][k], c["alpha_z"][k]
+        if cv.sh != ca.sh:
+            raise ValueError(f"c0_v[{k}] and alpha_z[{k}] must share their shift (coefdesign.coef_pair)")
+        return fx.sat_s32(fx.rshift_round_s64(v * cv.m + zeta * ca.m, cv.sh))
+
+    a, b, k = pair(2), pair(1), pair(0)
     k = fx.add_sat_s32(k, fx.sub_sat_s32(mul_coef(x, c["k0_x"]), c["k0_x0"]))
     cl = lambda w: fx.clamp_s32(w, -QUAD_LIM, QUAD_LIM)  # noqa: E731
     return cl(a), cl(b), cl(k)

@@ -31,6 +31,7 @@
 #ifndef MRS_DAMPER_H
 #define MRS_DAMPER_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "mrs/fixed.h"
@@ -41,7 +42,7 @@ extern "C" {
 
 /** Damper model coefficients (mrseat.coefdesign.damper_coeffs). */
 typedef struct {
-    mrs_coef_t c0_v[3];    /**< c0_k [N s/mm] * 1000: Q11.20 m/s -> Q15.16 N/A^k */
+    mrs_coef_t c0_v[3];    /**< c0_k [N s/mm] * 1000: Q11.20 m/s -> Q15.16 N/A^k; shift = alpha_z[k]'s */
     mrs_coef_t alpha_z[3]; /**< alpha_k [N/mm] * z_sat [mm]: Q2.30 zeta -> Q15.16 N/A^k */
     mrs_coef_t k0_x;       /**< k0 [N/mm] * 1000: Q7.24 m -> Q15.16 N */
     int32_t k0_x0;         /**< k0 * x0, Q15.16 N */
@@ -55,7 +56,14 @@ typedef struct {
     int32_t c; /**< Q15.16 N (the force at 0 A) */
 } mrs_damper_quad_t;
 
-/** Form F(I) at deflection x (Q7.24 m), velocity v (Q11.20 m/s), hysteresis zeta (Q2.30). */
+/** The coefficients are usable: each c0_v[k] has the shift of alpha_z[k] (one rounding per term), i_max > 0. */
+bool mrs_damper_coeffs_ok(const mrs_damper_coeffs_t *c);
+
+/**
+ * Form F(I) at deflection x (Q7.24 m), velocity v (Q11.20 m/s), hysteresis zeta (Q2.30): each of a, b and
+ * the motion part of c is c0_k v + alpha_k z_sat zeta, the two products summed exactly and rounded once
+ * (mrs_mul2_coef).
+ */
 mrs_damper_quad_t mrs_damper_motion(const mrs_damper_coeffs_t *c, int32_t x, int32_t v, int32_t zeta);
 
 /** F(I) in Q15.16 N for a current in Q15.16 A. */

@@ -223,6 +223,24 @@ typedef struct {
 } mrs_coef_t;
 
 /**
+ * sat32(round(p 2^-sh)) for 1 <= sh <= 31 and |p| < 2^63 - 2^31, on the two words of p:
+ * q = p + 2^(sh-1); q >> sh fits 32 bits iff hi(q) >> (sh - 1) is 0 or -1, else it saturates to q's sign.
+ */
+static inline int32_t mrs_round_sat_s32_lt32(int64_t p, uint32_t sh)
+{
+    const int64_t q = p + (int64_t)((int32_t)1 << (sh - 1u));
+    const int32_t qh = (int32_t)(q >> 32);
+    const int32_t top = qh >> (sh - 1u);
+    if (top > 0) {
+        return INT32_MAX;
+    }
+    if (top < -1) {
+        return INT32_MIN;
+    }
+    return (int32_t)(((uint32_t)q >> sh) | ((uint32_t)qh << (32u - sh)));
+}
+
+/**
  * x * c with c = m 2^-sh: 32x32->64 product, round to nearest, saturate.
  * The same value as mrs_mul_shift_s32(x, c.m, c.sh) for every input, computed on the product's two
  * 32-bit words so that a 32-bit core needs no 64-bit shift by a variable count:
@@ -245,16 +263,30 @@ static inline int32_t mrs_mul_coef(int32_t x, mrs_coef_t c)
     if (c.sh == 0u) {
         return mrs_sat_s32(p);
     }
-    const int64_t q = p + (int64_t)((int32_t)1 << (c.sh - 1u));
-    const int32_t qh = (int32_t)(q >> 32);
-    const int32_t top = qh >> (c.sh - 1u);
-    if (top > 0) {
-        return INT32_MAX;
+    return mrs_round_sat_s32_lt32(p, c.sh);
+}
+
+/**
+ * x1 * c1 + x2 * c2 for two coefficients that share their shift (c1.sh == c2.sh, checked by the caller's
+ * configuration): the exact sum of the two 32x32->64 products (|p| < 2^63 - 2^32), rounded once to
+ * nearest (ties toward +infinity) and saturated; on the words of p as in mrs_mul_coef.
+ */
+static inline int32_t mrs_mul2_coef(int32_t x1, mrs_coef_t c1, int32_t x2, mrs_coef_t c2)
+{
+    const int64_t p = ((int64_t)x1 * (int64_t)c1.m) + ((int64_t)x2 * (int64_t)c2.m);
+    const uint32_t sh = c1.sh;
+    if (sh >= 32u) {
+        const int32_t hi = (int32_t)(p >> 32);
+        if (sh == 32u) {
+            return mrs_add_sat_s32(hi, (int32_t)((uint32_t)p >> 31));
+        }
+        const int32_t u = hi >> (sh - 33u); /* floor(p 2^-(sh-1)) */
+        return (u >> 1) + (int32_t)((uint32_t)u & 1u);
     }
-    if (top < -1) {
-        return INT32_MIN;
+    if (sh == 0u) {
+        return mrs_sat_s32(p);
     }
-    return (int32_t)(((uint32_t)q >> c.sh) | ((uint32_t)qh << (32u - c.sh)));
+    return mrs_round_sat_s32_lt32(p, sh);
 }
 
 /** a + b, saturated to int64_t. */
