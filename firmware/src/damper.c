@@ -77,19 +77,22 @@ int32_t mrs_damper_limit(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *
     return mrs_clamp_s32(f, lo, hi);
 }
 
-/* One Newton step on the full-precision quadratic, kept only if it brings F(I) closer to f. */
+/*
+ * One Newton step on the full-precision quadratic: I -= e / F'(I), e = F(I) - f. On a quadratic it leaves
+ * the residual a delta^2 (delta = e / F'), so it is taken only where that is below |e|: |a| |e| < F'^2;
+ * not when e is 0, beyond 2^22 (64 N: a root that far off is an end of the range) or F' below 1 N/A.
+ */
 static int32_t polish(const mrs_damper_quad_t *q, int32_t i, int32_t f, int32_t imax)
 {
     const int32_t e = mrs_sub_sat_s32(mrs_damper_force(q, i), f);              /* Q15.16 N */
     const int32_t d = mrs_add_sat_s32(mrs_mul_shift_s32(q->a, i, 15u), q->b); /* dF/dI, Q15.16 N/A */
-    if ((e == 0) || (e <= -(1 << 22)) || (e >= (1 << 22)) || ((d < 65536) && (d > -65536))) {
-        return i; /* exact, or too far or too flat for one step */
+    const uint32_t ae = mag(e);
+    const uint32_t ad = mag(d);
+    if ((ae == 0u) || (ae >= ((uint32_t)1 << 22)) || (ad < 65536u) ||
+        (((uint64_t)mag(q->a) * ae) >= ((uint64_t)ad * ad))) {
+        return i;
     }
-    const int32_t i1 = mrs_clamp_s32(i - ((e * 256) / (d / 256)), 0, imax);
-    const int32_t e1 = mrs_sub_sat_s32(mrs_damper_force(q, i1), f);
-    const int32_t ae = (e < 0) ? -e : e;
-    const int32_t ae1 = (e1 < 0) ? mrs_neg_sat_s32(e1) : e1;
-    return (ae1 < ae) ? i1 : i;
+    return mrs_clamp_s32(i - ((e * 256) / (d / 256)), 0, imax);
 }
 
 int32_t mrs_damper_inverse(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t f_desired)

@@ -30,6 +30,9 @@ int32_t mrs_exp_neg_q30(int32_t x_q24)
     }
     const uint32_t f = (uint32_t)x_q24 & 0xFFFFFFu;
     const int32_t fr = interp(mrs_tab_exp_frac_q30, f >> 16, (int32_t)(f & 0xFFFFu), 16u);
+    if (n == 0u) {
+        return fr; /* exp(-0) = 2^30 exactly (gen_tables): the product would return fr */
+    }
     return (int32_t)mrs_rshift_round_s64((int64_t)mrs_tab_exp_int_q30[n] * (int64_t)fr, 30u);
 }
 

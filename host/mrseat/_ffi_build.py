@@ -66,6 +66,7 @@ void mrs_adrc_predict(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, int32_t f_appli
 /* absmotion.h */
 typedef struct { mrs_coef_t e; mrs_coef_t g_a; mrs_coef_t g_v; } mrs_absmotion_coeffs_t;
 typedef struct { int32_t v0; int32_t vs; int32_t zs; } mrs_absmotion_t;
+bool mrs_absmotion_coeffs_ok(const mrs_absmotion_coeffs_t *c);
 void mrs_absmotion_reset(mrs_absmotion_t *s);
 void mrs_absmotion_update(mrs_absmotion_t *s, const mrs_absmotion_coeffs_t *c, int32_t v_rel, int32_t a_floor);
 

@@ -68,21 +68,21 @@ def coef(value: float, name: str = "coefficient") -> Coef:
     return Coef(m, sh)
 
 
-def coef_pair(v1: float, v2: float, names: tuple[str, str]) -> tuple[Coef, Coef]:
-    """Two coefficients with one shift (``mrs_mul2_coef``: x1 c1 + x2 c2 rounded once): the shift of the
-    larger, so that the larger keeps 31 bits and the smaller loses the difference of their exponents."""
-    c1, c2 = coef(v1, names[0]), coef(v2, names[1])
-    shifts = [c.sh for c, v in ((c1, v1), (c2, v2)) if v != 0.0]
+def coef_group(values, names) -> list[Coef]:
+    """Coefficients with one shift (``mrs_mul2_coef``: x1 c1 + x2 c2 rounded once): the shift of the
+    largest, so that it keeps 31 bits and each smaller one loses the difference of their exponents."""
+    cs = [coef(v, n) for v, n in zip(values, names)]
+    shifts = [c.sh for c, v in zip(cs, values) if v != 0.0]
     if not shifts:
-        return c1, c2
+        return cs
     sh = min(shifts)
     out = []
-    for v, name in ((v1, names[0]), (v2, names[1])):
+    for v, name in zip(values, names):
         m = int(round(v * 2.0**sh))
         if abs(m) > 2**31 - 1:
             raise DesignError(f"{name} = {v:g} cannot be represented with shift {sh}")
         out.append(Coef(m, sh))
-    return out[0], out[1]
+    return out
 
 
 def q(value: float, frac_bits: int) -> int:
@@ -123,11 +123,10 @@ def absmotion_coeffs(f_corner: float, T: float) -> dict:
     wb = 2.0 * math.pi * f_corner
     e = math.exp(-wb * T)
     g = (1.0 - e) / wb
-    return {
-        "e": coef(e, "e"),
-        "g_a": coef(g * 2.0 ** (V0_FRAC - ACC_FRAC), "g_a"),
-        "g_v": coef(g * 2.0 ** (STATE_FRAC - V0_FRAC), "g_v"),
-    }
+    # one shift for all three: each update sums its two products before rounding (mrs_mul2_coef)
+    ce, cga, cgv = coef_group((e, g * 2.0 ** (V0_FRAC - ACC_FRAC), g * 2.0 ** (STATE_FRAC - V0_FRAC)),
+                              ("e", "g_a", "g_v"))
+    return {"e": ce, "g_a": cga, "g_v": cgv}
 
 
 def pid_coeffs(kp: float, ki: float, kd: float, T: float, f_d: float = 50.0, t_t: float = 0.1,
@@ -227,8 +226,8 @@ def damper_coeffs(p) -> dict:
     """Coefficients of ``mrs_damper_coeffs_t`` from BoucWenParams ``p`` (Table 2 units: mm, N)."""
     zsat = p.z_sat
     # c0_v[k] and alpha_z[k] share their shift: the firmware sums their two products before rounding
-    pairs = [coef_pair(c * 1000.0 * 2.0 ** (FORCE_FRAC - VEL_FRAC), a * zsat * 2.0 ** (FORCE_FRAC - 30),
-                       (f"c0_{k}", f"alpha_{k}"))
+    pairs = [coef_group((c * 1000.0 * 2.0 ** (FORCE_FRAC - VEL_FRAC), a * zsat * 2.0 ** (FORCE_FRAC - 30)),
+                        (f"c0_{k}", f"alpha_{k}"))
              for k, (c, a) in enumerate(zip(p.c0_poly, p.alpha_poly))]
     return {
         "c0_v": [cv for cv, _ in pairs],

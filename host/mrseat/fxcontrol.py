@@ -21,6 +21,13 @@ def mul_coef(x: int, c: Coef) -> int:
     return fx.mul_shift_s32(x, c.m, c.sh)
 
 
+def mul2_coef(x1: int, c1: Coef, x2: int, c2: Coef) -> int:
+    """mrs_mul2_coef: x1 c1 + x2 c2 for coefficients with one shift, the exact sum rounded once."""
+    if c1.sh != c2.sh:
+        raise ValueError("mul2_coef: the coefficients must share their shift (coefdesign.coef_group)")
+    return fx.sat_s32(fx.rshift_round_s64(x1 * c1.m + x2 * c2.m, c1.sh))
+
+
 class FxADRC:
     """Twin of ``adrc.c``: observer states int64 Q0.63 m, control law on Q0.31 views."""
 
@@ -71,8 +78,8 @@ class FxAbsMotion:
 
     def update(self, v_rel: int, a_floor: int) -> None:
         c = self.c
-        self.v0 = fx.add_sat_s32(mul_coef(self.v0, c["e"]), mul_coef(a_floor, c["g_a"]))
-        self.zs = fx.add_sat_s32(mul_coef(self.zs, c["e"]), mul_coef(self.vs, c["g_v"]))
+        self.v0 = mul2_coef(self.v0, c["e"], a_floor, c["g_a"])
+        self.zs = mul2_coef(self.zs, c["e"], self.vs, c["g_v"])
         self.vs = fx.add_sat_s32(fx.shl_sat_s32(v_rel, V0_FRAC - VEL_FRAC), self.v0)
 
 
@@ -209,11 +216,8 @@ QUAD_LIM = 1 << 30
 
 
 def damper_motion(c: dict, x: int, v: int, zeta: int) -> tuple[int, int, int]:
-    def pair(k: int) -> int:  # mrs_mul2_coef: the exact sum of both products, rounded once
-        cv, ca = c["c0_v"][k], c["alpha_z"][k]
-        if cv.sh != ca.sh:
-            raise ValueError(f"c0_v[{k}] and alpha_z[{k}] must share their shift (coefdesign.coef_pair)")
-        return fx.sat_s32(fx.rshift_round_s64(v * cv.m + zeta * ca.m, cv.sh))
+    def pair(k: int) -> int:
+        return mul2_coef(v, c["c0_v"][k], zeta, c["alpha_z"][k])
 
     a, b, k = pair(2), pair(1), pair(0)
     k = fx.add_sat_s32(k, fx.sub_sat_s32(mul_coef(x, c["k0_x"]), c["k0_x0"]))
@@ -258,11 +262,9 @@ def _polish(q, i: int, f: int, imax: int) -> int:
     a, b, _ = q
     e = fx.sub_sat_s32(damper_force(q, i), f)
     d = fx.add_sat_s32(fx.mul_shift_s32(a, i, 15), b)
-    if e == 0 or not -(1 << 22) < e < (1 << 22) or -65536 < d < 65536:
+    if e == 0 or abs(e) >= (1 << 22) or abs(d) < 65536 or abs(a) * abs(e) >= d * d:
         return i
-    i1 = fx.clamp_s32(i - cdiv(e * 256, cdiv(d, 256)), 0, imax)
-    e1 = fx.sub_sat_s32(damper_force(q, i1), f)
-    return i1 if abs(e1) < abs(e) else i
+    return fx.clamp_s32(i - cdiv(e * 256, cdiv(d, 256)), 0, imax)
 
 
 def damper_inverse(c: dict, q, f_desired: int) -> int:

@@ -14,11 +14,13 @@
  * Scaling and overflow: v0 and vs Q4.27 m/s (+-16 m/s: the paper's white base
  * velocity peaks near 4 m/s at 2 kHz, and twice that on a class D road), zs
  * Q0.31 m (+-1 m); inputs v_rel Q11.20 m/s (shifted left 7 with saturation) and a_floor
- * Q15.16 m/s^2; products 32x32->64 rounded, sums saturated.
+ * Q15.16 m/s^2. e, g_a and g_v share one shift, so each leaky integral is the exact sum of its two
+ * 32x32->64 products rounded once and saturated (mrs_mul2_coef); vs's sum saturates.
  */
 #ifndef MRS_ABSMOTION_H
 #define MRS_ABSMOTION_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "mrs/fixed.h"
@@ -29,7 +31,7 @@ extern "C" {
 
 /** Estimator coefficients (designed by mrseat.coefdesign). */
 typedef struct {
-    mrs_coef_t e;    /**< exp(-wb T) [-] */
+    mrs_coef_t e;    /**< exp(-wb T) [-]; the shift of g_a and g_v */
     mrs_coef_t g_a;  /**< (1-e)/wb: Q15.16 m/s^2 -> Q4.27 m/s */
     mrs_coef_t g_v;  /**< (1-e)/wb: Q4.27 m/s -> Q0.31 m */
 } mrs_absmotion_coeffs_t;
@@ -40,6 +42,9 @@ typedef struct {
     int32_t vs; /**< seat absolute velocity estimate, Q4.27 m/s */
     int32_t zs; /**< seat absolute displacement estimate (high-passed), Q0.31 m */
 } mrs_absmotion_t;
+
+/** The coefficients are usable: e, g_a and g_v have one shift (mrseat.coefdesign.coef_group). */
+bool mrs_absmotion_coeffs_ok(const mrs_absmotion_coeffs_t *c);
 
 void mrs_absmotion_reset(mrs_absmotion_t *s);
 
