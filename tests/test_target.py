@@ -51,7 +51,9 @@ def test_ecu_vectors_through_cffi():
         assert bytes(tx.current) == bytes.fromhex(cur), k
         assert bool(tx.status_due) == (st != "-")
         if st != "-":
-            assert bytes(tx.status) == bytes.fromhex(st), k
+            status = ffi.new("uint8_t[8]")
+            assert lib.mrs_ecu_status(e, status) == lib.MRS_OK
+            assert bytes(status) == bytes.fromhex(st), k
         assert (e.out.state, e.out.faults) == (int(state), int(faults)), k
         states.append(int(state))
     assert len(rows) == 1200 and 1 in states and 2 in states  # runs, goes to fail-safe and recovers
@@ -64,6 +66,7 @@ def test_ecu_rejects_bad_arguments():
     assert lib.mrs_ecu_init(e, ffi.addressof(lib.mrs_config_default), 2, 0) == lib.MRS_ERR_CONFIG
     assert lib.mrs_ecu_init(ffi.NULL, ffi.addressof(lib.mrs_config_default), 2, 1) == lib.MRS_ERR_NULL
     assert lib.mrs_ecu_period(e, ffi.NULL) == lib.MRS_ERR_NULL
+    assert lib.mrs_ecu_status(e, ffi.NULL) == lib.MRS_ERR_NULL
 
 
 def test_qemu_run_command_line():

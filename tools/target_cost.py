@@ -13,8 +13,10 @@ For Cortex-M4 (QEMU mps2-an386) and Cortex-M0+ (the ARMv6-M build, run on QEMU's
 
    - ``ecu``: the complete control period, ``mrs_ecu_rx`` of the SENSOR and FORCE frames (E2E check,
      decode, conversions) + ``mrs_ecu_period`` (sample, supervisor, absolute-motion estimate,
-     hysteresis observer, ADRC, limiter, analytic inverse, CURRENT frame, STATUS every 200 periods),
-     on ``tests/vectors/ecu_frames.csv`` (a closed loop with dropped, corrupted and repeated frames);
+     hysteresis observer, ADRC, limiter, analytic inverse, CURRENT frame), on
+     ``tests/vectors/ecu_frames.csv`` (a closed loop with dropped, corrupted and repeated frames);
+   - ``ecu-status``: ``mrs_ecu_status``, the STATUS frame due every 200 periods (a 10 Hz diagnostic
+     built outside the control step, see ecu.h), on the same run;
    - ``controller``: ``mrs_controller_step`` alone, on ``controller_adrc.csv`` (sensor faults injected),
      and the same with the PID law (``controller_pid.csv``): the law's share of the step;
    - ``anfis``: one evaluation of the compiled ANFIS inverse (32 rules), on ``anfis_default.csv``;
@@ -46,7 +48,8 @@ VECTORS = REPO / "tests" / "vectors"
 QEMU_RUN = REPO / "tools" / "qemu_run.py"
 TARGETS = {"cortex-m4": "mps2-an386", "cortex-m0plus": "microbit"}
 # measured name -> (the test program's kind, vector file)
-KINDS = {"ecu": ("ecu", "ecu_frames.csv"), "controller": ("controller", "controller_adrc.csv"),
+KINDS = {"ecu": ("ecu", "ecu_frames.csv"), "ecu-status": ("ecu-status", "ecu_frames.csv"),
+         "controller": ("controller", "controller_adrc.csv"),
          "controller-pid": ("controller", "controller_pid.csv"), "anfis": ("anfis", "anfis_default.csv")}
 MAX_ROWS = {"anfis": 400, "controller": 1500, "controller-pid": 1500}  # the first rows only: shorter traces
 BUDGET_INSTR, BUDGET_FLASH, BUDGET_RAM = 1000, 32 * 1024, 2 * 1024
@@ -215,12 +218,13 @@ def render(results: list[TargetCost], build_type: str, compiler: str) -> str:
              "QEMU 7.2 instruction trace).", "",
              "Instructions per call (typical = median, worst = maximum over the vector file's samples):", "",
              "| target | complete step (`ecu`), typical | worst | `mrs_controller_step` (ADRC), typical | worst "
-             "| `mrs_controller_step` (PID), typical | worst | ANFIS eval, typical | worst | budget |",
-             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             "| `mrs_controller_step` (PID), typical | worst | STATUS frame (10 Hz, outside the step), typical | worst "
+             "| ANFIS eval, typical | worst | budget (step) |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in results:
         c = r.counts
         cells = []
-        for k in ("ecu", "controller", "controller-pid", "anfis"):
+        for k in ("ecu", "controller", "controller-pid", "ecu-status", "anfis"):
             cells += [f"{int(statistics.median(c[k]))}", f"{max(c[k])}"]
         lines.append(f"| {r.cpu} ({r.machine}) | " + " | ".join(cells) + f" | {BUDGET_INSTR} |")
     lines += ["", "Where the complete step's instructions go (per step, typical run, the largest):", "",

@@ -19,6 +19,7 @@ mrs_status_t mrs_ecu_init(mrs_ecu_t *e, const mrs_controller_cfg_t *cfg, uint8_t
         return MRS_ERR_CONFIG;
     }
     e->status_every = status_every;
+    e->status_countdown = 0u; /* the first STATUS in period 0 */
     mrs_canio_init(&e->io, max_delta);
     return mrs_controller_init(&e->ctrl, cfg);
 }
@@ -44,10 +45,20 @@ mrs_status_t mrs_ecu_period(mrs_ecu_t *e, mrs_ecu_tx_t *tx)
     }
     const uint8_t mode = (e->out.state == MRS_STATE_RUN) ? MRS_ECU_MODE_RUN : MRS_ECU_MODE_FAILSAFE;
     mrs_canio_current_frame(&e->io, e->out.current, mode, tx->current);
-    tx->status_due = (e->period % e->status_every) == 0u;
+    tx->status_due = e->status_countdown == 0u;
     if (tx->status_due) {
-        mrs_canio_status_frame(&e->io, &e->out, tx->status);
+        e->status_countdown = e->status_every;
     }
+    e->status_countdown--;
     e->period++;
+    return MRS_OK;
+}
+
+mrs_status_t mrs_ecu_status(mrs_ecu_t *e, uint8_t out[8])
+{
+    if ((e == NULL) || (out == NULL)) {
+        return MRS_ERR_NULL;
+    }
+    mrs_canio_status_frame(&e->io, &e->out, out);
     return MRS_OK;
 }

@@ -2,7 +2,8 @@
  * @file test_controllers.c
  * @brief Runs the fixed-point controllers against the shared vector files.
  *
- * Usage: test_controllers adrc|pid|absmotion|controller|anfis|ecu FILE.csv
+ * Usage: test_controllers adrc|pid|absmotion|controller|anfis|ecu|ecu-status FILE.csv
+ * (ecu-status: the ecu run, with the cost markers around the STATUS frame instead of the period)
  * The same files are read by tests/test_fxcontrol.py through cffi (which also
  * checks the batch calls' output buffers against a sentinel past the end).
  * Every output and state of every sample must match bit for bit. Prints
@@ -382,7 +383,8 @@ static void check_frame(long row, const char *what, const uint8_t got[8], const 
     }
 }
 
-static int run_ecu(FILE *f)
+/* mark_status: the cost markers go around the STATUS frame (mrs_ecu_status) instead of the period */
+static int run_ecu(FILE *f, int mark_status)
 {
     static mrs_controller_cfg_t cfg;
     int32_t max_delta = 0;
@@ -413,7 +415,9 @@ static int run_ecu(FILE *f)
         }
         const long before = g_fail;
         mrs_ecu_tx_t tx;
-        mrs_mark_begin();
+        if (!mark_status) {
+            mrs_mark_begin();
+        }
         if (has_s == 1) {
             (void)mrs_ecu_rx(&e, MRS_FRAME_SENSOR_ID, sensor);
         }
@@ -421,15 +425,26 @@ static int run_ecu(FILE *f)
             (void)mrs_ecu_rx(&e, MRS_FRAME_FORCE_ID, force);
         }
         const mrs_status_t st = mrs_ecu_period(&e, &tx);
-        mrs_mark_end();
+        if (!mark_status) {
+            mrs_mark_end();
+        }
         if (st != MRS_OK) {
             fprintf(stderr, "row %ld: mrs_ecu_period failed\n", row);
             return -1;
         }
         check_frame(row, "CURRENT byte", tx.current, current);
         check(row, "status due", tx.status_due, has_st);
-        if (has_st == 1) {
-            check_frame(row, "STATUS byte", tx.status, status);
+        if (tx.status_due) {
+            uint8_t got[8];
+            if (mark_status) {
+                mrs_mark_begin();
+            }
+            const mrs_status_t sst = mrs_ecu_status(&e, got);
+            if (mark_status) {
+                mrs_mark_end();
+            }
+            check(row, "mrs_ecu_status", sst, MRS_OK);
+            check_frame(row, "STATUS byte", got, status);
         }
         check(row, "state", e.out.state, strtol(tok[4], NULL, 10));
         check(row, "faults", e.out.faults, strtol(tok[5], NULL, 10));
@@ -443,7 +458,7 @@ static int run_ecu(FILE *f)
 int main(int argc, char **argv)
 {
     if (argc != 3) {
-        fprintf(stderr, "usage: %s adrc|pid|absmotion|controller|anfis|ecu FILE.csv\n", argv[0]);
+        fprintf(stderr, "usage: %s adrc|pid|absmotion|controller|anfis|ecu|ecu-status FILE.csv\n", argv[0]);
         return 2;
     }
     int ncols = 0;
@@ -463,7 +478,9 @@ int main(int argc, char **argv)
     } else if (strcmp(argv[1], "anfis") == 0 && ncols == 6) {
         r = run_anfis(f);
     } else if (strcmp(argv[1], "ecu") == 0 && ncols == 6) {
-        r = run_ecu(f);
+        r = run_ecu(f, 0);
+    } else if (strcmp(argv[1], "ecu-status") == 0 && ncols == 6) {
+        r = run_ecu(f, 1);
     } else {
         fprintf(stderr, "%s: unknown kind '%s' or wrong column count %d\n", argv[2], argv[1], ncols);
         fclose(f);

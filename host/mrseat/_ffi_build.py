@@ -208,10 +208,11 @@ mrs_status_t mrs_controller_step(mrs_controller_t *c, const mrs_sensors_t *in, m
 typedef struct {
     mrs_controller_t ctrl; mrs_canio_t io; mrs_output_t out; uint32_t period; uint16_t status_every;
 } mrs_ecu_t;
-typedef struct { uint8_t current[8]; uint8_t status[8]; bool status_due; } mrs_ecu_tx_t;
+typedef struct { uint8_t current[8]; bool status_due; } mrs_ecu_tx_t;
 mrs_status_t mrs_ecu_init(mrs_ecu_t *e, const mrs_controller_cfg_t *cfg, uint8_t max_delta, uint16_t status_every);
 mrs_e2e_status_t mrs_ecu_rx(mrs_ecu_t *e, uint32_t id, const uint8_t data[8]);
 mrs_status_t mrs_ecu_period(mrs_ecu_t *e, mrs_ecu_tx_t *tx);
+mrs_status_t mrs_ecu_status(mrs_ecu_t *e, uint8_t out[8]);
 extern const mrs_controller_cfg_t mrs_config_default;
 
 /* port/host/batch.h */

@@ -6,14 +6,19 @@
  *     if (mrs_ecu_init(&ecu, &mrs_config_default, 2u, 200u) != MRS_OK) { ... }
  *     // in the control-rate interrupt:
  *     while (mrs_hal_can_receive(&f)) { (void)mrs_ecu_rx(&ecu, f.id, f.data); }
- *     if (mrs_ecu_period(&ecu, &tx) == MRS_OK) { mrs_hal_set_current(ecu.out.current); ... send tx ... }
+ *     if (mrs_ecu_period(&ecu, &tx) == MRS_OK) { mrs_hal_set_current(ecu.out.current); ... send tx.current ... }
+ *     // when tx.status_due, before the next period (the main loop, or the end of the interrupt):
+ *     mrs_ecu_status(&ecu, status); ... send status ...
  *
  * The period is the sequence the Python ECU node (hil/nodes.py) runs through
  * cffi: the received SENSOR/FORCE frames are E2E-checked and decoded
  * (canio.h), the sample goes through mrs_controller_step (supervisor, ADRC or
- * PID, limiter, inverse), and the protected CURRENT frame is built, with a
- * STATUS frame every status_every periods (the first in period 0). Its cost
- * on Cortex-M4 and M0+ is measured by tools/target_cost.py.
+ * PID, limiter, inverse), and the protected CURRENT frame is built. Every
+ * status_every periods (the first in period 0) a STATUS frame is due: a
+ * diagnostic at 10 Hz, built by mrs_ecu_status() outside the control step (it
+ * reports this period's state and E2E outcomes, so it is built before the next
+ * period's frames are received). Both costs, on Cortex-M4 and M0+, are measured
+ * by tools/target_cost.py.
  */
 #ifndef MRS_ECU_H
 #define MRS_ECU_H
@@ -37,13 +42,13 @@ typedef struct {
     mrs_output_t out;      /**< this period's output (current Q15.16 A, forces Q15.16 N, faults, state) */
     uint32_t period;       /**< periods run */
     uint16_t status_every; /**< STATUS frame interval, periods (>= 1) */
+    uint16_t status_countdown; /**< periods until the next STATUS is due (0: this one) */
 } mrs_ecu_t;
 
-/** The frames one period sends. */
+/** What one period sends. */
 typedef struct {
     uint8_t current[8]; /**< the CURRENT frame, always sent */
-    uint8_t status[8];  /**< the STATUS frame, valid when status_due */
-    bool status_due;    /**< a STATUS frame is due this period */
+    bool status_due;    /**< a STATUS frame is due this period: mrs_ecu_status() */
 } mrs_ecu_tx_t;
 
 /** Initialise; max_delta is the E2E receivers' allowed counter jump, status_every >= 1. */
@@ -53,8 +58,11 @@ MRS_MUST_CHECK mrs_status_t mrs_ecu_init(mrs_ecu_t *e, const mrs_controller_cfg_
 /** One received frame (other identifiers are ignored: MRS_E2E_NO_NEW_DATA). */
 mrs_e2e_status_t mrs_ecu_rx(mrs_ecu_t *e, uint32_t id, const uint8_t data[8]);
 
-/** End of the period: sample, controller step, output frames. */
+/** End of the period: sample, controller step, CURRENT frame. */
 MRS_MUST_CHECK mrs_status_t mrs_ecu_period(mrs_ecu_t *e, mrs_ecu_tx_t *tx);
+
+/** The protected STATUS frame of the last period (state, faults, E2E outcomes, lost frames). */
+MRS_MUST_CHECK mrs_status_t mrs_ecu_status(mrs_ecu_t *e, uint8_t out[8]);
 
 #ifdef __cplusplus
 }

@@ -86,9 +86,11 @@ void mrs_board_on_tick(void)
     f.id = MRS_FRAME_CURRENT_ID;
     (void)memcpy(f.data, tx.current, 8u);
     g_errors += mrs_hal_can_transmit(&f) ? 0u : 1u;
-    if (tx.status_due) {
+    if (tx.status_due) { /* the 10 Hz diagnostic, after the current is out */
         f.id = MRS_FRAME_STATUS_ID;
-        (void)memcpy(f.data, tx.status, 8u);
+        if (mrs_ecu_status(&g_ecu, f.data) != MRS_OK) {
+            g_errors++;
+        }
         g_errors += mrs_hal_can_transmit(&f) ? 0u : 1u;
     }
     while (mrs_board_can_take(&f)) { /* the stand-in bus takes what was sent */
