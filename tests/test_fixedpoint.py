@@ -30,6 +30,7 @@ C_OPS = {
     "add_s64": lambda a, b, c, d: lib.mrs_add_sat_s64(a, b),
     "sub_s64": lambda a, b, c, d: lib.mrs_sub_sat_s64(a, b),
     "scale_s64": lambda a, b, c, d: lib.mrs_scale_s64(a, b),
+    "hi_s64": lambda a, b, c, d: lib.mrs_hi_s64(a),
     "isqrt_u64": lambda a, b, c, d: lib.mrs_isqrt_u64(a),
     "isqrt_u32": lambda a, b, c, d: lib.mrs_isqrt_u32(a),
     "div_s64": lambda a, b, c, d: lib.mrs_div_s64(a, b),

@@ -48,6 +48,7 @@ OPS = {
     "add_s64": (fx.add_sat_s64, 2),
     "sub_s64": (fx.sub_sat_s64, 2),
     "scale_s64": (fx.scale_s64, 2),
+    "hi_s64": (fx.hi_s64, 1),
     "isqrt_u64": (math.isqrt, 1),
     "isqrt_u32": (math.isqrt, 1),
     "div_s64": (lambda n, d: (abs(n) // abs(d)) * (1 if (n < 0) == (d < 0) else -1), 2),  # C: toward zero
@@ -146,6 +147,9 @@ def _cases(rng: random.Random):
         for b in e64:
             rows.append(("add_s64", a, b, 0, 0))
             rows.append(("sub_s64", a, b, 0, 0))
+    for a in e64 + [(1 << 31) - 1, 1 << 31, -(1 << 31), -(1 << 31) - 1, fx.INT64_MAX - (1 << 31),
+                    fx.INT64_MAX - (1 << 31) + 1, (5 << 32) + (1 << 31), -(5 << 32) + (1 << 31)]:
+        rows.append(("hi_s64", a, 0, 0, 0))
     for a in (0, 1, -1, (1 << 62) - 1, -(1 << 62), 3 << 40, -(3 << 40) - 1, 0x1234567890AB, fx.INT64_MAX,
               fx.INT64_MIN):
         for n in range(-31, 63):
@@ -159,6 +163,7 @@ def _cases(rng: random.Random):
         rows.append(("sub_s64", a, b, 0, 0))
         x = rng.randint(-(1 << 62) + 1, (1 << 62) - 1) >> rng.randrange(0, 40)
         rows.append(("scale_s64", x, rng.randrange(-31, 63), 0, 0))
+        rows.append(("hi_s64", a, 0, 0, 0))
     out = []
     for op, a, b, c, d in rows:
         fn, n = OPS[op]

@@ -81,9 +81,7 @@ mrs_status_t mrs_controller_sample(mrs_controller_t *c, const mrs_sensors_t *in,
     }
     const mrs_controller_cfg_t *cfg = c->cfg;
     bool restart = false;
-    const uint16_t raised = mrs_supervisor_check(&c->sup, &cfg->sup, in->x_rel, in->v_rel, in->a_seat,
-                                                 in->a_floor, in->force, in->sample_age, in->cmd_age,
-                                                 in->enable, &restart);
+    const uint16_t raised = mrs_supervisor_check(&c->sup, &cfg->sup, in, &restart);
     int32_t f_dem = 0;
     int32_t f_des = 0;
     int32_t i_req = cfg->sup.i_failsafe;

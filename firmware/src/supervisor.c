@@ -21,24 +21,24 @@ static bool outside(int32_t x, int32_t lim)
     return (x > lim) || (x < -lim);
 }
 
-uint16_t mrs_supervisor_check(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *cfg, int32_t x, int32_t v,
-                              int32_t a_seat, int32_t a_floor, int32_t force, uint16_t sample_age,
-                              uint16_t cmd_age, bool enable, bool *restart)
+uint16_t mrs_supervisor_check(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *cfg, const mrs_sensors_t *in,
+                              bool *restart)
 {
+    const int32_t x = in->x_rel;
     uint16_t f = 0u;
     if ((x < cfg->x_min) || (x > cfg->x_max)) {
         f |= MRS_FAULT_X_RANGE;
     }
-    if (outside(v, cfg->v_max)) {
+    if (outside(in->v_rel, cfg->v_max)) {
         f |= MRS_FAULT_V_RANGE;
     }
-    if (outside(a_seat, cfg->a_max) || outside(a_floor, cfg->a_max)) {
+    if (outside(in->a_seat, cfg->a_max) || outside(in->a_floor, cfg->a_max)) {
         f |= MRS_FAULT_A_RANGE;
     }
-    if (outside(force, cfg->f_max)) {
+    if (outside(in->force, cfg->f_max)) {
         f |= MRS_FAULT_F_RANGE;
     }
-    if (sample_age > cfg->stale_limit) {
+    if (in->sample_age > cfg->stale_limit) {
         f |= MRS_FAULT_STALE;
     }
     if ((f & (MRS_FAULT_X_RANGE | MRS_FAULT_STALE)) == 0u) {
@@ -49,7 +49,7 @@ uint16_t mrs_supervisor_check(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *c
             s->have_prev = true;
         }
     }
-    if (cmd_age > cfg->cmd_timeout) {
+    if (in->cmd_age > cfg->cmd_timeout) {
         f |= MRS_FAULT_CMD_TIMEOUT;
     }
     *restart = false;
@@ -69,7 +69,7 @@ uint16_t mrs_supervisor_check(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *c
         /* no fault active and none raised */
     }
     const uint8_t prev = s->state;
-    if ((s->faults != 0u) || !enable) {
+    if ((s->faults != 0u) || !in->enable) {
         s->state = (s->faults == 0u && prev == MRS_STATE_INIT) ? MRS_STATE_INIT : MRS_STATE_FAILSAFE;
     } else {
         s->state = MRS_STATE_RUN;

@@ -33,6 +33,7 @@ static int run_op(const char *op, long long a, long long b, long long c, long lo
     else if (strcmp(op, "add_s64") == 0) { *out = (long long)mrs_add_sat_s64((int64_t)a, (int64_t)b); }
     else if (strcmp(op, "sub_s64") == 0) { *out = (long long)mrs_sub_sat_s64((int64_t)a, (int64_t)b); }
     else if (strcmp(op, "scale_s64") == 0) { *out = (long long)mrs_scale_s64((int64_t)a, (int32_t)b); }
+    else if (strcmp(op, "hi_s64") == 0) { *out = (long long)mrs_hi_s64((int64_t)a); }
     else if (strcmp(op, "isqrt_u32") == 0) { *out = (long long)mrs_isqrt_u32((uint32_t)a); }
     else if (strcmp(op, "isqrt_u64") == 0) { *out = (long long)mrs_isqrt_u64((uint64_t)a); }
     else if (strcmp(op, "div_s64") == 0) { *out = (long long)mrs_div_s64((int64_t)a, (int64_t)b); }

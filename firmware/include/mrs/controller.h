@@ -34,6 +34,7 @@
 #include "mrs/damper.h"
 #include "mrs/hysteresis.h"
 #include "mrs/pid.h"
+#include "mrs/sensors.h"
 #include "mrs/supervisor.h"
 
 #ifdef __cplusplus
@@ -61,18 +62,6 @@ typedef enum {
 /** Inverse models. */
 #define MRS_INVERSE_ANALYTIC 0u /**< solve the Bouc-Wen force for the current (damper.h) */
 #define MRS_INVERSE_ANFIS 1u    /**< a compiled ANFIS model (anfis.h); cfg.anfis must be set */
-
-/** One sensor sample, as the sensor frame delivers it. */
-typedef struct {
-    int32_t x_rel;       /**< deflection zs - z0, Q7.24 m */
-    int32_t v_rel;       /**< relative velocity, Q11.20 m/s */
-    int32_t a_seat;      /**< seat acceleration, Q15.16 m/s^2 */
-    int32_t a_floor;     /**< cab-floor acceleration, Q15.16 m/s^2 */
-    int32_t force;       /**< measured damper force, Q15.16 N */
-    uint16_t sample_age; /**< periods since this sample was taken (0: fresh) */
-    uint16_t cmd_age;    /**< periods since the last valid enable command */
-    bool enable;         /**< the vehicle enables semi-active control */
-} mrs_sensors_t;
 
 /** What the controller gives each period. */
 typedef struct {

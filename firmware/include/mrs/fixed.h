@@ -369,11 +369,9 @@ static inline int64_t mrs_half_round_s64(int64_t x)
 /** The Q31 view of a Q63 value: round(x / 2^32), saturated to int32_t. */
 static inline int32_t mrs_hi_s64(int64_t x)
 {
-    /* x + 2^31 may overflow only within 2^31 of INT64_MAX: saturate first */
-    if (x > INT64_MAX - ((int64_t)1 << 31)) {
-        return INT32_MAX;
-    }
-    return mrs_sat_s32((x + ((int64_t)1 << 31)) >> 32);
+    /* (x + 2^31) >> 32 = hi + (lo >> 31): the low word carries iff lo >= 2^31; the sum overflows only
+     * within 2^31 of INT64_MAX, where it saturates */
+    return mrs_add_sat_s32((int32_t)(x >> 32), (int32_t)((uint32_t)x >> 31));
 }
 
 /** Version of this arithmetic's rounding and saturation rules. */

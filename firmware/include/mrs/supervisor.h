@@ -22,6 +22,8 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "mrs/sensors.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -75,9 +77,8 @@ void mrs_supervisor_reset(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *cfg);
  * (with recovery) is in s->faults. *restart is set when control resumes after
  * a fault or at the first good sample (the caller resets the control law).
  */
-uint16_t mrs_supervisor_check(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *cfg, int32_t x, int32_t v,
-                              int32_t a_seat, int32_t a_floor, int32_t force, uint16_t sample_age,
-                              uint16_t cmd_age, bool enable, bool *restart);
+uint16_t mrs_supervisor_check(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *cfg, const mrs_sensors_t *in,
+                              bool *restart);
 
 /** The output current for a requested one: fail-safe if faulted, clamped, slew-limited. */
 int32_t mrs_supervisor_output(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *cfg, int32_t i_request);
