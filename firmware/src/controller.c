@@ -36,8 +36,8 @@ mrs_status_t mrs_controller_reset(mrs_controller_t *c)
     return MRS_OK;
 }
 
-static int32_t inverse(mrs_controller_t *c, const mrs_damper_quad_t *q, int32_t x, int32_t v, int32_t zeta,
-                       int32_t f_des)
+static int32_t inverse(mrs_controller_t *c, const mrs_damper_quad_t *q, const mrs_damper_range_t *rg, int32_t x,
+                       int32_t v, int32_t zeta, int32_t f_des)
 {
     const mrs_controller_cfg_t *cfg = c->cfg;
     if (!c->have_prev) {
@@ -55,7 +55,7 @@ static int32_t inverse(mrs_controller_t *c, const mrs_damper_quad_t *q, int32_t 
         in[4] = c->f_prev;
         i = mrs_anfis_eval(cfg->anfis, in);
     } else {
-        i = mrs_damper_inverse(&cfg->damper, q, f_des);
+        i = mrs_damper_inverse_in(&cfg->damper, q, rg, f_des);
     }
     c->v_prev = v;
     c->f_prev = f_des;
@@ -101,8 +101,10 @@ mrs_status_t mrs_controller_sample(mrs_controller_t *c, const mrs_sensors_t *in,
                 const mrs_damper_quad_t q = mrs_damper_motion(&cfg->damper, in->x_rel, in->v_rel, zeta);
                 f_dem = (cfg->law == MRS_LAW_ADRC) ? mrs_adrc_update(&c->adrc, &cfg->adrc, c->est.zs, 0)
                                                    : mrs_pid_update(&c->pid, &cfg->pid, c->est.zs);
-                f_des = mrs_damper_limit(&cfg->damper, &q, in->v_rel, f_dem);
-                i_req = inverse(c, &q, in->x_rel, in->v_rel, zeta, f_des);
+                mrs_damper_range_t rg;
+                mrs_damper_range(&cfg->damper, &q, &rg);
+                f_des = mrs_damper_clip(&rg, in->v_rel, f_dem);
+                i_req = inverse(c, &q, &rg, in->x_rel, in->v_rel, zeta, f_des);
                 c->pending = true;
             }
         }

@@ -47,12 +47,18 @@ static uint32_t mag(int64_t v)
     return (uint32_t)((v < 0) ? -v : v);
 }
 
-void mrs_damper_envelope(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t *lo, int32_t *hi)
+void mrs_damper_range(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, mrs_damper_range_t *r)
 {
     const int32_t f0 = q->c;
     const int32_t f1 = mrs_damper_force(q, c->i_max);
-    int32_t l = (f0 <= f1) ? f0 : f1;
-    int32_t h = (f0 <= f1) ? f1 : f0;
+    const bool up = f1 > f0;
+    r->lo = up ? f0 : f1;
+    r->i_lo = up ? 0 : c->i_max;
+    r->hi = up ? f1 : f0;
+    r->i_hi = up ? c->i_max : 0;
+    if (f0 == f1) {
+        r->i_lo = 0; /* a tie: the smaller current */
+    }
     /* vertex I = -b / (2a), Q15.16 A, from a and b normalised to 14 bits (32-bit division) */
     const uint32_t s = norm_shift(mag(q->a) | mag(q->b));
     const int32_t an = q->a >> s;
@@ -60,21 +66,49 @@ void mrs_damper_envelope(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *
         const int32_t iv = (-(q->b >> s) * 65536) / (2 * an);
         if ((iv > 0) && (iv < c->i_max)) {
             const int32_t fv = mrs_damper_force(q, iv);
-            l = (fv < l) ? fv : l;
-            h = (fv > h) ? fv : h;
+            if ((fv < r->lo) || ((fv == r->lo) && (iv < r->i_lo))) {
+                r->lo = fv;
+                r->i_lo = iv;
+            }
+            if ((fv > r->hi) || ((fv == r->hi) && (iv < r->i_hi))) {
+                r->hi = fv;
+                r->i_hi = iv;
+            }
         }
     }
-    *lo = l;
-    *hi = h;
+}
+
+void mrs_damper_envelope(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t *lo, int32_t *hi)
+{
+    mrs_damper_range_t r;
+    mrs_damper_range(c, q, &r);
+    *lo = r.lo;
+    *hi = r.hi;
+}
+
+int32_t mrs_damper_clip(const mrs_damper_range_t *r, int32_t v, int32_t f_demand)
+{
+    const int32_t f = (((f_demand > 0) && (v > 0)) || ((f_demand < 0) && (v < 0))) ? f_demand : 0;
+    return mrs_clamp_s32(f, r->lo, r->hi);
 }
 
 int32_t mrs_damper_limit(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t v, int32_t f_demand)
 {
-    const int32_t f = (((f_demand > 0) && (v > 0)) || ((f_demand < 0) && (v < 0))) ? f_demand : 0;
-    int32_t lo;
-    int32_t hi;
-    mrs_damper_envelope(c, q, &lo, &hi);
-    return mrs_clamp_s32(f, lo, hi);
+    mrs_damper_range_t r;
+    mrs_damper_range(c, q, &r);
+    return mrs_damper_clip(&r, v, f_demand);
+}
+
+int32_t mrs_damper_inverse_in(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, const mrs_damper_range_t *r,
+                              int32_t f_desired)
+{
+    if (f_desired == r->lo) {
+        return r->i_lo;
+    }
+    if (f_desired == r->hi) {
+        return r->i_hi;
+    }
+    return mrs_damper_inverse(c, q, f_desired);
 }
 
 /*

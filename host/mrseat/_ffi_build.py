@@ -99,6 +99,11 @@ typedef struct { int32_t a; int32_t b; int32_t c; } mrs_damper_quad_t;
 bool mrs_damper_coeffs_ok(const mrs_damper_coeffs_t *c);
 mrs_damper_quad_t mrs_damper_motion(const mrs_damper_coeffs_t *c, int32_t x, int32_t v, int32_t zeta);
 int32_t mrs_damper_force(const mrs_damper_quad_t *q, int32_t current);
+typedef struct { int32_t lo; int32_t hi; int32_t i_lo; int32_t i_hi; } mrs_damper_range_t;
+void mrs_damper_range(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, mrs_damper_range_t *r);
+int32_t mrs_damper_clip(const mrs_damper_range_t *r, int32_t v, int32_t f_demand);
+int32_t mrs_damper_inverse_in(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, const mrs_damper_range_t *r,
+                              int32_t f_desired);
 void mrs_damper_envelope(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t *lo, int32_t *hi);
 int32_t mrs_damper_limit(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t v, int32_t f_demand);
 int32_t mrs_damper_inverse(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t f_desired);

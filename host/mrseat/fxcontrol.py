@@ -238,24 +238,50 @@ def _norm_shift(m: int) -> int:
     return max(0, m.bit_length() - NORM_BITS)
 
 
-def damper_envelope(c: dict, q) -> tuple[int, int]:
+def damper_range(c: dict, q) -> tuple[int, int, int, int]:
+    """mrs_damper_range: (lo, hi, i_lo, i_hi), the force range over [0, i_max] and the smallest currents
+    that reach its ends."""
     a, b, f0 = q
-    f1 = damper_force(q, c["i_max"])
-    lo, hi = (f0, f1) if f0 <= f1 else (f1, f0)
+    imax = c["i_max"]
+    f1 = damper_force(q, imax)
+    up = f1 > f0
+    lo, i_lo = (f0, 0) if up else (f1, imax)
+    hi, i_hi = (f1, imax) if up else (f0, 0)
+    if f0 == f1:
+        i_lo = 0
     s = _norm_shift(abs(a) | abs(b))
     an = a >> s
     if an != 0:
         iv = cdiv(-(b >> s) * 65536, 2 * an)
-        if 0 < iv < c["i_max"]:
+        if 0 < iv < imax:
             fv = damper_force(q, iv)
-            lo, hi = min(lo, fv), max(hi, fv)
-    return lo, hi
+            if fv < lo or (fv == lo and iv < i_lo):
+                lo, i_lo = fv, iv
+            if fv > hi or (fv == hi and iv < i_hi):
+                hi, i_hi = fv, iv
+    return lo, hi, i_lo, i_hi
+
+
+def damper_envelope(c: dict, q) -> tuple[int, int]:
+    return damper_range(c, q)[:2]
+
+
+def damper_clip(rg, v: int, f_demand: int) -> int:
+    f = f_demand if (f_demand > 0 and v > 0) or (f_demand < 0 and v < 0) else 0
+    return fx.clamp_s32(f, rg[0], rg[1])
 
 
 def damper_limit(c: dict, q, v: int, f_demand: int) -> int:
-    f = f_demand if (f_demand > 0 and v > 0) or (f_demand < 0 and v < 0) else 0
-    lo, hi = damper_envelope(c, q)
-    return fx.clamp_s32(f, lo, hi)
+    return damper_clip(damper_range(c, q), v, f_demand)
+
+
+def damper_inverse_in(c: dict, q, rg, f_desired: int) -> int:
+    """mrs_damper_inverse_in: a force at an end of the range is reached at that end's current."""
+    if f_desired == rg[0]:
+        return rg[2]
+    if f_desired == rg[1]:
+        return rg[3]
+    return damper_inverse(c, q, f_desired)
 
 
 def _polish(q, i: int, f: int, imax: int) -> int:
@@ -415,8 +441,9 @@ class FxController:
                 else:
                     q = damper_motion(cfg["damper"], x, v, zeta)
                     f_dem = self.adrc.update(self.est.zs, 0) if cfg["law"] == LAW_ADRC else self.pid.update(self.est.zs)
-                    f_des = damper_limit(cfg["damper"], q, v, f_dem)
-                    i_req = damper_inverse(cfg["damper"], q, f_des)
+                    rg = damper_range(cfg["damper"], q)
+                    f_des = damper_clip(rg, v, f_dem)
+                    i_req = damper_inverse_in(cfg["damper"], q, rg, f_des)
                     self.pending = True
         self.f_desired = f_des
         current = self.sup.output(i_req)

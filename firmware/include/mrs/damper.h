@@ -69,6 +69,27 @@ mrs_damper_quad_t mrs_damper_motion(const mrs_damper_coeffs_t *c, int32_t x, int
 /** F(I) in Q15.16 N for a current in Q15.16 A. */
 int32_t mrs_damper_force(const mrs_damper_quad_t *q, int32_t current);
 
+/** The force range over I in [0, i_max] and where it is reached. */
+typedef struct {
+    int32_t lo;   /**< smallest force, Q15.16 N */
+    int32_t hi;   /**< largest force, Q15.16 N */
+    int32_t i_lo; /**< the smallest current giving lo, Q15.16 A */
+    int32_t i_hi; /**< the smallest current giving hi, Q15.16 A */
+} mrs_damper_range_t;
+
+/** The range: the ends of [0, i_max] and, inside, the vertex. */
+void mrs_damper_range(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, mrs_damper_range_t *r);
+
+/** The semi-active limiter on a range: the dissipative demand (F v > 0, else 0) clamped to [lo, hi]. */
+int32_t mrs_damper_clip(const mrs_damper_range_t *r, int32_t v, int32_t f_demand);
+
+/**
+ * The inverse with the range known: a force at an end of the range (the limiter clipped) is reached at
+ * that end's current, exactly; any other goes to mrs_damper_inverse. The controller's path.
+ */
+int32_t mrs_damper_inverse_in(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, const mrs_damper_range_t *r,
+                              int32_t f_desired);
+
 /** Smallest and largest force over I in [0, i_max], Q15.16 N. */
 void mrs_damper_envelope(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t *lo, int32_t *hi);
 
