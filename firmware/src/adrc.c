@@ -15,7 +15,8 @@ void mrs_adrc_reset(mrs_adrc_t *s)
 /* l * e in Q0.63: the exact product e * m has 31 + sh fraction bits. */
 static int64_t gain_q63(int32_t e, mrs_coef_t l)
 {
-    return mrs_scale_s64((int64_t)e * (int64_t)l.m, (int32_t)l.sh - 32);
+    const int64_t p = (int64_t)e * (int64_t)l.m;
+    return (l.sh == 32u) ? p : mrs_scale_s64(p, (int32_t)l.sh - 32);
 }
 
 int32_t mrs_adrc_update(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, int32_t y, int32_t r)
