@@ -9,6 +9,15 @@ add_library(mrs::firmware ALIAS mrs_firmware)
 target_include_directories(mrs_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            ${CMAKE_CURRENT_SOURCE_DIR}/generated)
 target_compile_options(mrs_firmware PRIVATE ${MRS_FIRMWARE_C_FLAGS})
+# On target the core is compiled as one translation unit (CMake's unity build), so that the compiler
+# inlines across modules as it does within one: about 100 instructions less a control step on the M4
+# (tools/target_cost.py). Same code, same results (the vectors are checked on target); the modules'
+# static names are distinct, and a clash would not compile. tools/target_cost.py attributes the unity
+# object's sections (-ffunction-sections) back to their modules. MRS_UNITY_BUILD=OFF compiles per file.
+option(MRS_UNITY_BUILD "Cross builds: compile the firmware core as one translation unit" ON)
+if(CMAKE_CROSSCOMPILING AND MRS_UNITY_BUILD)
+  set_target_properties(mrs_firmware PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE BATCH UNITY_BUILD_BATCH_SIZE 0)
+endif()
 if(NOT CMAKE_CROSSCOMPILING)
   # the cffi extension links it into a shared object; the target build stays position-dependent
   set_target_properties(mrs_firmware PROPERTIES POSITION_INDEPENDENT_CODE ON)
