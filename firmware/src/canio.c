@@ -53,7 +53,7 @@ mrs_e2e_status_t mrs_canio_rx_frame(mrs_canio_t *io, uint32_t id, const uint8_t 
     return st;
 }
 
-void mrs_canio_sample(mrs_canio_t *io, mrs_sensors_t *out)
+const mrs_sensors_t *mrs_canio_sample_in_place(mrs_canio_t *io)
 {
     if (!io->seen_sensor) {
         io->st_sensor = mrs_e2e_p01_check(&io->rx_sensor, NULL, 8u, (uint16_t)MRS_FRAME_SENSOR_ID, false);
@@ -68,14 +68,19 @@ void mrs_canio_sample(mrs_canio_t *io, mrs_sensors_t *out)
     } else {
         /* saturated: stays stale */
     }
-    *out = io->last;
-    out->sample_age = (io->have_sensor && io->have_force) ? io->age : UINT16_MAX;
-    out->cmd_age = 0u;
-    out->enable = true;
+    io->last.sample_age = (io->have_sensor && io->have_force) ? io->age : UINT16_MAX;
+    io->last.cmd_age = 0u;
+    io->last.enable = true;
     io->fresh_sensor = false;
     io->fresh_force = false;
     io->seen_sensor = false;
     io->seen_force = false;
+    return &io->last;
+}
+
+void mrs_canio_sample(mrs_canio_t *io, mrs_sensors_t *out)
+{
+    *out = *mrs_canio_sample_in_place(io);
 }
 
 void mrs_canio_current_frame(mrs_canio_t *io, int32_t current_q16, uint8_t mode, uint8_t out[8])

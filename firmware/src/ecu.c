@@ -37,9 +37,7 @@ mrs_status_t mrs_ecu_period(mrs_ecu_t *e, mrs_ecu_tx_t *tx)
     if ((e == NULL) || (tx == NULL)) {
         return MRS_ERR_NULL;
     }
-    mrs_sensors_t s;
-    mrs_canio_sample(&e->io, &s);
-    const mrs_status_t st = mrs_controller_step(&e->ctrl, &s, &e->out);
+    const mrs_status_t st = mrs_controller_step(&e->ctrl, mrs_canio_sample_in_place(&e->io), &e->out);
     if (st != MRS_OK) {
         return st;
     }

@@ -16,9 +16,11 @@ void mrs_supervisor_reset(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *cfg)
     s->i_out = mrs_clamp_s32(cfg->i_failsafe, 0, cfg->i_max);
 }
 
+/* |x| > lim for 0 <= lim (checked by the controller's configuration): x + lim, taken modulo 2^32, is in
+ * [0, 2 lim] exactly when x is in [-lim, lim] */
 static bool outside(int32_t x, int32_t lim)
 {
-    return (x > lim) || (x < -lim);
+    return ((uint32_t)x + (uint32_t)lim) > (2u * (uint32_t)lim);
 }
 
 uint16_t mrs_supervisor_check(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *cfg, const mrs_sensors_t *in,

@@ -26,7 +26,7 @@ extern "C" {
 typedef struct {
     mrs_e2e_rx_t rx_sensor;     /**< E2E receiver of SENSOR */
     mrs_e2e_rx_t rx_force;      /**< E2E receiver of FORCE */
-    mrs_sensors_t last;         /**< last values (firmware formats) */
+    mrs_sensors_t last;         /**< last values (firmware formats), with the age of the last sample */
     bool fresh_sensor;          /**< a usable SENSOR arrived this period */
     bool fresh_force;           /**< a usable FORCE arrived this period */
     bool seen_sensor;           /**< any SENSOR arrived this period */
@@ -45,8 +45,11 @@ void mrs_canio_init(mrs_canio_t *io, uint8_t max_delta);
 /** One received frame (any id; other ids are ignored and give MRS_E2E_NO_NEW_DATA). */
 mrs_e2e_status_t mrs_canio_rx_frame(mrs_canio_t *io, uint32_t id, const uint8_t data[8]);
 
-/** This period's sample for mrs_controller_step (enable set, cmd_age 0). */
+/** This period's sample for mrs_controller_step (enable set, cmd_age 0), copied to out. */
 void mrs_canio_sample(mrs_canio_t *io, mrs_sensors_t *out);
+
+/** The same sample without a copy: io's last values with this period's age (valid until the next frame). */
+const mrs_sensors_t *mrs_canio_sample_in_place(mrs_canio_t *io);
 
 /** The protected CURRENT frame for a current (Q15.16 A) and mode. */
 void mrs_canio_current_frame(mrs_canio_t *io, int32_t current_q16, uint8_t mode, uint8_t out[8]);

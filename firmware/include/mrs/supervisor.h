@@ -48,10 +48,10 @@ extern "C" {
 typedef struct {
     int32_t x_min;          /**< Q7.24 m */
     int32_t x_max;          /**< Q7.24 m */
-    int32_t v_max;          /**< Q11.20 m/s */
-    int32_t a_max;          /**< Q15.16 m/s^2 */
-    int32_t f_max;          /**< Q15.16 N */
-    int32_t dx_max;         /**< largest plausible deflection step per period, Q7.24 m */
+    int32_t v_max;          /**< Q11.20 m/s, >= 0 */
+    int32_t a_max;          /**< Q15.16 m/s^2, >= 0 */
+    int32_t f_max;          /**< Q15.16 N, >= 0 */
+    int32_t dx_max;         /**< largest plausible deflection step per period, Q7.24 m, >= 0 */
     uint16_t stale_limit;   /**< largest acceptable sample_age, periods */
     uint16_t cmd_timeout;   /**< largest acceptable cmd_age, periods */
     uint16_t recover_count; /**< good samples needed to clear faults */
