@@ -209,5 +209,10 @@ def test_design_rejects_unrepresentable():
         coefdesign.coef(math.inf)
     with pytest.raises(coefdesign.DesignError):
         coefdesign.adrc_coeffs(0.0, 10, 10, T)
-    q = coefdesign.quantisation_report(coefdesign.adrc_coeffs(125, 8.5, 42.5, T))
-    assert all(err < 1e-9 for _, _, err in q)
+    c = coefdesign.adrc_coeffs(125, 8.5, 42.5, T)
+    q = coefdesign.quantisation_report(c)
+    # round to nearest: at most half an LSB of the mantissa; 31 bits for each coefficient of its own shift,
+    # the law's three folded gains share one (the largest keeps 30 bits, f_ep about 19)
+    assert all(err <= 0.5 / abs(c[name].m) for name, _, err in q)
+    assert all(err < 1e-9 for name, _, err in q if name not in ("f_ep", "f_xi2"))
+    assert abs(c["f_xi3"].m) >= 2**29 and c["f_ep"].sh == c["f_xi2"].sh == c["f_xi3"].sh

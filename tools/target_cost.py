@@ -43,6 +43,8 @@ import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from mrseat.tools import firmware_size
+
 REPO = Path(__file__).resolve().parents[1]
 VECTORS = REPO / "tests" / "vectors"
 QEMU_RUN = REPO / "tools" / "qemu_run.py"
@@ -159,37 +161,10 @@ def _module(src: str) -> str:
     return re.sub(r"\.(c\.obj|c\.o|o|obj)$", "", name)
 
 
-_DEF = re.compile(r"^(?!typedef\b|return\b|extern\b)[A-Za-z_][\w \t*]*?\b([A-Za-z_]\w*)\s*[(\[=]", re.M)
-_SEC_SYMBOL = re.compile(r"^\.(?:text|rodata|data\.rel\.ro\.local|data\.rel\.ro|data|bss)\.(\w+)")
-
-
-def symbol_modules(repo: Path = REPO) -> dict[str, str]:
-    """Which module defines each top-level function or object of the firmware core: the sources of
-    firmware/src and firmware/generated, and the static inline functions of firmware/include/mrs."""
-    out: dict[str, str] = {}
-    files = [*(repo / "firmware" / "src").glob("*.c"), *(repo / "firmware" / "generated").glob("*.c"),
-             *(repo / "firmware" / "include" / "mrs").glob("*.h")]
-    for f in sorted(files):
-        for name in _DEF.findall(f.read_text()):
-            out.setdefault(name, f.stem)
-    return out
-
-
-def _unity_module(section: str, syms: dict[str, str]) -> str:
-    """The module of a section of the unity object (one translation unit of the whole core, compiled
-    with -ffunction-sections -fdata-sections): '.text.mrs_adrc_update' -> 'adrc'; a section of no known
-    symbol (string literals, the unity file's own) -> 'unity (shared)'."""
-    m = _SEC_SYMBOL.match(section)
-    if m is None:
-        return "unity (shared)"
-    name = re.sub(r"\.(part|constprop|isra|cold)(\.\d+)?$", "", m.group(1))
-    return syms.get(name, "unity (shared)")
-
-
 def map_sizes(map_file: Path) -> dict[str, tuple[int, int]]:
     """Flash and static RAM bytes per module from a GNU ld map (only what the link kept). The sections of
     a unity-build object (CMake's unity_*_c.c.obj) are attributed to their modules by symbol."""
-    syms = symbol_modules()
+    syms = firmware_size.symbol_modules()
     text = map_file.read_text()
     at = text.find("Linker script and memory map")
     if at < 0:
@@ -201,7 +176,7 @@ def map_sizes(map_file: Path) -> dict[str, tuple[int, int]]:
             continue
         mod = _module(src.strip())
         if re.fullmatch(r"unity_\d+_c\.c", mod) or mod.startswith("unity_"):
-            mod = _unity_module(sec, syms)
+            mod = firmware_size.unity_module(sec, syms)
         f_r = mods.setdefault(mod, [0, 0])
         if sec.startswith((".text", ".rodata", ".isr_vector", ".ARM")):
             f_r[0] += n

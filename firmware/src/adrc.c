@@ -4,6 +4,17 @@
  */
 #include "mrs/adrc.h"
 
+static bool mant30(mrs_coef_t k)
+{
+    return (k.m < (1 << 30)) && (k.m > -(1 << 30));
+}
+
+bool mrs_adrc_coeffs_ok(const mrs_adrc_coeffs_t *c)
+{
+    return (c->f_ep.sh == c->f_xi3.sh) && (c->f_xi2.sh == c->f_xi3.sh) && mant30(c->f_ep) && mant30(c->f_xi2) &&
+           mant30(c->f_xi3) && (c->f_max > 0);
+}
+
 void mrs_adrc_reset(mrs_adrc_t *s)
 {
     s->xi1 = 0;
@@ -33,9 +44,18 @@ int32_t mrs_adrc_update(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, int32_t y, in
     s->xi2 = mrs_add_sat_s64(s->xi2, gain_q63(e, c->l2));
     s->xi3 = mrs_add_sat_s64(s->xi3, gain_q63(e, c->l3));
     const int32_t ep = mrs_sub_sat_s32(r, mrs_hi_s64(s->xi1));
-    int32_t u = mrs_sub_sat_s32(mrs_mul_coef(ep, c->kp), mrs_mul_coef(mrs_hi_s64(s->xi2), c->kd));
-    u = mrs_sub_sat_s32(u, mrs_hi_s64(s->xi3));
-    const int32_t f = mrs_mul_coef(u, c->u_to_force);
+    /* |m| < 2^30 (mrs_adrc_coeffs_ok): the three products sum below 3 2^61, no wrap */
+    const int64_t p = ((int64_t)ep * (int64_t)c->f_ep.m) - ((int64_t)mrs_hi_s64(s->xi2) * (int64_t)c->f_xi2.m) -
+                      ((int64_t)mrs_hi_s64(s->xi3) * (int64_t)c->f_xi3.m);
+    const uint32_t sh = c->f_ep.sh;
+    int32_t f;
+    if (sh == 0u) {
+        f = mrs_sat_s32(p);
+    } else if (sh < 32u) {
+        f = mrs_round_sat_s32_lt32(p, sh);
+    } else {
+        f = mrs_sat_s32(mrs_rshift_round_s64(p, sh));
+    }
     return mrs_clamp_s32(f, -c->f_max, c->f_max);
 }
 

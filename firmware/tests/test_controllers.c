@@ -151,8 +151,8 @@ static void check(long row, const char *what, long long got, long long want)
 static int run_adrc(FILE *f)
 {
     mrs_adrc_coeffs_t c;
-    if (coef_get("l1", &c.l1) || coef_get("l2", &c.l2) || coef_get("l3", &c.l3) || coef_get("kp", &c.kp) ||
-        coef_get("kd", &c.kd) || coef_get("u_to_force", &c.u_to_force) || coef_get("force_to_u", &c.force_to_u) ||
+    if (coef_get("l1", &c.l1) || coef_get("l2", &c.l2) || coef_get("l3", &c.l3) || coef_get("f_ep", &c.f_ep) ||
+        coef_get("f_xi2", &c.f_xi2) || coef_get("f_xi3", &c.f_xi3) || coef_get("force_to_u", &c.force_to_u) ||
         int_get("f_max", &c.f_max)) {
         return -1;
     }
@@ -229,8 +229,8 @@ static int fill_config(mrs_controller_cfg_t *c)
     int e = 0;
     e |= int_get8("law", &c->law) | int_get8("inverse", &c->inverse) | int_get("passive_current", &c->passive_current);
     e |= coef_get("adrc.l1", &c->adrc.l1) | coef_get("adrc.l2", &c->adrc.l2) | coef_get("adrc.l3", &c->adrc.l3);
-    e |= coef_get("adrc.kp", &c->adrc.kp) | coef_get("adrc.kd", &c->adrc.kd);
-    e |= coef_get("adrc.u_to_force", &c->adrc.u_to_force) | coef_get("adrc.force_to_u", &c->adrc.force_to_u);
+    e |= coef_get("adrc.f_ep", &c->adrc.f_ep) | coef_get("adrc.f_xi2", &c->adrc.f_xi2);
+    e |= coef_get("adrc.f_xi3", &c->adrc.f_xi3) | coef_get("adrc.force_to_u", &c->adrc.force_to_u);
     e |= int_get("adrc.f_max", &c->adrc.f_max);
     e |= coef_get("pid.c_p", &c->pid.c_p) | coef_get("pid.c_i", &c->pid.c_i) | coef_get("pid.c_d", &c->pid.c_d);
     e |= coef_get("pid.c_filt", &c->pid.c_filt) | coef_get("pid.c_aw", &c->pid.c_aw) | int_get("pid.f_max", &c->pid.f_max);

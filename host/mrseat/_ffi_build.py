@@ -55,10 +55,11 @@ int32_t mrs_hi_s64(int64_t x);
 
 /* adrc.h */
 typedef struct {
-    mrs_coef_t l1; mrs_coef_t l2; mrs_coef_t l3; mrs_coef_t kp; mrs_coef_t kd;
-    mrs_coef_t u_to_force; mrs_coef_t force_to_u; int32_t f_max;
+    mrs_coef_t l1; mrs_coef_t l2; mrs_coef_t l3; mrs_coef_t f_ep; mrs_coef_t f_xi2;
+    mrs_coef_t f_xi3; mrs_coef_t force_to_u; int32_t f_max;
 } mrs_adrc_coeffs_t;
 typedef struct { int64_t xi1; int64_t xi2; int64_t xi3; bool started; } mrs_adrc_t;
+bool mrs_adrc_coeffs_ok(const mrs_adrc_coeffs_t *c);
 void mrs_adrc_reset(mrs_adrc_t *s);
 int32_t mrs_adrc_update(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, int32_t y, int32_t r);
 void mrs_adrc_predict(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, int32_t f_applied);

@@ -68,18 +68,23 @@ def coef(value: float, name: str = "coefficient") -> Coef:
     return Coef(m, sh)
 
 
-def coef_group(values, names) -> list[Coef]:
-    """Coefficients with one shift (``mrs_mul2_coef``: x1 c1 + x2 c2 rounded once): the shift of the
-    largest, so that it keeps 31 bits and each smaller one loses the difference of their exponents."""
+def coef_group(values, names, mant_bits: int = 31) -> list[Coef]:
+    """Coefficients with one shift (``mrs_mul2_coef``: x1 c1 + x2 c2 rounded once; the ADRC law: three
+    products): the shift of the largest, so that it keeps ``mant_bits`` bits (|m| < 2^mant_bits) and
+    each smaller one loses the difference of their exponents."""
     cs = [coef(v, n) for v, n in zip(values, names)]
     shifts = [c.sh for c, v in zip(cs, values) if v != 0.0]
     if not shifts:
         return cs
-    sh = min(shifts)
+    sh = min(shifts) - (31 - mant_bits)
+    while sh > 0 and any(abs(round(v * 2.0**sh)) > 2**mant_bits - 1 for v in values):
+        sh -= 1
+    if sh < 0:
+        raise DesignError(f"{', '.join(names)}: too large for {mant_bits}-bit mantissas with a right shift")
     out = []
     for v, name in zip(values, names):
         m = int(round(v * 2.0**sh))
-        if abs(m) > 2**31 - 1:
+        if abs(m) > 2**mant_bits - 1:
             raise DesignError(f"{name} = {v:g} cannot be represented with shift {sh}")
         out.append(Coef(m, sh))
     return out
@@ -108,9 +113,11 @@ def adrc_coeffs(b0: float, w0: float, wc: float, T: float, zeta: float = 1.0, f_
         "l1": coef(1.0 - beta**3, "l1"),
         "l2": coef(1.5 * (1.0 - beta) ** 2 * (1.0 + beta), "l2"),
         "l3": coef((1.0 - beta) ** 3, "l3"),
-        "kp": coef((wc * T) ** 2, "kp"),
-        "kd": coef(2.0 * zeta * wc * T, "kd"),
-        "u_to_force": coef(u_to_force, "u_to_force"),
+        # the law F = f_ep ep - f_xi2 xi2 - f_xi3 xi3 (kp, kd and U -> F folded), three products summed
+        # exactly and rounded once: one shift, 30-bit mantissas so that the 64-bit sum cannot wrap
+        **dict(zip(("f_ep", "f_xi2", "f_xi3"),
+                   coef_group(((wc * T) ** 2 * u_to_force, 2.0 * zeta * wc * T * u_to_force, u_to_force),
+                              ("f_ep", "f_xi2", "f_xi3"), mant_bits=30))),
         "force_to_u": coef(force_to_u, "force_to_u"),
         "f_max": q(f_max, FORCE_FRAC),
     }

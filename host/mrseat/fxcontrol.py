@@ -54,9 +54,9 @@ class FxADRC:
         self.xi2 = fx.add_sat_s64(self.xi2, self._gain(e, c["l2"]))
         self.xi3 = fx.add_sat_s64(self.xi3, self._gain(e, c["l3"]))
         ep = fx.sub_sat_s32(r, fx.hi_s64(self.xi1))
-        u = fx.sub_sat_s32(mul_coef(ep, c["kp"]), mul_coef(fx.hi_s64(self.xi2), c["kd"]))
-        u = fx.sub_sat_s32(u, fx.hi_s64(self.xi3))
-        f = mul_coef(u, c["u_to_force"])
+        fe, f2, f3 = c["f_ep"], c["f_xi2"], c["f_xi3"]
+        p = ep * fe.m - fx.hi_s64(self.xi2) * f2.m - fx.hi_s64(self.xi3) * f3.m
+        f = fx.sat_s32(fx.rshift_round_s64(p, fe.sh))
         return fx.clamp_s32(f, -c["f_max"], c["f_max"])
 
     def predict(self, f_applied: int) -> None:

@@ -18,7 +18,9 @@
  *     mrs_adrc_predict(&s, &c, f_applied); // before the next sample, with the LIMITED force
  *
  * update: e = y - xi1; xi += l e; U = kp (r - xi1) - kd xi2 - xi3 (U = b0 T^2 u, m);
- *         F = clamp(U * u_to_force, +-f_max).
+ *         F = clamp(g U, +-f_max), g = -1000 / (b0 T^2): computed as f_ep (r - xi1) - f_xi2 xi2 - f_xi3 xi3
+ *         with the gains folded (f_ep = kp g, f_xi2 = kd g, f_xi3 = g) and one shared shift, the three
+ *         32x32 products summed exactly in 64 bits (30-bit mantissas: no wrap) and rounded once.
  * predict: U = F_applied * force_to_u; xi1 += xi2 + xi3/2 + U/2; xi2 += xi3 + U.
  * Bumpless start: the first update after reset sets xi = (y, 0, 0).
  *
@@ -50,9 +52,9 @@ typedef struct {
     mrs_coef_t l1;         /**< observer gain 1 - beta^3 [-] */
     mrs_coef_t l2;         /**< observer gain 1.5 (1-beta)^2 (1+beta) [-] */
     mrs_coef_t l3;         /**< observer gain (1-beta)^3 [-] */
-    mrs_coef_t kp;         /**< (wc T)^2 [-] */
-    mrs_coef_t kd;         /**< 2 zeta wc T [-] */
-    mrs_coef_t u_to_force; /**< Q0.31 m of U -> Q15.16 N: -1000 / (b0 T^2) scaled */
+    mrs_coef_t f_ep;       /**< kp g: Q0.31 m of r - xi1 -> Q15.16 N (kp = (wc T)^2, g = -1000 / (b0 T^2) scaled) */
+    mrs_coef_t f_xi2;      /**< kd g: Q0.31 m of xi2 -> Q15.16 N (kd = 2 zeta wc T) */
+    mrs_coef_t f_xi3;      /**< g: Q0.31 m of xi3 -> Q15.16 N; f_ep, f_xi2, f_xi3 share one shift, |m| < 2^30 */
     mrs_coef_t force_to_u; /**< Q15.16 N -> Q0.31 m of U: -b0 T^2 / 1000 scaled */
     int32_t f_max;         /**< force demand limit, Q15.16 N, > 0 */
 } mrs_adrc_coeffs_t;
@@ -64,6 +66,9 @@ typedef struct {
     int64_t xi3;  /**< T^2 f estimate, Q0.63 m */
     bool started; /**< false until the first update (bumpless start) */
 } mrs_adrc_t;
+
+/** The coefficients are usable: f_ep, f_xi2 and f_xi3 share their shift and have |m| < 2^30. */
+bool mrs_adrc_coeffs_ok(const mrs_adrc_coeffs_t *c);
 
 /** Clear the state; the next update starts bumplessly. */
 void mrs_adrc_reset(mrs_adrc_t *s);
