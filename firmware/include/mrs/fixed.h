@@ -231,11 +231,8 @@ static inline int32_t mrs_round_sat_s32_lt32(int64_t p, uint32_t sh)
     const int64_t q = p + (int64_t)((int32_t)1 << (sh - 1u));
     const int32_t qh = (int32_t)(q >> 32);
     const int32_t top = qh >> (sh - 1u);
-    if (top > 0) {
-        return INT32_MAX;
-    }
-    if (top < -1) {
-        return INT32_MIN;
+    if (((uint32_t)top + 1u) > 1u) { /* top is neither 0 nor -1 */
+        return (top < 0) ? INT32_MIN : INT32_MAX;
     }
     return (int32_t)(((uint32_t)q >> sh) | ((uint32_t)qh << (32u - sh)));
 }
