@@ -7,8 +7,12 @@ a struct of the raw signal integers, and ``pack``/``unpack`` functions
 (little-endian bit fields, signed fields sign-extended), plus, for every
 signal, the coefficient that turns its raw integer into the firmware's Q
 format (``formats.h``) and back (``MRS_FRAME_<FRAME>_<SIGNAL>_TO_Q``,
-``..._FROM_Q``). Integer only: C99 with the firmware flags. The banner carries
-the generator version and a hash of the DBC; regeneration is byte-identical.
+``..._FROM_Q``). For decoding, ``mrs_frame_<frame>_<signal>_to_q(raw)`` is the same
+value as ``mrs_mul_coef(raw, ..._TO_Q)`` for every raw integer the field can hold, with
+no saturation test where none can be reached (a product, or a plain multiply for a
+power-of-two scale): the generator checks it on every raw value. Integer only: C99
+with the firmware flags. The banner carries the generator version and a hash of the
+DBC; regeneration is byte-identical.
 """
 from __future__ import annotations
 
@@ -19,7 +23,7 @@ from pathlib import Path
 from mrseat.coefdesign import ACC_FRAC, CUR_FRAC, FORCE_FRAC, POS_FRAC, VEL_FRAC, coef
 from mrseat.tools.generated import generator_main
 
-GENERATOR_VERSION = 2
+GENERATOR_VERSION = 3
 
 #: the firmware Q format (fraction bits) of each physical signal; None: plain integer
 Q_FORMATS = {
@@ -42,6 +46,28 @@ def conversions(db) -> dict:
             raise ValueError(f"{fr}.{sig}: offsets are not supported by the generator")
         out[(fr, sig)] = (coef(s.scale * 2.0**qb, f"{sig} to Q"), coef(1.0 / (s.scale * 2.0**qb), f"{sig} from Q"), qb)
     return out
+
+
+def _to_q_body(raw_lo: int, raw_hi: int, c) -> str:
+    """The C body of ``int32_t f(int32_t raw)`` equal to mrs_mul_coef(raw, c) on [raw_lo, raw_hi], checked
+    here on every value of the range; saturating mrs_mul_coef where the range could reach saturation."""
+    from mrseat import fixedpoint as fx
+
+    want = [fx.mul_shift_s32(r, c.m, c.sh) for r in range(raw_lo, raw_hi + 1)]
+    if any(w in (fx.INT32_MIN, fx.INT32_MAX) for w in want):
+        return f"return mrs_mul_coef(raw, (mrs_coef_t){{{c.m}, {c.sh}u}});"
+    k = abs(c.m).bit_length() - 1
+    if c.m > 0 and c.m == 1 << k and k >= c.sh:
+        body, got = f"return raw * {1 << (k - c.sh)};", [r << (k - c.sh) for r in range(raw_lo, raw_hi + 1)]
+    elif c.sh == 0:
+        body, got = f"return raw * {c.m};", [r * c.m for r in range(raw_lo, raw_hi + 1)]
+    else:
+        rnd = 1 << (c.sh - 1)
+        body = f"return (int32_t)((((int64_t)raw * {c.m}) + {rnd}) >> {c.sh}u);"
+        got = [(r * c.m + rnd) >> c.sh for r in range(raw_lo, raw_hi + 1)]
+    if got != want:
+        raise AssertionError(f"to_q shortcut differs from mrs_mul_coef for {c}")
+    return body
 
 
 def _le_bytes(start: int, length: int):
@@ -113,6 +139,13 @@ def render(path: Path | None = None) -> dict[str, str]:
                 hi = round(s.maximum / s.scale)
                 hdr.append(f"#define MRS_FRAME_{N}_{SN}_RAW_MIN ({lo})")
                 hdr.append(f"#define MRS_FRAME_{N}_{SN}_RAW_MAX ({hi})")
+                f_lo, f_hi = (-(1 << (s.length - 1)), (1 << (s.length - 1)) - 1) if s.is_signed \
+                    else (0, min((1 << s.length) - 1, 2**31 - 1))
+                hdr.append(f"/** mrs_mul_coef(raw, MRS_FRAME_{N}_{SN}_TO_Q) for any raw value of the field */")
+                hdr.append(f"static inline int32_t mrs_frame_{low}_{s.name.lower()}_to_q(int32_t raw)")
+                hdr.append("{")
+                hdr.append("    " + _to_q_body(f_lo, f_hi, to_q))
+                hdr.append("}")
         hdr.append("")
         src.append(f"void mrs_frame_{low}_pack(uint8_t dst[8], const mrs_frame_{low}_t *src)")
         src.append("{")

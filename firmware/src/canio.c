@@ -29,9 +29,9 @@ mrs_e2e_status_t mrs_canio_rx_frame(mrs_canio_t *io, uint32_t id, const uint8_t 
         if ((st == MRS_E2E_OK) || (st == MRS_E2E_OK_SOME_LOST)) {
             mrs_frame_sensor_t f;
             mrs_frame_sensor_unpack(&f, data);
-            io->last.x_rel = mrs_mul_coef(f.x_rel, MRS_FRAME_SENSOR_X_REL_TO_Q);
-            io->last.v_rel = mrs_mul_coef(f.v_rel, MRS_FRAME_SENSOR_V_REL_TO_Q);
-            io->last.a_seat = mrs_mul_coef(f.a_seat, MRS_FRAME_SENSOR_A_SEAT_TO_Q);
+            io->last.x_rel = mrs_frame_sensor_x_rel_to_q(f.x_rel);
+            io->last.v_rel = mrs_frame_sensor_v_rel_to_q(f.v_rel);
+            io->last.a_seat = mrs_frame_sensor_a_seat_to_q(f.a_seat);
             io->fresh_sensor = true;
             io->have_sensor = true;
         }
@@ -42,8 +42,8 @@ mrs_e2e_status_t mrs_canio_rx_frame(mrs_canio_t *io, uint32_t id, const uint8_t 
         if ((st == MRS_E2E_OK) || (st == MRS_E2E_OK_SOME_LOST)) {
             mrs_frame_force_t f;
             mrs_frame_force_unpack(&f, data);
-            io->last.force = mrs_mul_coef(f.force, MRS_FRAME_FORCE_FORCE_TO_Q);
-            io->last.a_floor = mrs_mul_coef(f.a_floor, MRS_FRAME_FORCE_A_FLOOR_TO_Q);
+            io->last.force = mrs_frame_force_force_to_q(f.force);
+            io->last.a_floor = mrs_frame_force_a_floor_to_q(f.a_floor);
             io->fresh_force = true;
             io->have_force = true;
         }

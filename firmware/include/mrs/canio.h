@@ -7,8 +7,9 @@
  * controller its mrs_sensors_t: fresh (sample_age 0) when both SENSOR and
  * FORCE arrived usable this period, otherwise the last values with their age
  * counted up, so the supervisor goes to fail-safe after its stale limit.
- * Frame integers become firmware formats with the generated coefficients
- * (mrs_frames.h: one rounded coefficient multiply each).
+ * Frame integers become firmware formats with the generated conversions
+ * (mrs_frames.h: mrs_mul_coef by the signal's coefficient, without the
+ * saturation tests its raw range cannot reach).
  */
 #ifndef MRS_CANIO_H
 #define MRS_CANIO_H
