@@ -42,18 +42,17 @@ int32_t mrs_hyst_update(mrs_hyst_t *s, const mrs_hyst_coeffs_t *c, int32_t x)
         s->zeta = relax(z, sgn_one, mrs_exp_neg_q30(mrs_mul_coef(u, c->k_with)));
         return s->zeta;
     }
-    const int32_t target = up ? c->rho : -c->rho;
-    const int32_t z1 = relax(z, target, mrs_exp_neg_q30(mrs_mul_coef(u, c->k_against)));
-    if ((z1 == 0) || ((z1 > 0) != up)) {
-        s->zeta = z1; /* still on the old side of zero */
-        return s->zeta;
-    }
-    /* crossed zero after u0; continue on the other branch */
+    /* moving against zeta: zeta reaches zero where k_against u0 = ln(1 + |zeta| / rho) */
     const int32_t az = (z > 0) ? z : mrs_neg_sat_s32(z);
     const int32_t t = mrs_clamp_s32(mrs_mul_coef(az, c->inv_rho), 0, MRS_ONE_Q30);
-    const int32_t u0 = mrs_mul_coef(mrs_log1p_q30(t), c->u_per_log);
-    const int32_t rest = (u > u0) ? (u - u0) : 0;
-    const int32_t e2 = mrs_exp_neg_q30(mrs_mul_coef(rest, c->k_with));
+    const int32_t l24 = mrs_shr_round_s32(mrs_log1p_q30(t), 6u); /* Q7.24, as the exponent */
+    const int32_t xa = mrs_mul_coef(u, c->k_against);
+    if (xa < l24) {
+        s->zeta = relax(z, up ? c->rho : -c->rho, mrs_exp_neg_q30(xa)); /* still on the old side of zero */
+        return s->zeta;
+    }
+    /* crossed zero after u0: the rest on the other branch, k_with (u - u0) = rho (k_against u - ln(..)) */
+    const int32_t e2 = mrs_exp_neg_q30(mrs_mul_shift_s32(xa - l24, c->rho, 30u));
     const int32_t mag = MRS_ONE_Q30 - e2;
     s->zeta = up ? mag : -mag;
     return s->zeta;

@@ -237,7 +237,6 @@ static int fill_config(mrs_controller_cfg_t *c)
     e |= coef_get("est.e", &c->est.e) | coef_get("est.g_a", &c->est.g_a) | coef_get("est.g_v", &c->est.g_v);
     e |= coef_get("hyst.k_with", &c->hyst.k_with) | coef_get("hyst.k_against", &c->hyst.k_against);
     e |= int_get("hyst.rho", &c->hyst.rho) | coef_get("hyst.inv_rho", &c->hyst.inv_rho);
-    e |= coef_get("hyst.u_per_log", &c->hyst.u_per_log);
     e |= coef_get("damper.c0_v.0", &c->damper.c0_v[0]) | coef_get("damper.c0_v.1", &c->damper.c0_v[1]);
     e |= coef_get("damper.c0_v.2", &c->damper.c0_v[2]) | coef_get("damper.alpha_z.0", &c->damper.alpha_z[0]);
     e |= coef_get("damper.alpha_z.1", &c->damper.alpha_z[1]) | coef_get("damper.alpha_z.2", &c->damper.alpha_z[2]);

@@ -86,7 +86,7 @@ int32_t mrs_log1p_q30(int32_t t_q30);
 
 /* hysteresis.h */
 typedef struct {
-    mrs_coef_t k_with; mrs_coef_t k_against; int32_t rho; mrs_coef_t inv_rho; mrs_coef_t u_per_log;
+    mrs_coef_t k_with; mrs_coef_t k_against; int32_t rho; mrs_coef_t inv_rho;
 } mrs_hyst_coeffs_t;
 typedef struct { int32_t zeta; int32_t x_prev; bool started; } mrs_hyst_t;
 void mrs_hyst_reset(mrs_hyst_t *s);

@@ -225,7 +225,6 @@ def hysteresis_coeffs(p) -> dict:
         "k_against": coef(k_against, "k_against"),
         "rho": q(rho, 30),
         "inv_rho": coef(1.0 / rho, "inv_rho"),
-        "u_per_log": coef(2.0 ** (POS_FRAC - 30) / k_against, "u_per_log"),
     }
 
 

@@ -197,16 +197,14 @@ class FxHyst:
         if z == 0 or (z > 0) == up:
             self.zeta = _relax(z, sgn_one, exp_neg_q30(mul_coef(u, c["k_with"])))
             return self.zeta
-        target = c["rho"] if up else -c["rho"]
-        z1 = _relax(z, target, exp_neg_q30(mul_coef(u, c["k_against"])))
-        if z1 == 0 or (z1 > 0) != up:
-            self.zeta = z1
-            return self.zeta
         az = z if z > 0 else fx.neg_sat_s32(z)
         t = fx.clamp_s32(mul_coef(az, c["inv_rho"]), 0, ONE_Q30)
-        u0 = mul_coef(log1p_q30(t), c["u_per_log"])
-        rest = u - u0 if u > u0 else 0
-        mag = ONE_Q30 - exp_neg_q30(mul_coef(rest, c["k_with"]))
+        l24 = fx.shr_round_s32(log1p_q30(t), 6)
+        xa = mul_coef(u, c["k_against"])
+        if xa < l24:
+            self.zeta = _relax(z, c["rho"] if up else -c["rho"], exp_neg_q30(xa))
+            return self.zeta
+        mag = ONE_Q30 - exp_neg_q30(fx.mul_shift_s32(xa - l24, c["rho"], 30))
         self.zeta = mag if up else -mag
         return self.zeta
 

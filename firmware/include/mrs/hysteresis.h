@@ -12,9 +12,11 @@
  *
  * With s = sgn(dx), u = |dx|:
  *   moving with zeta:  zeta = s + (zeta - s) exp(-k_with u)
- *   moving against:    zeta = s rho + (zeta - s rho) exp(-k_against u), rho = k_with / k_against,
- *                      unless zero is crossed after u0 = ln(1 + |zeta| / rho) / k_against;
- *                      then zeta = s (1 - exp(-k_with (u - u0))).
+ *   moving against:    zero is reached after u0 with k_against u0 = L = ln(1 + |zeta| / rho),
+ *                      rho = k_with / k_against; if k_against u < L:
+ *                      zeta = s rho + (zeta - s rho) exp(-k_against u),
+ *                      else zeta = s (1 - exp(-k_with (u - u0))), k_with (u - u0) = rho (k_against u - L)
+ *                      (one exponential either way; the log decides).
  *
  * Scaling and overflow: x Q7.24 m; zeta Q2.30; exponents Q7.24 (mrs_exp_neg_q30);
  * intermediate differences in 64 bits; results saturated. Requires gamma > beta.
@@ -37,7 +39,6 @@ typedef struct {
     mrs_coef_t k_against; /**< (gamma - beta) [1/m]: Q7.24 m -> Q7.24 exponent */
     int32_t rho;          /**< k_with / k_against, Q2.30 */
     mrs_coef_t inv_rho;   /**< 1 / rho [-] */
-    mrs_coef_t u_per_log; /**< 1 / k_against: Q2.30 log -> Q7.24 m */
 } mrs_hyst_coeffs_t;
 
 /** Observer state. */
