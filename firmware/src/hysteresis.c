@@ -22,6 +22,17 @@ static int32_t relax(int32_t zeta, int32_t target, int32_t e)
     return mrs_sat_s32((int64_t)target + mrs_rshift_round_s64(d * (int64_t)e, 30u));
 }
 
+/*
+ * relax() toward s1 = +-1 from zeta on s1's side (or 0): |zeta| <= 1 always (every branch keeps it in
+ * [-1, 1]) and e in [0, 1], so zeta - s1, the product's rounded value and the result all lie in
+ * [-2^30, 2^30]: the same value as relax() without its 64-bit difference and saturation.
+ */
+static int32_t relax_with(int32_t zeta, int32_t s1, int32_t e)
+{
+    const int32_t d = zeta - s1;
+    return s1 + (int32_t)(((int64_t)d * (int64_t)e + ((int64_t)1 << 29)) >> 30);
+}
+
 int32_t mrs_hyst_update(mrs_hyst_t *s, const mrs_hyst_coeffs_t *c, int32_t x)
 {
     if (!s->started) {
@@ -39,7 +50,7 @@ int32_t mrs_hyst_update(mrs_hyst_t *s, const mrs_hyst_coeffs_t *c, int32_t x)
     const int32_t sgn_one = up ? MRS_ONE_Q30 : -MRS_ONE_Q30;
     const int32_t z = s->zeta;
     if ((z == 0) || ((z > 0) == up)) {
-        s->zeta = relax(z, sgn_one, mrs_exp_neg_q30(mrs_mul_coef(u, c->k_with)));
+        s->zeta = relax_with(z, sgn_one, mrs_exp_neg_q30(mrs_mul_coef(u, c->k_with)));
         return s->zeta;
     }
     /* moving against zeta: zeta reaches zero where k_against u0 = ln(1 + |zeta| / rho) */
