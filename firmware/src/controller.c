@@ -42,23 +42,22 @@ static int32_t inverse(mrs_controller_t *c, const mrs_damper_quad_t *q, const mr
                        int32_t v, int32_t zeta, int32_t f_des)
 {
     const mrs_controller_cfg_t *cfg = c->cfg;
+    if (cfg->inverse != MRS_INVERSE_ANFIS) {
+        return mrs_damper_inverse_in(&cfg->damper, q, rg, f_des);
+    }
+    /* the ANFIS inputs include v(k-1) and f(k-1) */
     if (!c->have_prev) {
         c->v_prev = v;
         c->f_prev = f_des;
         c->have_prev = true;
     }
-    int32_t i;
-    if (cfg->inverse == MRS_INVERSE_ANFIS) {
-        int32_t in[MRS_ANFIS_INPUTS];
-        in[0] = x;
-        in[1] = v;
-        in[2] = (cfg->anfis->third_is_zeta != 0u) ? zeta : c->v_prev;
-        in[3] = f_des;
-        in[4] = c->f_prev;
-        i = mrs_anfis_eval(cfg->anfis, in);
-    } else {
-        i = mrs_damper_inverse_in(&cfg->damper, q, rg, f_des);
-    }
+    int32_t in[MRS_ANFIS_INPUTS];
+    in[0] = x;
+    in[1] = v;
+    in[2] = (cfg->anfis->third_is_zeta != 0u) ? zeta : c->v_prev;
+    in[3] = f_des;
+    in[4] = c->f_prev;
+    const int32_t i = mrs_anfis_eval(cfg->anfis, in);
     c->v_prev = v;
     c->f_prev = f_des;
     return i;

@@ -96,8 +96,8 @@ typedef struct {
     mrs_supervisor_t sup;
     int32_t f_desired; /**< limited force of the last sample, for the background part */
     bool pending;      /**< a background part is due */
-    int32_t v_prev;    /**< v(k-1) for the ANFIS inverse, Q11.20 m/s */
-    int32_t f_prev;    /**< f(k-1), the previous desired force, Q15.16 N */
+    int32_t v_prev;    /**< v(k-1) for the ANFIS inverse (kept with that inverse only), Q11.20 m/s */
+    int32_t f_prev;    /**< f(k-1), the previous desired force (ANFIS inverse only), Q15.16 N */
     bool have_prev;    /**< v_prev and f_prev hold a sample */
 } mrs_controller_t;
 

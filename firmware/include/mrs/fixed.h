@@ -154,10 +154,17 @@ static inline mrs_q15_t mrs_mul_q15(mrs_q15_t a, mrs_q15_t b)
     return mrs_sat_s16(mrs_sat_s32(mrs_rshift_round_s64((int64_t)a * (int64_t)b, 15u)));
 }
 
-/** a << shift (0..31), saturated to int32_t. */
+/** a << shift (0..31), saturated to int32_t: beyond [INT32_MIN >> shift, INT32_MAX >> shift] the shift
+ * saturates, inside it is exact (32-bit compares instead of a 64-bit product). */
 static inline int32_t mrs_shl_sat_s32(int32_t a, uint32_t shift)
 {
-    return mrs_sat_s32((int64_t)a * ((int64_t)1 << shift));
+    if (a > (INT32_MAX >> shift)) {
+        return INT32_MAX;
+    }
+    if (a < (INT32_MIN >> shift)) {
+        return INT32_MIN;
+    }
+    return (int32_t)((uint32_t)a << shift);
 }
 
 /** a >> shift (0..31) with round-to-nearest, ties toward +infinity. */
