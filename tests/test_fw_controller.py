@@ -214,3 +214,36 @@ def test_cli_design_and_headroom():
     r = subprocess.run([sys.executable, "-m", "mrseat", "firmware", "design", "--preset", "warp"],
                        capture_output=True, text=True)
     assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and "unknown ADRC preset" in r.stderr
+
+
+@given(q=st.tuples(st.integers(-(2**30), 2**30), st.integers(-(2**30), 2**30), st.integers(-(2**30), 2**30)),
+       f=st.integers(-(2**31), 2**31 - 1))
+@settings(max_examples=400, deadline=None)
+def test_range_and_inverse_match_the_python_twin(q, f):
+    """damper.c's range, limiter and inverse (32-bit, normalised, Newton step) equal fxcontrol's on any quadratic."""
+    c = coefdesign.damper_coeffs(DP)
+    cc = firmware._fill(firmware.ffi.new("mrs_damper_coeffs_t *"), c)
+    qq = firmware.ffi.new("mrs_damper_quad_t *", q)
+    rg = firmware.ffi.new("mrs_damper_range_t *")
+    firmware.lib.mrs_damper_range(cc, qq, rg)
+    want = fxcontrol.damper_range(c, q)
+    assert (rg.lo, rg.hi, rg.i_lo, rg.i_hi) == want
+    assert firmware.lib.mrs_damper_inverse(cc, qq, f) == fxcontrol.damper_inverse(c, q, f)
+    assert firmware.lib.mrs_damper_inverse_in(cc, qq, rg, f) == fxcontrol.damper_inverse_in(c, q, want, f)
+    assert 0 <= firmware.lib.mrs_damper_inverse(cc, qq, f) <= c["i_max"]
+
+
+@given(st.lists(st.integers(-(2**20), 2**20), min_size=2, max_size=400))
+@settings(max_examples=200, deadline=None)
+def test_hysteresis_state_stays_within_one(steps):
+    """|zeta| <= 1 on any path (the with-branch's 32-bit relaxation relies on it), C equal to the twin."""
+    c = coefdesign.hysteresis_coeffs(DP)
+    s = firmware.ffi.new("mrs_hyst_t *")
+    cc = firmware._fill(firmware.ffi.new("mrs_hyst_coeffs_t *"), c)
+    twin = fxcontrol.FxHyst(c)
+    x = 0
+    for dx in steps:
+        x = max(-(2**31), min(2**31 - 1, x + dx))
+        z = firmware.lib.mrs_hyst_update(s, cc, x)
+        assert z == twin.update(x)
+        assert -(2**30) <= z <= 2**30

@@ -90,6 +90,45 @@ def test_map_parser(tmp_path):
     assert target_cost.map_sizes(m) == {"adrc": (0x130, 0), "main": (8, 0x208)}
 
 
+def test_map_parser_splits_the_unity_object(tmp_path):
+    """The cross build's core is one object (CMake unity build): its sections go back to their modules."""
+    m = tmp_path / "u.map"
+    obj = "../../libmrs_firmware.a(unity_0_c.c.obj)"
+    m.write_text("Linker script and memory map\n"
+                 f" .text.mrs_adrc_update\n                0x00000100      0x120 {obj}\n"
+                 f" .text.mrs_hyst_update.part.0\n                0x00000220       0x80 {obj}\n"
+                 f" .text.polish    0x000002a0       0x40 {obj}\n"
+                 f" .rodata.mrs_tab_crc8_j1850\n                0x00000300      0x100 {obj}\n"
+                 f" .rodata.str1.1  0x00000400        0x6 {obj}\n"
+                 f" .bss.g_nothing  0x20000000        0x4 {obj}\n")
+    assert target_cost.map_sizes(m) == {"adrc": (0x120, 0), "hysteresis": (0x80, 0), "damper": (0x40, 0),
+                                         "mrs_tables": (0x100, 0), "unity (shared)": (6, 4)}
+
+
+def test_controller_rejects_coefficients_without_their_shared_shift():
+    """The paired products (damper terms, estimator, ADRC law) need one shift per group: init refuses others."""
+    from mrseat.firmware import ffi, lib
+
+    for field in ("damper.alpha_z", "est.g_v", "adrc.f_xi2"):
+        cfg = ffi.new("mrs_controller_cfg_t *")
+        cfg[0] = lib.mrs_config_default
+        c = ffi.new("mrs_controller_t *")
+        assert lib.mrs_controller_init(c, cfg) == lib.MRS_OK
+        grp, name = field.split(".")
+        coef = getattr(getattr(cfg, grp), name)
+        coef = coef[1] if name == "alpha_z" else coef
+        coef.sh += 1
+        assert lib.mrs_controller_init(c, cfg) == lib.MRS_ERR_CONFIG, field
+    cfg = ffi.new("mrs_controller_cfg_t *")
+    cfg[0] = lib.mrs_config_default
+    cfg.adrc.f_ep.m = 1 << 30  # the law's mantissas stay below 2^30 so that the three products cannot wrap
+    assert lib.mrs_controller_init(ffi.new("mrs_controller_t *"), cfg) == lib.MRS_ERR_CONFIG
+    cfg = ffi.new("mrs_controller_cfg_t *")
+    cfg[0] = lib.mrs_config_default
+    cfg.sup.v_max = -1  # the range checks need non-negative limits
+    assert lib.mrs_controller_init(ffi.new("mrs_controller_t *"), cfg) == lib.MRS_ERR_CONFIG
+
+
 def test_trace_counter(tmp_path):
     log = tmp_path / "t.log"
     lines = ["Trace 0: 0x7f [00800408/00000100/00000110/ff000201] mrs_mark_begin"]

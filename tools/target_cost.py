@@ -233,7 +233,8 @@ def render(results: list[TargetCost], build_type: str, compiler: str) -> str:
         for k in ("ecu", "controller", "controller-pid", "ecu-status", "anfis"):
             cells += [f"{int(statistics.median(c[k]))}", f"{max(c[k])}"]
         lines.append(f"| {r.cpu} ({r.machine}) | " + " | ".join(cells) + f" | {BUDGET_INSTR} |")
-    lines += ["", "Where the complete step's instructions go (per step, typical run, the largest):", "",
+    lines += ["", "Where the complete step's instructions go (per step, typical run, the largest; the core is one "
+              "translation unit on target, so a function's count includes what the compiler inlined into it):", "",
               "| function | " + " | ".join(r.cpu for r in results) + " |", "|---|" + "---:|" * len(results)]
     names = list(results[0].top)[:12]
     for n in names:
