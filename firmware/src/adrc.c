@@ -61,11 +61,9 @@ int32_t mrs_adrc_update(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, int32_t y, in
 
 void mrs_adrc_predict(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, int32_t f_applied)
 {
-    const int32_t uq = mrs_mul_coef(f_applied, c->force_to_u);
-    const int64_t u63 = (int64_t)uq * ((int64_t)1 << 32);
-    int64_t x1 = mrs_add_sat_s64(s->xi1, s->xi2);
-    x1 = mrs_add_sat_s64(x1, mrs_half_round_s64(s->xi3));
-    x1 = mrs_add_sat_s64(x1, (int64_t)uq * ((int64_t)1 << 31)); /* u63 / 2, exact: u63 is even */
-    s->xi2 = mrs_add_sat_s64(mrs_add_sat_s64(s->xi2, s->xi3), u63);
-    s->xi1 = x1;
+    const int64_t u63 = (int64_t)mrs_mul_coef(f_applied, c->force_to_u) * ((int64_t)1 << 32);
+    /* w = xi3 + U: xi1 += xi2 + w / 2, xi2 += w (w / 2 = xi3 / 2 + U / 2: U is even in Q0.63) */
+    const int64_t w = mrs_add_sat_s64(s->xi3, u63);
+    s->xi1 = mrs_add_sat_s64(mrs_add_sat_s64(s->xi1, s->xi2), mrs_half_round_s64(w));
+    s->xi2 = mrs_add_sat_s64(s->xi2, w);
 }

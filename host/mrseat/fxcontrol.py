@@ -61,11 +61,9 @@ class FxADRC:
 
     def predict(self, f_applied: int) -> None:
         u63 = mul_coef(f_applied, self.c["force_to_u"]) << 32
-        x1 = fx.add_sat_s64(self.xi1, self.xi2)
-        x1 = fx.add_sat_s64(x1, fx.half_round_s64(self.xi3))
-        x1 = fx.add_sat_s64(x1, fx.half_round_s64(u63))
-        self.xi2 = fx.add_sat_s64(fx.add_sat_s64(self.xi2, self.xi3), u63)
-        self.xi1 = x1
+        w = fx.add_sat_s64(self.xi3, u63)
+        self.xi1 = fx.add_sat_s64(fx.add_sat_s64(self.xi1, self.xi2), fx.half_round_s64(w))
+        self.xi2 = fx.add_sat_s64(self.xi2, w)
 
 
 class FxAbsMotion:

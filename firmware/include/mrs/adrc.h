@@ -21,7 +21,7 @@
  *         F = clamp(g U, +-f_max), g = -1000 / (b0 T^2): computed as f_ep (r - xi1) - f_xi2 xi2 - f_xi3 xi3
  *         with the gains folded (f_ep = kp g, f_xi2 = kd g, f_xi3 = g) and one shared shift, the three
  *         32x32 products summed exactly in 64 bits (30-bit mantissas: no wrap) and rounded once.
- * predict: U = F_applied * force_to_u; xi1 += xi2 + xi3/2 + U/2; xi2 += xi3 + U.
+ * predict: U = F_applied * force_to_u; w = xi3 + U; xi1 += xi2 + w/2; xi2 += w.
  * Bumpless start: the first update after reset sets xi = (y, 0, 0).
  *
  * Scaling and overflow: the observer states are int64 in Q0.63 m (range
