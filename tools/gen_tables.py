@@ -98,23 +98,15 @@ extern const uint16_t mrs_tab_isqrt_seed[MRS_ISQRT_SEED_N] MRS_TABLE_ATTR;
 #endif /* MRS_TABLES_H */
 """
     lines = [_banner("mrs_tables.c", h), '#include "mrs_tables.h"\n']
+    # per table: C element type, size expression, values per line, value format
+    layout = {"mrs_tab_crc8_j1850": ("uint8_t", "256", 12, "0x{:02X}u"),
+              "mrs_tab_isqrt_seed": ("uint16_t", "MRS_ISQRT_SEED_N", 10, "{}u"),
+              "mrs_tab_exp_int_q30": ("int32_t", "MRS_EXP_INT_N", 6, "{}")}
     for name, vals in t.items():
-        if name == "mrs_tab_crc8_j1850":
-            lines.append(f"const uint8_t {name}[256] MRS_TABLE_ATTR = {{")
-            for i in range(0, len(vals), 12):
-                lines.append("    " + ", ".join(f"0x{v:02X}u" for v in vals[i:i + 12]) + ",")
-            lines.append("};\n")
-            continue
-        if name == "mrs_tab_isqrt_seed":
-            lines.append(f"const uint16_t {name}[MRS_ISQRT_SEED_N] MRS_TABLE_ATTR = {{")
-            for i in range(0, len(vals), 10):
-                lines.append("    " + ", ".join(f"{v}u" for v in vals[i:i + 10]) + ",")
-            lines.append("};\n")
-            continue
-        size = "MRS_EXP_INT_N" if name == "mrs_tab_exp_int_q30" else "MRS_TABLE_FRAC_N + 1"
-        lines.append(f"const int32_t {name}[{size}] MRS_TABLE_ATTR = {{")
-        for i in range(0, len(vals), 6):
-            lines.append("    " + ", ".join(str(v) for v in vals[i:i + 6]) + ",")
+        ctype, size, per_line, fmt = layout.get(name, ("int32_t", "MRS_TABLE_FRAC_N + 1", 6, "{}"))
+        lines.append(f"const {ctype} {name}[{size}] MRS_TABLE_ATTR = {{")
+        for i in range(0, len(vals), per_line):
+            lines.append("    " + ", ".join(fmt.format(v) for v in vals[i:i + per_line]) + ",")
         lines.append("};\n")
     return {"mrs_tables.h": header, "mrs_tables.c": "\n".join(lines)}
 
