@@ -79,9 +79,13 @@ def test_coefficient_product_is_the_shifted_product(a, m, sh):
     assert lib.mrs_mul_coef(a, (m, sh)) == fx.mul_shift_s32(a, m, sh)
 
 
-@given(x1=I32, m1=I32, x2=I32, m2=I32, sh=st.integers(0, 62))
+MANT = st.integers(-(2**31) + 1, 2**31 - 1)  # an mrs_coef_t mantissa: |m| < 2^31
+
+
+@given(x1=I32, m1=MANT, x2=I32, m2=MANT, sh=st.integers(0, 62))
 def test_paired_coefficient_products_round_once(x1, m1, x2, m2, sh):
-    """mrs_mul2_coef: the exact sum of both products, rounded once and saturated (damper.c's terms)."""
+    """mrs_mul2_coef: the exact sum of both products, rounded once and saturated (damper.c's terms); with
+    |m| < 2^31 the sum stays below 2^63 - 2^32 (the configurations refuse a mantissa of -2^31)."""
     want = fx.sat_s32(fx.rshift_round_s64(x1 * m1 + x2 * m2, sh)) if sh else fx.sat_s32(x1 * m1 + x2 * m2)
     assert lib.mrs_mul2_coef(x1, (m1, sh), x2, (m2, sh)) == want
 

@@ -127,6 +127,10 @@ def test_controller_rejects_coefficients_without_their_shared_shift():
     cfg[0] = lib.mrs_config_default
     cfg.sup.v_max = -1  # the range checks need non-negative limits
     assert lib.mrs_controller_init(ffi.new("mrs_controller_t *"), cfg) == lib.MRS_ERR_CONFIG
+    cfg = ffi.new("mrs_controller_cfg_t *")
+    cfg[0] = lib.mrs_config_default
+    cfg.damper.alpha_z[0].m = -(2**31)  # a pair's sum of products could wrap
+    assert lib.mrs_controller_init(ffi.new("mrs_controller_t *"), cfg) == lib.MRS_ERR_CONFIG
 
 
 def test_trace_counter(tmp_path):

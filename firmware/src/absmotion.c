@@ -8,7 +8,9 @@
 
 bool mrs_absmotion_coeffs_ok(const mrs_absmotion_coeffs_t *c)
 {
-    return (c->e.sh == c->g_a.sh) && (c->e.sh == c->g_v.sh);
+    /* one shift for the group; |m| < 2^31 keeps each pair's 64-bit sum from wrapping */
+    return (c->e.sh == c->g_a.sh) && (c->e.sh == c->g_v.sh) && (c->e.m != INT32_MIN) && (c->g_a.m != INT32_MIN) &&
+           (c->g_v.m != INT32_MIN);
 }
 
 void mrs_absmotion_reset(mrs_absmotion_t *s)

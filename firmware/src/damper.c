@@ -21,8 +21,13 @@ mrs_damper_quad_t mrs_damper_motion(const mrs_damper_coeffs_t *c, int32_t x, int
 
 bool mrs_damper_coeffs_ok(const mrs_damper_coeffs_t *c)
 {
-    return (c->c0_v[0].sh == c->alpha_z[0].sh) && (c->c0_v[1].sh == c->alpha_z[1].sh) &&
-           (c->c0_v[2].sh == c->alpha_z[2].sh) && (c->i_max > 0);
+    bool ok = c->i_max > 0;
+    for (uint32_t k = 0u; k < 3u; k++) {
+        /* one shift per pair; |m| < 2^31 keeps the pair's 64-bit sum from wrapping */
+        ok = ok && (c->c0_v[k].sh == c->alpha_z[k].sh) && (c->c0_v[k].m != INT32_MIN) &&
+             (c->alpha_z[k].m != INT32_MIN);
+    }
+    return ok;
 }
 
 int32_t mrs_damper_force(const mrs_damper_quad_t *q, int32_t current)

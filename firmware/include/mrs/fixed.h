@@ -271,8 +271,9 @@ static inline int32_t mrs_mul_coef(int32_t x, mrs_coef_t c)
 }
 
 /**
- * x1 * c1 + x2 * c2 for two coefficients that share their shift (c1.sh == c2.sh, checked by the caller's
- * configuration): the exact sum of the two 32x32->64 products (|p| < 2^63 - 2^32), rounded once to
+ * x1 * c1 + x2 * c2 for two coefficients that share their shift (c1.sh == c2.sh) and have mantissas
+ * |m| < 2^31 (both checked by the caller's configuration): the exact sum of the two 32x32->64 products
+ * (|p| <= 2^63 - 2^32), rounded once to
  * nearest (ties toward +infinity) and saturated; on the words of p as in mrs_mul_coef.
  */
 static inline int32_t mrs_mul2_coef(int32_t x1, mrs_coef_t c1, int32_t x2, mrs_coef_t c2)
