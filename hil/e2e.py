@@ -50,9 +50,14 @@ def crc8_j1850(data: bytes, start: int = 0xFF, xorout: int = 0xFF) -> int:
     return c ^ xorout
 
 
+def p01_seed(data_id: int) -> int:
+    """The Profile 1 CRC over the Data ID's low and high byte: where every frame's CRC for it starts."""
+    return crc8_j1850(bytes((data_id & 0xFF, (data_id >> 8) & 0xFF)), 0x00, 0x00)
+
+
 def p01_crc(frame: bytes, data_id: int) -> int:
     """The Profile 1 CRC of a frame (over Data ID low, high, then bytes 1..)."""
-    return crc8_j1850(bytes((data_id & 0xFF, (data_id >> 8) & 0xFF)) + bytes(frame[1:]), 0x00, 0x00)
+    return crc8_j1850(bytes(frame[1:]), p01_seed(data_id), 0x00)
 
 
 def protect(frame: bytearray, data_id: int, counter: int) -> int:

@@ -164,29 +164,38 @@ def test_hysteresis_observer_fixed_matches_float():
 
 
 def test_limiter_and_inverse_fixed_match_float():
+    """Envelope and inverse against the float model on 20 000 random motions and forces in the envelope.
+
+    The inverse is compared by the force its current makes: near the vertex (dF/dI ~ 0) the current is
+    ill-conditioned, and there the 14-bit closed form and one Newton step leave up to ~0.12 N (a 1e-4
+    part of the force); elsewhere a few mN. (The inverse before the bracketed solve sometimes took a
+    spurious root at the edge of [0, i_max], 2 N off: this many samples shows that.)
+    """
     c = coefdesign.damper_coeffs(DP)
     cc = firmware._fill(firmware.ffi.new("mrs_damper_coeffs_t *"), c)
     rng = np.random.default_rng(9)
-    worst_i = worst_f = 0.0
-    for _ in range(3000):
+    worst_f = 0.0
+    errs = []
+    for _ in range(20000):
         x, v = rng.uniform(-0.03, 0.03), rng.uniform(-1, 1)
         zeta = float(np.clip(np.sign(v) * rng.uniform(0.5, 1.0) if rng.random() < 0.8 else rng.uniform(-1, 1), -1, 1))
         xq, vq, zq = int(round(x * 2**24)), int(round(v * 2**20)), int(round(zeta * 2**30))
         z = zq / 2**30 * DP.z_sat
         q = firmware.lib.mrs_damper_motion(cc, xq, vq, zq)
-        lo, hi = force_envelope(DP, 1000 * xq / 2**24, 1000 * vq / 2**20, z)
+        X, V = 1000 * xq / 2**24, 1000 * vq / 2**20
+        lo, hi = force_envelope(DP, X, V, z)
         lo_q, hi_q = firmware.ffi.new("int32_t *"), firmware.ffi.new("int32_t *")
-        firmware.lib.mrs_damper_envelope(cc, firmware.ffi.new("mrs_damper_quad_t *", q), lo_q, hi_q)
+        qp = firmware.ffi.new("mrs_damper_quad_t *", q)
+        firmware.lib.mrs_damper_envelope(cc, qp, lo_q, hi_q)
         worst_f = max(worst_f, abs(lo_q[0] / Q - lo), abs(hi_q[0] / Q - hi))
         f = rng.uniform(lo, hi)
-        i_fx = firmware.lib.mrs_damper_inverse(cc, firmware.ffi.new("mrs_damper_quad_t *", q), int(round(f * Q))) / Q
-        i_fl = current_for_force(DP, f, 1000 * xq / 2**24, 1000 * vq / 2**20, z)
-        # compare the forces the two currents make (the current is ill-conditioned where dF/dI ~ 0)
-        f_fx = DP.force(1000 * xq / 2**24, 1000 * vq / 2**20, z, i_fx)
-        f_fl = DP.force(1000 * xq / 2**24, 1000 * vq / 2**20, z, i_fl)
-        worst_i = max(worst_i, abs(f_fx - f_fl))
+        i_fx = firmware.lib.mrs_damper_inverse(cc, qp, int(round(f * Q))) / Q
+        i_fl = current_for_force(DP, f, X, V, z)
+        errs.append(abs(DP.force(X, V, z, i_fx) - DP.force(X, V, z, i_fl)))
+    errs = np.array(errs)
     assert worst_f < 0.05  # N
-    assert worst_i < 0.05  # N
+    assert errs.max() < 0.15 and np.quantile(errs, 0.99) < 0.03 and np.median(errs) < 0.01, \
+        (errs.max(), np.quantile(errs, 0.99), np.median(errs))
 
 
 def test_closed_loop_fw_adrc_within_1_percent_of_float():

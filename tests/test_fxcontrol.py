@@ -64,11 +64,11 @@ def test_batch_writes_nothing_past_the_end():
     n = 100
     sentinel = np.int32(0x5A5A5A5A)
     out = np.full(n + 8, sentinel, np.int32)
-    xi = np.full(3 * n + 8, np.int64(sentinel), np.int64)
+    xi = np.full(3 * n + 8, sentinel, np.int32)
     s = firmware.ADRC(c)
     y = np.ascontiguousarray(v["y"][:n].astype(np.int32))
     firmware.lib.mrs_adrc_run(s._s, s._c, firmware._ptr(y), firmware.ffi.NULL, firmware.ffi.NULL, n,
-                              firmware._ptr(out), firmware.ffi.cast("int64_t *", firmware.ffi.from_buffer(xi)))
+                              firmware._ptr(out), firmware._ptr(xi))
     assert np.all(out[n:] == sentinel) and np.all(xi[3 * n:] == sentinel)
     assert not np.all(out[:n] == sentinel)
 
@@ -166,9 +166,13 @@ def test_adrc_fixed_matches_float_within_0_01_percent(preset):
     fs = 5000.0  # the demand's full scale (u_max = 5 kN)
     err = np.max(np.abs(f_fx / 2**16 - ff))
     assert err <= 1e-4 * fs, f"ADRC output differs by {err:.4f} N"
-    for i in range(3):
+    assert err <= 0.01, f"ADRC output differs by {err:.4f} N (0.002 N when the state formats were designed)"
+    # each state in its own format (adrc.h): xi1 Q0.31 m, xi2 and xi3 with xi2_sh, xi3_sh more fraction bits
+    for i, sh in enumerate((0, c["xi2_sh"], c["xi3_sh"])):
         peak = np.max(np.abs(xif[:, i]))
-        assert np.max(np.abs(xi_fx[:, i] / 2.0**63 - xif[:, i])) <= 1e-4 * peak
+        assert np.max(np.abs(xi_fx[:, i] / 2.0 ** (31 + sh) - xif[:, i])) <= 1e-4 * peak
+        # and the format leaves room: the paper's road uses under 1/8 of each state's range
+        assert peak * 2.0**sh < 0.125
 
 
 def test_pid_and_estimator_fixed_match_float():

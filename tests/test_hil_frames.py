@@ -33,6 +33,34 @@ def test_profile1_crc_matches_autosar_e2e_and_c(payload, data_id, counter):
     assert not p01.e2e_p01_check(bad, data_id)
 
 
+def test_generated_seeds_are_the_data_ids_crc():
+    """MRS_FRAME_<F>_E2E_SEED (dbc_codegen) is the CRC of the Data ID's two bytes, in C and in Python."""
+    import re
+
+    from mrseat.tools import dbc_codegen
+
+    hdr = dbc_codegen.render()["mrs_frames.h"]  # the committed file is this (its staleness test)
+    seeds = {m.group(1): int(m.group(2), 16) for m in re.finditer(r"#define MRS_FRAME_(\w+)_E2E_SEED 0x([0-9A-F]+)u", hdr)}
+    db = frames.database()
+    assert set(seeds) == {m.name.upper() for m in db.messages}
+    for m in db.messages:
+        assert seeds[m.name.upper()] == e2e.p01_seed(m.frame_id) == lib.mrs_e2e_p01_seed(m.frame_id)
+
+
+@given(payload=st.binary(min_size=7, max_size=7), data_id=st.integers(0, 0xFFFF), counter=st.integers(0, 14))
+def test_seeded_calls_equal_the_data_id_calls(payload, data_id, counter):
+    seed = lib.mrs_e2e_p01_seed(data_id)
+    a, b = bytearray(b"\x00" + payload), bytearray(b"\x00" + payload)
+    ca, cb = ffi.new("uint8_t *", counter), ffi.new("uint8_t *", counter)
+    lib.mrs_e2e_p01_protect(ffi.from_buffer(a), 8, data_id, ca)
+    lib.mrs_e2e_p01_protect_seeded(ffi.from_buffer(b), 8, seed, cb)
+    assert a == b and ca[0] == cb[0]
+    assert lib.mrs_e2e_p01_crc_seeded(ffi.from_buffer(bytes(a)), 8, seed) == a[0] == c_crc(bytes(a), data_id)
+    s1, s2 = _c_receiver(), _c_receiver()
+    assert lib.mrs_e2e_p01_check(s1, ffi.from_buffer(bytes(a)), 8, data_id, True) == \
+        lib.mrs_e2e_p01_check_seeded(s2, ffi.from_buffer(bytes(a)), 8, seed, True) == lib.MRS_E2E_OK
+
+
 def _c_receiver(max_delta=2):
     s = ffi.new("mrs_e2e_rx_t *")
     lib.mrs_e2e_rx_init(s, max_delta)

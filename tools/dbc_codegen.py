@@ -21,9 +21,10 @@ import sys
 from pathlib import Path
 
 from mrseat.coefdesign import ACC_FRAC, CUR_FRAC, FORCE_FRAC, POS_FRAC, VEL_FRAC, coef
+from mrseat.hil import e2e
 from mrseat.tools.generated import generator_main
 
-GENERATOR_VERSION = 3
+GENERATOR_VERSION = 4
 
 #: the firmware Q format (fraction bits) of each physical signal; None: plain integer
 Q_FORMATS = {
@@ -121,6 +122,9 @@ def render(path: Path | None = None) -> dict[str, str]:
         hdr.append(f"/** {msg.name}: id 0x{msg.frame_id:03X} (E2E Data ID), {msg.length} bytes. "
                    f"{(msg.comment or '').strip()} */")
         hdr.append(f"#define MRS_FRAME_{N}_ID 0x{msg.frame_id:03X}u")
+        hdr.append(f"/** E2E Profile 1 CRC of the Data ID's two bytes: where {msg.name}'s CRC starts "
+                   "(mrs_e2e_p01_seed). */")
+        hdr.append(f"#define MRS_FRAME_{N}_E2E_SEED 0x{e2e.p01_seed(msg.frame_id):02X}u")
         hdr.append("typedef struct {")
         for s in msg.signals:
             ctype = "int32_t" if s.is_signed else "uint32_t"

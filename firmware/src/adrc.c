@@ -12,7 +12,7 @@ static bool mant30(mrs_coef_t k)
 bool mrs_adrc_coeffs_ok(const mrs_adrc_coeffs_t *c)
 {
     return (c->f_ep.sh == c->f_xi3.sh) && (c->f_xi2.sh == c->f_xi3.sh) && mant30(c->f_ep) && mant30(c->f_xi2) &&
-           mant30(c->f_xi3) && (c->f_max > 0);
+           mant30(c->f_xi3) && (c->xi2_sh <= c->xi3_sh) && (c->xi3_sh <= 30u) && (c->f_max > 0);
 }
 
 void mrs_adrc_reset(mrs_adrc_t *s)
@@ -23,30 +23,22 @@ void mrs_adrc_reset(mrs_adrc_t *s)
     s->started = false;
 }
 
-/* l * e in Q0.63: the exact product e * m has 31 + sh fraction bits. */
-static int64_t gain_q63(int32_t e, mrs_coef_t l)
-{
-    const int64_t p = (int64_t)e * (int64_t)l.m;
-    return (l.sh == 32u) ? p : mrs_scale_s64(p, (int32_t)l.sh - 32);
-}
-
 int32_t mrs_adrc_update(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, int32_t y, int32_t r)
 {
-    const int64_t y63 = (int64_t)y * ((int64_t)1 << 32);
     if (!s->started) {
-        s->xi1 = y63;
+        s->xi1 = y;
         s->xi2 = 0;
         s->xi3 = 0;
         s->started = true;
     }
-    const int32_t e = mrs_hi_s64(mrs_sub_sat_s64(y63, s->xi1));
-    s->xi1 = mrs_add_sat_s64(s->xi1, gain_q63(e, c->l1));
-    s->xi2 = mrs_add_sat_s64(s->xi2, gain_q63(e, c->l2));
-    s->xi3 = mrs_add_sat_s64(s->xi3, gain_q63(e, c->l3));
-    const int32_t ep = mrs_sub_sat_s32(r, mrs_hi_s64(s->xi1));
+    const int32_t e = mrs_sub_sat_s32(y, s->xi1);
+    s->xi1 = mrs_add_sat_s32(s->xi1, mrs_mul_coef(e, c->l1));
+    s->xi2 = mrs_add_sat_s32(s->xi2, mrs_mul_coef(e, c->l2));
+    s->xi3 = mrs_add_sat_s32(s->xi3, mrs_mul_coef(e, c->l3));
+    const int32_t ep = mrs_sub_sat_s32(r, s->xi1);
     /* |m| < 2^30 (mrs_adrc_coeffs_ok): the three products sum below 3 2^61, no wrap */
-    const int64_t p = ((int64_t)ep * (int64_t)c->f_ep.m) - ((int64_t)mrs_hi_s64(s->xi2) * (int64_t)c->f_xi2.m) -
-                      ((int64_t)mrs_hi_s64(s->xi3) * (int64_t)c->f_xi3.m);
+    const int64_t p = ((int64_t)ep * (int64_t)c->f_ep.m) - ((int64_t)s->xi2 * (int64_t)c->f_xi2.m) -
+                      ((int64_t)s->xi3 * (int64_t)c->f_xi3.m);
     const uint32_t sh = c->f_ep.sh;
     int32_t f;
     if (sh == 0u) {
@@ -61,9 +53,10 @@ int32_t mrs_adrc_update(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, int32_t y, in
 
 void mrs_adrc_predict(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, int32_t f_applied)
 {
-    const int64_t u63 = (int64_t)mrs_mul_coef(f_applied, c->force_to_u) * ((int64_t)1 << 32);
-    /* w = xi3 + U: xi1 += xi2 + w / 2, xi2 += w (w / 2 = xi3 / 2 + U / 2: U is even in Q0.63) */
-    const int64_t w = mrs_add_sat_s64(s->xi3, u63);
-    s->xi1 = mrs_add_sat_s64(mrs_add_sat_s64(s->xi1, s->xi2), mrs_half_round_s64(w));
-    s->xi2 = mrs_add_sat_s64(s->xi2, w);
+    /* w = xi3 + U (xi3's format); xi1 += xi2 + w / 2 (summed in xi2's format, then rounded into xi1's); xi2 += w */
+    const int32_t w = mrs_add_sat_s32(s->xi3, mrs_mul_coef(f_applied, c->force_to_u));
+    const uint32_t d = c->xi3_sh - c->xi2_sh;
+    const int32_t v = mrs_add_sat_s32(s->xi2, mrs_shr_round_s32(w, d + 1u));
+    s->xi1 = mrs_add_sat_s32(s->xi1, mrs_shr_round_s32(v, c->xi2_sh));
+    s->xi2 = mrs_add_sat_s32(s->xi2, mrs_shr_round_s32(w, d));
 }

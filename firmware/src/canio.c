@@ -24,7 +24,7 @@ mrs_e2e_status_t mrs_canio_rx_frame(mrs_canio_t *io, uint32_t id, const uint8_t 
     mrs_e2e_status_t st = MRS_E2E_NO_NEW_DATA;
     if (id == MRS_FRAME_SENSOR_ID) {
         io->seen_sensor = true;
-        st = mrs_e2e_p01_check(&io->rx_sensor, data, 8u, (uint16_t)MRS_FRAME_SENSOR_ID, true);
+        st = mrs_e2e_p01_check_seeded(&io->rx_sensor, data, 8u, MRS_FRAME_SENSOR_E2E_SEED, true);
         io->st_sensor = st;
         if ((st == MRS_E2E_OK) || (st == MRS_E2E_OK_SOME_LOST)) {
             mrs_frame_sensor_t f;
@@ -37,7 +37,7 @@ mrs_e2e_status_t mrs_canio_rx_frame(mrs_canio_t *io, uint32_t id, const uint8_t 
         }
     } else if (id == MRS_FRAME_FORCE_ID) {
         io->seen_force = true;
-        st = mrs_e2e_p01_check(&io->rx_force, data, 8u, (uint16_t)MRS_FRAME_FORCE_ID, true);
+        st = mrs_e2e_p01_check_seeded(&io->rx_force, data, 8u, MRS_FRAME_FORCE_E2E_SEED, true);
         io->st_force = st;
         if ((st == MRS_E2E_OK) || (st == MRS_E2E_OK_SOME_LOST)) {
             mrs_frame_force_t f;
@@ -56,10 +56,10 @@ mrs_e2e_status_t mrs_canio_rx_frame(mrs_canio_t *io, uint32_t id, const uint8_t 
 const mrs_sensors_t *mrs_canio_sample_in_place(mrs_canio_t *io)
 {
     if (!io->seen_sensor) {
-        io->st_sensor = mrs_e2e_p01_check(&io->rx_sensor, NULL, 8u, (uint16_t)MRS_FRAME_SENSOR_ID, false);
+        io->st_sensor = mrs_e2e_p01_check_seeded(&io->rx_sensor, NULL, 8u, MRS_FRAME_SENSOR_E2E_SEED, false);
     }
     if (!io->seen_force) {
-        io->st_force = mrs_e2e_p01_check(&io->rx_force, NULL, 8u, (uint16_t)MRS_FRAME_FORCE_ID, false);
+        io->st_force = mrs_e2e_p01_check_seeded(&io->rx_force, NULL, 8u, MRS_FRAME_FORCE_E2E_SEED, false);
     }
     if (io->fresh_sensor && io->fresh_force) {
         io->age = 0u;
@@ -91,7 +91,7 @@ void mrs_canio_current_frame(mrs_canio_t *io, int32_t current_q16, uint8_t mode,
                                       MRS_FRAME_CURRENT_I_CMD_RAW_MIN, MRS_FRAME_CURRENT_I_CMD_RAW_MAX);
     f.mode = (uint32_t)(mode & 0x0Fu);
     mrs_frame_current_pack(out, &f);
-    mrs_e2e_p01_protect(out, 8u, (uint16_t)MRS_FRAME_CURRENT_ID, &io->ctr_current);
+    mrs_e2e_p01_protect_seeded(out, 8u, MRS_FRAME_CURRENT_E2E_SEED, &io->ctr_current);
 }
 
 void mrs_canio_status_frame(mrs_canio_t *io, const mrs_output_t *o, uint8_t out[8])
@@ -105,5 +105,5 @@ void mrs_canio_status_frame(mrs_canio_t *io, const mrs_output_t *o, uint8_t out[
     const uint32_t lost = (uint32_t)io->rx_sensor.lost + (uint32_t)io->rx_force.lost;
     f.lost_frames = (lost > 0xFFFFu) ? 0xFFFFu : lost;
     mrs_frame_status_pack(out, &f);
-    mrs_e2e_p01_protect(out, 8u, (uint16_t)MRS_FRAME_STATUS_ID, &io->ctr_status);
+    mrs_e2e_p01_protect_seeded(out, 8u, MRS_FRAME_STATUS_E2E_SEED, &io->ctr_status);
 }

@@ -104,83 +104,74 @@ int32_t mrs_damper_limit(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *
     return mrs_damper_clip(&r, v, f_demand);
 }
 
-int32_t mrs_damper_inverse_in(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, const mrs_damper_range_t *r,
-                              int32_t f_desired)
-{
-    if (f_desired == r->lo) {
-        return r->i_lo;
-    }
-    if (f_desired == r->hi) {
-        return r->i_hi;
-    }
-    return mrs_damper_inverse(c, q, f_desired);
-}
-
 /*
- * One Newton step on the full-precision quadratic: I -= e / F'(I), e = F(I) - f. On a quadratic it leaves
- * the residual a delta^2 (delta = e / F'), so it is taken only where that is below |e|: |a| |e| < F'^2;
- * not when e is 0, beyond 2^22 (64 N: a root that far off is an end of the range) or F' below 1 N/A.
+ * One Newton step on the full-precision quadratic: I -= e / F'(I), e = F(I) - f, F'(I) = 2 a I + b (from
+ * Horner's a I). On a quadratic it leaves the residual a delta^2 (delta = e / F'), so it is taken only where
+ * that is below |e|: |a| |e| < F'^2; not when e is 0, beyond 2^22 (64 N) or F' below 1 N/A. The result
+ * stays in the bracket [i0, i1].
  */
-static int32_t polish(const mrs_damper_quad_t *q, int32_t i, int32_t f, int32_t imax)
+static int32_t polish(const mrs_damper_quad_t *q, int32_t i, int32_t f, int32_t i0, int32_t i1)
 {
-    const int32_t e = mrs_sub_sat_s32(mrs_damper_force(q, i), f);              /* Q15.16 N */
-    const int32_t d = mrs_add_sat_s32(mrs_mul_shift_s32(q->a, i, 15u), q->b); /* dF/dI, Q15.16 N/A */
+    const int32_t u = mrs_mul_shift_s32(q->a, i, 16u); /* a I, Q15.16 N/A */
+    const int32_t t = mrs_add_sat_s32(u, q->b);
+    const int32_t e = mrs_sub_sat_s32(mrs_add_sat_s32(mrs_mul_shift_s32(t, i, 16u), q->c), f); /* Q15.16 N */
+    const int32_t d = mrs_add_sat_s32(mrs_add_sat_s32(u, u), q->b); /* dF/dI, Q15.16 N/A */
     const uint32_t ae = mag(e);
     const uint32_t ad = mag(d);
     if ((ae == 0u) || (ae >= ((uint32_t)1 << 22)) || (ad < 65536u) ||
         (((uint64_t)mag(q->a) * ae) >= ((uint64_t)ad * ad))) {
         return i;
     }
-    return mrs_clamp_s32(i - ((e * 256) / (d / 256)), 0, imax);
+    return mrs_clamp_s32(i - ((e * 256) / (d / 256)), i0, i1);
 }
 
-int32_t mrs_damper_inverse(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t f_desired)
+int32_t mrs_damper_inverse_in(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, const mrs_damper_range_t *r,
+                              int32_t f_desired)
 {
+    (void)c;
+    if (f_desired <= r->lo) {
+        return r->i_lo;
+    }
+    if (f_desired >= r->hi) {
+        return r->i_hi;
+    }
+    /* lo < f < hi: between i_lo and i_hi F is monotone (a vertex inside [0, i_max] is one of the two), so
+     * the root is the one whose slope 2 a I + b = +-sqrt(b^2 - 4 a k) has the bracket's sign */
+    const bool up = r->i_hi > r->i_lo;
+    const int32_t i0 = up ? r->i_lo : r->i_hi;
+    const int32_t i1 = up ? r->i_hi : r->i_lo;
     const int64_t k = (int64_t)q->c - (int64_t)f_desired; /* |k| < 2^32 */
-    const int32_t imax = c->i_max;
     /* a, b, k normalised to 14 bits: the discriminant and the quotients fit 32 bits */
     const uint32_t s = norm_shift(mag(q->a) | mag(q->b) | mag(k));
     const int32_t an = q->a >> s;
     const int32_t bn = q->b >> s;
     const int32_t kn = (int32_t)(k >> s);
-    /* roots a little outside [0, i_max] count (the 14-bit closed form may miss by that much): clamped, then
-     * polished; the smallest one counts */
-    const int32_t r_lo = -(imax >> 6);
-    const int32_t r_hi = imax + (imax >> 6);
-    int32_t best = INT32_MAX;
-    if (mag(q->a) <= (mag(q->b) >> 12)) { /* a negligible over the current range: linear */
+    int32_t i = i0;
+    if ((an == 0) || (mag(q->a) <= (mag(q->b) >> 12))) { /* a negligible over the current range: linear */
         if (bn != 0) {
-            const int32_t r = (-kn * 65536) / bn;
-            if ((r >= r_lo) && (r <= r_hi)) {
-                best = r;
-            }
+            i = (-kn * 65536) / bn;
         }
     } else {
-        const int32_t disc = (bn * bn) - (4 * an * kn); /* |.| < 2^28 + 2^30 */
-        if (disc >= 0) {
-            const int32_t sq = (int32_t)mrs_isqrt_u32((uint32_t)disc);
-            const int32_t qq = (bn >= 0) ? (-(bn + sq) / 2) : (-(bn - sq) / 2); /* |qq| < 2^15 */
-            if (qq != 0) {
-                if (an != 0) {
-                    const int32_t r1 = (qq * 65536) / an;
-                    if ((r1 >= r_lo) && (r1 <= r_hi)) {
-                        best = r1;
-                    }
-                }
-                const int32_t r2 = (kn * 65536) / qq;
-                if ((r2 >= r_lo) && (r2 <= r_hi) && (r2 < best)) {
-                    best = r2;
-                }
-            } else {
-                best = 0;
-            }
+        const int32_t disc = (bn * bn) - (4 * an * kn); /* |.| < 2^28 + 2^30; below 0 only by truncation */
+        const int32_t sq = (disc > 0) ? (int32_t)mrs_isqrt_u32((uint32_t)disc) : 0;
+        /* qq = -(b + sgn(b) sq) / 2 without cancellation, |qq| < 2^15: the roots are qq / a, whose slope is
+         * -sgn(b) sq, and k / qq, whose slope is sgn(b) sq */
+        const bool b_pos = bn >= 0;
+        const int32_t qq = b_pos ? (-(bn + sq) / 2) : (-(bn - sq) / 2);
+        if (up != b_pos) {
+            i = (qq * 65536) / an;
+        } else if (qq != 0) {
+            i = (kn * 65536) / qq;
+        } else {
+            /* b = 0 and a double root at 0: i0 */
         }
     }
-    if (best != INT32_MAX) {
-        return polish(q, mrs_clamp_s32(best, 0, imax), f_desired, imax);
-    }
-    const int64_t f_hi = (int64_t)mrs_damper_force(q, imax) - (int64_t)f_desired;
-    const uint64_t ak = (k < 0) ? (0u - (uint64_t)k) : (uint64_t)k;
-    const uint64_t ah = (f_hi < 0) ? (0u - (uint64_t)f_hi) : (uint64_t)f_hi;
-    return (ak <= ah) ? 0 : imax;
+    return polish(q, mrs_clamp_s32(i, i0, i1), f_desired, i0, i1);
+}
+
+int32_t mrs_damper_inverse(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t f_desired)
+{
+    mrs_damper_range_t r;
+    mrs_damper_range(c, q, &r);
+    return mrs_damper_inverse_in(c, q, &r, f_desired);
 }

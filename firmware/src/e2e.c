@@ -21,10 +21,14 @@ uint8_t mrs_crc8_j1850(const uint8_t *d, size_t n, uint8_t start, uint8_t xorout
     return (uint8_t)(c ^ xorout);
 }
 
-uint8_t mrs_e2e_p01_crc(const uint8_t *frame, size_t len, uint16_t data_id)
+uint8_t mrs_e2e_p01_seed(uint16_t data_id)
 {
-    uint8_t c = crc8_step(0x00u, (uint8_t)(data_id & 0xFFu));
-    c = crc8_step(c, (uint8_t)(data_id >> 8));
+    return crc8_step(crc8_step(0x00u, (uint8_t)(data_id & 0xFFu)), (uint8_t)(data_id >> 8));
+}
+
+uint8_t mrs_e2e_p01_crc_seeded(const uint8_t *frame, size_t len, uint8_t seed)
+{
+    uint8_t c = seed;
     if (len == 8u) { /* every frame of the ECU: straight-line, the same value as the loop */
         c = crc8_step(c, frame[1]);
         c = crc8_step(c, frame[2]);
@@ -40,19 +44,29 @@ uint8_t mrs_e2e_p01_crc(const uint8_t *frame, size_t len, uint16_t data_id)
     return c;
 }
 
-void mrs_e2e_p01_protect(uint8_t *frame, size_t len, uint16_t data_id, uint8_t *counter)
+uint8_t mrs_e2e_p01_crc(const uint8_t *frame, size_t len, uint16_t data_id)
+{
+    return mrs_e2e_p01_crc_seeded(frame, len, mrs_e2e_p01_seed(data_id));
+}
+
+void mrs_e2e_p01_protect_seeded(uint8_t *frame, size_t len, uint8_t seed, uint8_t *counter)
 {
     uint8_t ctr = *counter;
     if (ctr > MRS_E2E_COUNTER_MAX) {
         ctr = 0u;
     }
     frame[1] = (uint8_t)((frame[1] & 0xF0u) | ctr);
-    frame[0] = mrs_e2e_p01_crc(frame, len, data_id);
+    frame[0] = mrs_e2e_p01_crc_seeded(frame, len, seed);
     if (ctr >= MRS_E2E_COUNTER_MAX) {
         *counter = 0u;
     } else {
         *counter = (uint8_t)(ctr + 1u);
     }
+}
+
+void mrs_e2e_p01_protect(uint8_t *frame, size_t len, uint16_t data_id, uint8_t *counter)
+{
+    mrs_e2e_p01_protect_seeded(frame, len, mrs_e2e_p01_seed(data_id), counter);
 }
 
 void mrs_e2e_rx_init(mrs_e2e_rx_t *s, uint8_t max_delta)
@@ -66,13 +80,13 @@ void mrs_e2e_rx_init(mrs_e2e_rx_t *s, uint8_t max_delta)
     s->lost = 0u;
 }
 
-mrs_e2e_status_t mrs_e2e_p01_check(mrs_e2e_rx_t *s, const uint8_t *frame, size_t len, uint16_t data_id,
-                                   bool new_data)
+mrs_e2e_status_t mrs_e2e_p01_check_seeded(mrs_e2e_rx_t *s, const uint8_t *frame, size_t len, uint8_t seed,
+                                          bool new_data)
 {
     if (!new_data) {
         return MRS_E2E_NO_NEW_DATA;
     }
-    if (frame[0] != mrs_e2e_p01_crc(frame, len, data_id)) {
+    if (frame[0] != mrs_e2e_p01_crc_seeded(frame, len, seed)) {
         return MRS_E2E_WRONG_CRC;
     }
     const uint8_t ctr = (uint8_t)(frame[1] & 0x0Fu);
@@ -84,7 +98,9 @@ mrs_e2e_status_t mrs_e2e_p01_check(mrs_e2e_rx_t *s, const uint8_t *frame, size_t
         s->last = ctr;
         return MRS_E2E_OK;
     }
-    const uint8_t delta = (uint8_t)((ctr + (MRS_E2E_COUNTER_MAX + 1u) - s->last) % (MRS_E2E_COUNTER_MAX + 1u));
+    /* (ctr - last) mod 15: both are in 0..14 */
+    const uint8_t delta = (ctr >= s->last) ? (uint8_t)(ctr - s->last)
+                                           : (uint8_t)((ctr + (MRS_E2E_COUNTER_MAX + 1u)) - s->last);
     mrs_e2e_status_t st;
     if (delta == 0u) {
         return MRS_E2E_REPEATED;
@@ -99,4 +115,10 @@ mrs_e2e_status_t mrs_e2e_p01_check(mrs_e2e_rx_t *s, const uint8_t *frame, size_t
     }
     s->last = ctr; /* resynchronise: the next consecutive frame is OK again */
     return st;
+}
+
+mrs_e2e_status_t mrs_e2e_p01_check(mrs_e2e_rx_t *s, const uint8_t *frame, size_t len, uint16_t data_id,
+                                   bool new_data)
+{
+    return mrs_e2e_p01_check_seeded(s, frame, len, mrs_e2e_p01_seed(data_id), new_data);
 }

@@ -64,6 +64,14 @@ static int int_get(const char *name, int32_t *out)
     return -1;
 }
 
+static int int_getu(const char *name, uint32_t *out)
+{
+    int32_t v = 0;
+    const int r = int_get(name, &v);
+    *out = (uint32_t)v;
+    return r;
+}
+
 /* Reads the coefficient lines; returns the file positioned after the header row. */
 static FILE *open_vectors(const char *path, int *ncols)
 {
@@ -153,7 +161,7 @@ static int run_adrc(FILE *f)
     mrs_adrc_coeffs_t c;
     if (coef_get("l1", &c.l1) || coef_get("l2", &c.l2) || coef_get("l3", &c.l3) || coef_get("f_ep", &c.f_ep) ||
         coef_get("f_xi2", &c.f_xi2) || coef_get("f_xi3", &c.f_xi3) || coef_get("force_to_u", &c.force_to_u) ||
-        int_get("f_max", &c.f_max)) {
+        int_getu("xi2_sh", &c.xi2_sh) || int_getu("xi3_sh", &c.xi3_sh) || int_get("f_max", &c.f_max)) {
         return -1;
     }
     mrs_adrc_t s;
@@ -231,6 +239,7 @@ static int fill_config(mrs_controller_cfg_t *c)
     e |= coef_get("adrc.l1", &c->adrc.l1) | coef_get("adrc.l2", &c->adrc.l2) | coef_get("adrc.l3", &c->adrc.l3);
     e |= coef_get("adrc.f_ep", &c->adrc.f_ep) | coef_get("adrc.f_xi2", &c->adrc.f_xi2);
     e |= coef_get("adrc.f_xi3", &c->adrc.f_xi3) | coef_get("adrc.force_to_u", &c->adrc.force_to_u);
+    e |= int_getu("adrc.xi2_sh", &c->adrc.xi2_sh) | int_getu("adrc.xi3_sh", &c->adrc.xi3_sh);
     e |= int_get("adrc.f_max", &c->adrc.f_max);
     e |= coef_get("pid.c_p", &c->pid.c_p) | coef_get("pid.c_i", &c->pid.c_i) | coef_get("pid.c_d", &c->pid.c_d);
     e |= coef_get("pid.c_filt", &c->pid.c_filt) | coef_get("pid.c_aw", &c->pid.c_aw) | int_get("pid.f_max", &c->pid.f_max);

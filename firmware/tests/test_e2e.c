@@ -48,6 +48,29 @@ int main(void)
     CHECK(mrs_e2e_p01_check(&rx, tx[12], 8u, 0x0110u, false) == MRS_E2E_NO_NEW_DATA);
     /* the counter wraps after 14 */
     CHECK((tx[14][1] & 0x0Fu) == 14u && (tx[15][1] & 0x0Fu) == 0u);
+    /* across the wrap: 14 -> 0 is one step, 13 -> 1 is three */
+    mrs_e2e_rx_t rw;
+    mrs_e2e_rx_init(&rw, 3u);
+    CHECK(mrs_e2e_p01_check(&rw, tx[14], 8u, 0x0110u, true) == MRS_E2E_OK);
+    CHECK(mrs_e2e_p01_check(&rw, tx[15], 8u, 0x0110u, true) == MRS_E2E_OK);
+    CHECK(mrs_e2e_p01_check(&rw, tx[13], 8u, 0x0110u, true) == MRS_E2E_WRONG_SEQUENCE); /* 0 -> 13: 13 */
+    CHECK(mrs_e2e_p01_check(&rw, tx[16], 8u, 0x0110u, true) == MRS_E2E_OK_SOME_LOST);   /* 13 -> 1: 3 */
+    CHECK(rw.lost == 2u);
+    /* the seeded calls are the Data ID calls with the Data ID's CRC precomputed */
+    const uint8_t seed = mrs_e2e_p01_seed(0x0110u);
+    uint8_t a[8] = {0u, 0u, 1u, 2u, 3u, 4u, 5u, 6u};
+    uint8_t b[8] = {0u, 0u, 1u, 2u, 3u, 4u, 5u, 6u};
+    uint8_t ca = 7u;
+    uint8_t cb = 7u;
+    mrs_e2e_p01_protect(a, 8u, 0x0110u, &ca);
+    mrs_e2e_p01_protect_seeded(b, 8u, seed, &cb);
+    CHECK(memcmp(a, b, 8) == 0 && ca == cb);
+    CHECK(mrs_e2e_p01_crc_seeded(a, 8u, seed) == mrs_e2e_p01_crc(a, 8u, 0x0110u));
+    CHECK(mrs_e2e_p01_crc_seeded(a, 5u, seed) == mrs_e2e_p01_crc(a, 5u, 0x0110u));
+    mrs_e2e_rx_t rs;
+    mrs_e2e_rx_init(&rs, 2u);
+    CHECK(mrs_e2e_p01_check_seeded(&rs, a, 8u, seed, true) == MRS_E2E_OK);
+    CHECK(mrs_e2e_p01_check_seeded(&rs, a, 8u, (uint8_t)(seed ^ 1u), true) == MRS_E2E_WRONG_CRC);
     printf("%d passed, %d failed\n", g_pass, g_fail);
     return g_fail == 0 ? 0 : 1;
 }

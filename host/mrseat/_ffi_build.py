@@ -56,9 +56,9 @@ int32_t mrs_hi_s64(int64_t x);
 /* adrc.h */
 typedef struct {
     mrs_coef_t l1; mrs_coef_t l2; mrs_coef_t l3; mrs_coef_t f_ep; mrs_coef_t f_xi2;
-    mrs_coef_t f_xi3; mrs_coef_t force_to_u; int32_t f_max;
+    mrs_coef_t f_xi3; mrs_coef_t force_to_u; uint32_t xi2_sh; uint32_t xi3_sh; int32_t f_max;
 } mrs_adrc_coeffs_t;
-typedef struct { int64_t xi1; int64_t xi2; int64_t xi3; bool started; } mrs_adrc_t;
+typedef struct { int32_t xi1; int32_t xi2; int32_t xi3; bool started; } mrs_adrc_t;
 bool mrs_adrc_coeffs_ok(const mrs_adrc_coeffs_t *c);
 void mrs_adrc_reset(mrs_adrc_t *s);
 int32_t mrs_adrc_update(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, int32_t y, int32_t r);
@@ -146,7 +146,12 @@ typedef enum { MRS_E2E_OK = 0, MRS_E2E_OK_SOME_LOST = 1, MRS_E2E_REPEATED = 2, M
                MRS_E2E_WRONG_CRC = 4, MRS_E2E_NO_NEW_DATA = 5 } mrs_e2e_status_t;
 typedef struct { uint8_t max_delta; uint8_t last; bool synced; uint16_t lost; } mrs_e2e_rx_t;
 uint8_t mrs_crc8_j1850(const uint8_t *d, size_t n, uint8_t start, uint8_t xorout);
+uint8_t mrs_e2e_p01_seed(uint16_t data_id);
 uint8_t mrs_e2e_p01_crc(const uint8_t *frame, size_t len, uint16_t data_id);
+uint8_t mrs_e2e_p01_crc_seeded(const uint8_t *frame, size_t len, uint8_t seed);
+void mrs_e2e_p01_protect_seeded(uint8_t *frame, size_t len, uint8_t seed, uint8_t *counter);
+mrs_e2e_status_t mrs_e2e_p01_check_seeded(mrs_e2e_rx_t *s, const uint8_t *frame, size_t len, uint8_t seed,
+                                          bool new_data);
 void mrs_e2e_p01_protect(uint8_t *frame, size_t len, uint16_t data_id, uint8_t *counter);
 void mrs_e2e_rx_init(mrs_e2e_rx_t *s, uint8_t max_delta);
 mrs_e2e_status_t mrs_e2e_p01_check(mrs_e2e_rx_t *s, const uint8_t *frame, size_t len, uint16_t data_id,
@@ -223,7 +228,7 @@ extern const mrs_controller_cfg_t mrs_config_default;
 
 /* port/host/batch.h */
 void mrs_adrc_run(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, const int32_t *y, const int32_t *r,
-                  const int32_t *f_applied, size_t n, int32_t *f_out, int64_t *xi_out);
+                  const int32_t *f_applied, size_t n, int32_t *f_out, int32_t *xi_out);
 void mrs_pid_run(mrs_pid_t *s, const mrs_pid_coeffs_t *c, const int32_t *y, const int32_t *f_applied,
                  size_t n, int32_t *f_out, int32_t *st_out);
 void mrs_absmotion_run(mrs_absmotion_t *s, const mrs_absmotion_coeffs_t *c, const int32_t *v_rel,

@@ -96,29 +96,56 @@ def q(value: float, frac_bits: int) -> int:
     return max(-(2**31), min(2**31 - 1, x))
 
 
+# Bounds the ADRC state formats are sized for (see adrc_state_shifts)
+ADRC_V_BOUND = 4.0  # |y'| [m/s]: the seat's absolute velocity, with margin
+ADRC_A_PLANT = 100.0  # |f| beyond the control's own b0 u [m/s^2]: ~10 g of unmodelled acceleration
+
+
+def adrc_state_shifts(b0: float, T: float, f_max: float, v_bound: float = ADRC_V_BOUND,
+                      a_plant: float = ADRC_A_PLANT) -> tuple[int, int]:
+    """The formats of the observer states xi2 = T y' and xi3 = T^2 f: (xi2_sh, xi3_sh).
+
+    xi2 is Q(-s2).(31+s2) m with the largest s2 for which T v_bound < 2**-s2, and xi3 (with U = b0 T^2
+    u) Q(-s3).(31+s3) m with the largest s3 for which T^2 a_bound < 2**-s3, where a_bound = 2 (|b0|
+    f_max / 1000 + a_plant): the total disturbance f = y'' - b0 u contains the control's own b0 u
+    whenever the applied force is not the demanded one (limiter, clipping), with a factor 2 for the
+    observer's transients. s2 <= s3 <= 30 (firmware/include/mrs/adrc.h). At 2 kHz with Table 3 this
+    gives s2 = 8 (+-3.9 mm, 4 % used on the paper's road) and s3 = 11.
+    """
+    a_bound = 2.0 * (abs(b0) * f_max / 1000.0 + a_plant)
+    s2 = max(0, min(30, math.floor(math.log2(1.0 / (T * v_bound)))))
+    s3 = max(s2, min(30, math.floor(math.log2(1.0 / (T * T * a_bound)))))
+    return s2, s3
+
+
 def adrc_coeffs(b0: float, w0: float, wc: float, T: float, zeta: float = 1.0, f_max: float = 5000.0) -> dict:
     """Coefficients of ``mrs_adrc_coeffs_t`` (see firmware/include/mrs/adrc.h).
 
     Parameters: b0 [(m/s^2)/kN], w0 and wc [rad/s], T [s], zeta [-],
-    f_max [N] the demand limit (the float law's u_max = 5 kN).
+    f_max [N] the demand limit (the float law's u_max = 5 kN). The state formats
+    come from :func:`adrc_state_shifts`; the gains that write or read xi2 and xi3
+    carry them.
     """
     if b0 == 0 or w0 <= 0 or wc <= 0 or T <= 0:
         raise DesignError("ADRC needs b0 != 0, w0 > 0, wc > 0 and T > 0")
     beta = math.exp(-w0 * T)
     bT2 = b0 * T * T  # U = b0 T^2 u, u in kN
+    s2, s3 = adrc_state_shifts(b0, T, f_max)
     # U [m] in Q0.31 -> F [N] in Q15.16: F = -1000 U / bT2
     u_to_force = -1000.0 / bT2 * 2.0 ** (FORCE_FRAC - STATE_FRAC)
     force_to_u = -bT2 / 1000.0 * 2.0 ** (STATE_FRAC - FORCE_FRAC)
     return {
         "l1": coef(1.0 - beta**3, "l1"),
-        "l2": coef(1.5 * (1.0 - beta) ** 2 * (1.0 + beta), "l2"),
-        "l3": coef((1.0 - beta) ** 3, "l3"),
+        "l2": coef(1.5 * (1.0 - beta) ** 2 * (1.0 + beta) * 2.0**s2, "l2"),
+        "l3": coef((1.0 - beta) ** 3 * 2.0**s3, "l3"),
         # the law F = f_ep ep - f_xi2 xi2 - f_xi3 xi3 (kp, kd and U -> F folded), three products summed
         # exactly and rounded once: one shift, 30-bit mantissas so that the 64-bit sum cannot wrap
         **dict(zip(("f_ep", "f_xi2", "f_xi3"),
-                   coef_group(((wc * T) ** 2 * u_to_force, 2.0 * zeta * wc * T * u_to_force, u_to_force),
-                              ("f_ep", "f_xi2", "f_xi3"), mant_bits=30))),
-        "force_to_u": coef(force_to_u, "force_to_u"),
+                   coef_group(((wc * T) ** 2 * u_to_force, 2.0 * zeta * wc * T * u_to_force * 2.0**-s2,
+                               u_to_force * 2.0**-s3), ("f_ep", "f_xi2", "f_xi3"), mant_bits=30))),
+        "force_to_u": coef(force_to_u * 2.0**s3, "force_to_u"),
+        "xi2_sh": s2,
+        "xi3_sh": s3,
         "f_max": q(f_max, FORCE_FRAC),
     }
 
@@ -166,7 +193,7 @@ def headroom_report(peaks: dict[str, tuple[int, int]]) -> list[tuple[str, int, f
     """(state, peak |value| in LSB, fraction of full scale, headroom in bits) per state.
 
     ``peaks`` maps a state name to (largest |value| on a run, full scale in
-    LSB: 2**31 for an int32 state, 2**63 for an int64 one). A state at its
+    LSB: 2**31 for an int32 state). A state at its
     limit has 0 bits of headroom and is reported as saturated.
     """
     out = []

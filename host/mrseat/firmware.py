@@ -131,19 +131,18 @@ class ADRC:
 
     @property
     def state(self) -> tuple[int, int, int]:
-        """(xi1, xi2, xi3), int64 Q0.63 m."""
+        """(xi1, xi2, xi3), int32 in their formats (Q0.31 m, then ``xi2_sh``, ``xi3_sh``: adrc.h)."""
         return (self._s.xi1, self._s.xi2, self._s.xi3)
 
     def run(self, y, f_applied=None, r=None):
-        """Batch: returns (F [n] int32 Q15.16 N, xi [n, 3] int64 Q0.63 m)."""
+        """Batch: returns (F [n] int32 Q15.16 N, xi [n, 3] int32 states in their formats)."""
         y = _i32(y, "y")
         n = len(y)
         fa = None if f_applied is None else _i32(f_applied, "f_applied", n)
         rr = None if r is None else _i32(r, "r", n)
         f = np.empty(n, np.int32)
-        xi = np.empty((n, 3), np.int64)
-        lib.mrs_adrc_run(self._s, self._c, _ptr(y), _ptr(rr), _ptr(fa), n, _ptr(f),
-                         ffi.cast("int64_t *", ffi.from_buffer(xi)))
+        xi = np.empty((n, 3), np.int32)
+        lib.mrs_adrc_run(self._s, self._c, _ptr(y), _ptr(rr), _ptr(fa), n, _ptr(f), _ptr(xi))
         return f, xi
 
 

@@ -5,7 +5,7 @@ operations in the same order, using :mod:`mrseat.fixedpoint` (which is itself
 checked against the C arithmetic bit for bit). They generate the vector files
 in ``tests/vectors/`` and serve as the executable specification of the C.
 
-- :class:`FxADRC` -- ``adrc.c``: ZOH current ESO (Q0.63 states) + PD (update / predict)
+- :class:`FxADRC` -- ``adrc.c``: ZOH current ESO (int32 states, one format each) + PD (update / predict)
 - :class:`FxAbsMotion` -- ``absmotion.c``: absolute motion from the floor accelerometer
 - :class:`FxPID` -- ``pid.c``: PID with filtered derivative and back-calculation
 
@@ -29,7 +29,7 @@ def mul2_coef(x1: int, c1: Coef, x2: int, c2: Coef) -> int:
 
 
 class FxADRC:
-    """Twin of ``adrc.c``: observer states int64 Q0.63 m, control law on Q0.31 views."""
+    """Twin of ``adrc.c``: int32 states, xi1 Q0.31 m, xi2 and xi3 in the formats of ``xi2_sh``, ``xi3_sh``."""
 
     def __init__(self, c: dict):
         self.c = c
@@ -39,31 +39,28 @@ class FxADRC:
         self.xi1 = self.xi2 = self.xi3 = 0
         self.started = False
 
-    @staticmethod
-    def _gain(e: int, l: Coef) -> int:
-        return fx.scale_s64(e * l.m, l.sh - 32)
-
     def update(self, y: int, r: int = 0) -> int:
         c = self.c
-        y63 = y << 32
         if not self.started:
-            self.xi1, self.xi2, self.xi3 = y63, 0, 0
+            self.xi1, self.xi2, self.xi3 = y, 0, 0
             self.started = True
-        e = fx.hi_s64(fx.sub_sat_s64(y63, self.xi1))
-        self.xi1 = fx.add_sat_s64(self.xi1, self._gain(e, c["l1"]))
-        self.xi2 = fx.add_sat_s64(self.xi2, self._gain(e, c["l2"]))
-        self.xi3 = fx.add_sat_s64(self.xi3, self._gain(e, c["l3"]))
-        ep = fx.sub_sat_s32(r, fx.hi_s64(self.xi1))
+        e = fx.sub_sat_s32(y, self.xi1)
+        self.xi1 = fx.add_sat_s32(self.xi1, mul_coef(e, c["l1"]))
+        self.xi2 = fx.add_sat_s32(self.xi2, mul_coef(e, c["l2"]))
+        self.xi3 = fx.add_sat_s32(self.xi3, mul_coef(e, c["l3"]))
+        ep = fx.sub_sat_s32(r, self.xi1)
         fe, f2, f3 = c["f_ep"], c["f_xi2"], c["f_xi3"]
-        p = ep * fe.m - fx.hi_s64(self.xi2) * f2.m - fx.hi_s64(self.xi3) * f3.m
+        p = ep * fe.m - self.xi2 * f2.m - self.xi3 * f3.m
         f = fx.sat_s32(fx.rshift_round_s64(p, fe.sh))
         return fx.clamp_s32(f, -c["f_max"], c["f_max"])
 
     def predict(self, f_applied: int) -> None:
-        u63 = mul_coef(f_applied, self.c["force_to_u"]) << 32
-        w = fx.add_sat_s64(self.xi3, u63)
-        self.xi1 = fx.add_sat_s64(fx.add_sat_s64(self.xi1, self.xi2), fx.half_round_s64(w))
-        self.xi2 = fx.add_sat_s64(self.xi2, w)
+        c = self.c
+        w = fx.add_sat_s32(self.xi3, mul_coef(f_applied, c["force_to_u"]))
+        d = c["xi3_sh"] - c["xi2_sh"]
+        v = fx.add_sat_s32(self.xi2, fx.shr_round_s32(w, d + 1))
+        self.xi1 = fx.add_sat_s32(self.xi1, fx.shr_round_s32(v, c["xi2_sh"]))
+        self.xi2 = fx.add_sat_s32(self.xi2, fx.shr_round_s32(w, d))
 
 
 class FxAbsMotion:
@@ -271,58 +268,51 @@ def damper_limit(c: dict, q, v: int, f_demand: int) -> int:
     return damper_clip(damper_range(c, q), v, f_demand)
 
 
-def damper_inverse_in(c: dict, q, rg, f_desired: int) -> int:
-    """mrs_damper_inverse_in: a force at an end of the range is reached at that end's current."""
-    if f_desired == rg[0]:
-        return rg[2]
-    if f_desired == rg[1]:
-        return rg[3]
-    return damper_inverse(c, q, f_desired)
-
-
-def _polish(q, i: int, f: int, imax: int) -> int:
-    a, b, _ = q
-    e = fx.sub_sat_s32(damper_force(q, i), f)
-    d = fx.add_sat_s32(fx.mul_shift_s32(a, i, 15), b)
+def _polish(q, i: int, f: int, i0: int, i1: int) -> int:
+    a, b, k = q
+    u = fx.mul_shift_s32(a, i, 16)
+    t = fx.add_sat_s32(u, b)
+    e = fx.sub_sat_s32(fx.add_sat_s32(fx.mul_shift_s32(t, i, 16), k), f)
+    d = fx.add_sat_s32(fx.add_sat_s32(u, u), b)
     if e == 0 or abs(e) >= (1 << 22) or abs(d) < 65536 or abs(a) * abs(e) >= d * d:
         return i
-    return fx.clamp_s32(i - cdiv(e * 256, cdiv(d, 256)), 0, imax)
+    return fx.clamp_s32(i - cdiv(e * 256, cdiv(d, 256)), i0, i1)
+
+
+def damper_inverse_in(c: dict, q, rg, f_desired: int) -> int:
+    """mrs_damper_inverse_in: a force at or beyond an end of the range gets that end's current; one inside
+    is solved on the monotone stretch between the two ends' currents (the root whose slope has its sign)."""
+    import math
+
+    lo, hi, i_lo, i_hi = rg
+    if f_desired <= lo:
+        return i_lo
+    if f_desired >= hi:
+        return i_hi
+    up = i_hi > i_lo
+    i0, i1 = (i_lo, i_hi) if up else (i_hi, i_lo)
+    a, b, qc = q
+    k = qc - f_desired
+    s = _norm_shift(abs(a) | abs(b) | abs(k))
+    an, bn, kn = a >> s, b >> s, k >> s
+    i = i0
+    if an == 0 or abs(a) <= abs(b) >> 12:
+        if bn != 0:
+            i = cdiv(-kn * 65536, bn)
+    else:
+        disc = bn * bn - 4 * an * kn
+        sq = math.isqrt(disc) if disc > 0 else 0
+        qq = cdiv(-(bn + sq), 2) if bn >= 0 else cdiv(-(bn - sq), 2)
+        if up != (bn >= 0):
+            i = cdiv(qq * 65536, an)
+        elif qq != 0:
+            i = cdiv(kn * 65536, qq)
+    return _polish(q, fx.clamp_s32(i, i0, i1), f_desired, i0, i1)
 
 
 def damper_inverse(c: dict, q, f_desired: int) -> int:
-    import math
-
-    a, b, qc = q
-    k = qc - f_desired
-    imax = c["i_max"]
-    s = _norm_shift(abs(a) | abs(b) | abs(k))
-    an, bn, kn = a >> s, b >> s, k >> s
-    r_lo, r_hi = -(imax >> 6), imax + (imax >> 6)  # roots a little outside count, clamped then polished
-    best = None
-    if abs(a) <= abs(b) >> 12:
-        if bn != 0:
-            r = cdiv(-kn * 65536, bn)
-            if r_lo <= r <= r_hi:
-                best = r
-    else:
-        disc = bn * bn - 4 * an * kn
-        if disc >= 0:
-            sq = math.isqrt(disc)
-            qq = cdiv(-(bn + sq), 2) if bn >= 0 else cdiv(-(bn - sq), 2)
-            if qq != 0:
-                if an != 0:
-                    r1 = cdiv(qq * 65536, an)
-                    if r_lo <= r1 <= r_hi:
-                        best = r1
-                r2 = cdiv(kn * 65536, qq)
-                if r_lo <= r2 <= r_hi and (best is None or r2 < best):
-                    best = r2
-            else:
-                best = 0
-    if best is not None:
-        return _polish(q, fx.clamp_s32(best, 0, imax), f_desired, imax)
-    f_hi = damper_force(q, imax) - f_desired
-    return 0 if abs(k) <= abs(f_hi) else imax
+    """mrs_damper_inverse: the range, then :func:`damper_inverse_in`."""
+    return damper_inverse_in(c, q, damper_range(c, q), f_desired)
 
 
 # -- supervisor (supervisor.c) ----------------------------------------------------------

@@ -13,7 +13,9 @@
  * mrs_damper_motion() forms (a, b, c); the envelope is F over I in [0, I_max]
  * (its ends and, inside, the vertex); the limiter makes a demand dissipative
  * (F v > 0, else 0) and clips it to the envelope; the analytic inverse solves
- * F(I) = F_desired for the smallest root in range, else the nearer end.
+ * F(I) = F_desired on the monotone stretch between the currents of the range's
+ * two ends (an end of [0, I_max] and the other end or the vertex), where F_desired
+ * is reached once; a force at or beyond an end gets that end's current.
  *
  * Scaling and overflow: x Q7.24 m, v Q11.20 m/s, zeta Q2.30, forces and
  * a, b, c Q15.16 (N, N/A, N/A^2), currents Q15.16 A. a, b, c are clamped to
@@ -22,10 +24,12 @@
  * inverse first shift a, b (and k = c - F_desired) right by a common amount so
  * that the largest keeps 14 significant bits; then b^2 - 4ak, the quotients
  * (C integer division, truncation toward zero) and the root (mrs_isqrt_u32, exact
- * floor) fit int32. The inverse's root then gets one Newton step on the unshifted
- * quadratic, I -= (F(I) - F_desired) / F'(I), kept only if it brings F(I) closer
- * to F_desired: the closed form gives ~14 bits, the step the rest (below 0.01 N of
- * force error against the float model, tests/test_fw_controller.py).
+ * floor) fit int32; of the two roots it takes the one whose slope 2 a I + b has the
+ * stretch's sign (one division). The root then gets one Newton step on the unshifted
+ * quadratic, I -= (F(I) - F_desired) / F'(I), taken only where it brings F(I) closer
+ * to F_desired, and stays on the stretch: the closed form gives ~14 bits, the step
+ * the rest (below 0.2 N of force error against the float model on 20 000 random
+ * motions, 0.01 N typical, tests/test_fw_controller.py).
  * Shifting a negative value right rounds toward -infinity (fixed.h).
  */
 #ifndef MRS_DAMPER_H
@@ -84,8 +88,9 @@ void mrs_damper_range(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, 
 int32_t mrs_damper_clip(const mrs_damper_range_t *r, int32_t v, int32_t f_demand);
 
 /**
- * The inverse with the range known: a force at an end of the range (the limiter clipped) is reached at
- * that end's current, exactly; any other goes to mrs_damper_inverse. The controller's path.
+ * The inverse with the range known (the controller's path): a force at or beyond an end of the range (the
+ * limiter clipped) gets that end's current, exactly; one inside is solved on the monotone stretch between
+ * the two ends' currents. Q15.16 A in [0, i_max].
  */
 int32_t mrs_damper_inverse_in(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, const mrs_damper_range_t *r,
                               int32_t f_desired);
@@ -96,7 +101,10 @@ void mrs_damper_envelope(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *
 /** Semi-active limiter: the achievable, dissipative force nearest to the demand (Q15.16 N). */
 int32_t mrs_damper_limit(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t v, int32_t f_demand);
 
-/** Analytic inverse: the current (Q15.16 A, in [0, i_max]) that makes F(I) = f_desired. */
+/**
+ * Analytic inverse: the current (Q15.16 A, in [0, i_max]) that makes F(I) = f_desired, or for a force
+ * outside the range the current of the nearer end (mrs_damper_range, then mrs_damper_inverse_in).
+ */
 int32_t mrs_damper_inverse(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t f_desired);
 
 #ifdef __cplusplus

@@ -45,17 +45,34 @@ typedef struct {
 /** CRC-8 SAE J1850 over n bytes with the given start value and final XOR. */
 uint8_t mrs_crc8_j1850(const uint8_t *d, size_t n, uint8_t start, uint8_t xorout);
 
+/**
+ * The Profile 1 CRC over data_id's low and high byte: the start of every frame's CRC for that Data ID.
+ * The *_seeded calls take it instead of the Data ID (hil/mrseat.dbc's IDs have theirs generated as
+ * MRS_FRAME_<F>_E2E_SEED), which saves two table look-ups per frame.
+ */
+uint8_t mrs_e2e_p01_seed(uint16_t data_id);
+
 /** The Profile 1 CRC of a frame of len (2..8) bytes for data_id. */
 uint8_t mrs_e2e_p01_crc(const uint8_t *frame, size_t len, uint16_t data_id);
 
+/** mrs_e2e_p01_crc with the Data ID's seed (mrs_e2e_p01_seed). */
+uint8_t mrs_e2e_p01_crc_seeded(const uint8_t *frame, size_t len, uint8_t seed);
+
 /** Write *counter into the frame, then its CRC; advance *counter (0..14, wrapping). */
 void mrs_e2e_p01_protect(uint8_t *frame, size_t len, uint16_t data_id, uint8_t *counter);
+
+/** mrs_e2e_p01_protect with the Data ID's seed. */
+void mrs_e2e_p01_protect_seeded(uint8_t *frame, size_t len, uint8_t seed, uint8_t *counter);
 
 void mrs_e2e_rx_init(mrs_e2e_rx_t *s, uint8_t max_delta);
 
 /** Check a received frame (new_data false: none arrived this period). */
 mrs_e2e_status_t mrs_e2e_p01_check(mrs_e2e_rx_t *s, const uint8_t *frame, size_t len, uint16_t data_id,
                                    bool new_data);
+
+/** mrs_e2e_p01_check with the Data ID's seed. */
+mrs_e2e_status_t mrs_e2e_p01_check_seeded(mrs_e2e_rx_t *s, const uint8_t *frame, size_t len, uint8_t seed,
+                                          bool new_data);
 
 #ifdef __cplusplus
 }

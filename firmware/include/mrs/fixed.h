@@ -133,13 +133,32 @@ static inline int64_t mrs_rshift_round_s64(int64_t x, uint32_t shift)
 }
 
 /**
+ * sat32(round(p 2^-sh)) for 1 <= sh <= 31 and |p| < 2^63 - 2^31, on the two words of p:
+ * q = p + 2^(sh-1); q >> sh fits 32 bits iff hi(q) >> (sh - 1) is 0 or -1, else it saturates to q's sign.
+ */
+static inline int32_t mrs_round_sat_s32_lt32(int64_t p, uint32_t sh)
+{
+    const int64_t q = p + (int64_t)((int32_t)1 << (sh - 1u));
+    const int32_t qh = (int32_t)(q >> 32);
+    const int32_t top = qh >> (sh - 1u);
+    if (((uint32_t)top + 1u) > 1u) { /* top is neither 0 nor -1 */
+        return (top < 0) ? INT32_MIN : INT32_MAX;
+    }
+    return (int32_t)(((uint32_t)q >> sh) | ((uint32_t)qh << (32u - sh)));
+}
+
+/**
  * (a * b) >> shift with round-to-nearest and saturation to int32_t.
  * With a in Qm and b in Qn the result is in Q(m + n - shift).
  * @param shift 0..62
  */
 static inline int32_t mrs_mul_shift_s32(int32_t a, int32_t b, uint32_t shift)
 {
-    return mrs_sat_s32(mrs_rshift_round_s64((int64_t)a * (int64_t)b, shift));
+    const int64_t p = (int64_t)a * (int64_t)b;
+    if ((shift >= 1u) && (shift <= 31u)) {
+        return mrs_round_sat_s32_lt32(p, shift); /* the same value, on the product's words */
+    }
+    return mrs_sat_s32(mrs_rshift_round_s64(p, shift));
 }
 
 /** Q31 x Q31 -> Q31, rounded, saturated ((-1) * (-1) gives 1 - 2^-31). */
@@ -167,10 +186,16 @@ static inline int32_t mrs_shl_sat_s32(int32_t a, uint32_t shift)
     return (int32_t)((uint32_t)a << shift);
 }
 
-/** a >> shift (0..31) with round-to-nearest, ties toward +infinity. */
+/**
+ * a >> shift (0..31) with round-to-nearest, ties toward +infinity: floor(a 2^-s) plus the bit below
+ * the cut, which is floor((a + 2^(s-1)) 2^-s) without forming the sum; never overflows.
+ */
 static inline int32_t mrs_shr_round_s32(int32_t a, uint32_t shift)
 {
-    return mrs_sat_s32(mrs_rshift_round_s64((int64_t)a, shift));
+    if (shift == 0u) {
+        return a;
+    }
+    return (a >> shift) + ((a >> (shift - 1u)) & 1);
 }
 
 /** Clamp x to [lo, hi]; requires lo <= hi. */
@@ -228,21 +253,6 @@ typedef struct {
     int32_t m;   /**< mantissa, |m| < 2^31 */
     uint32_t sh; /**< right shift, 0..62 */
 } mrs_coef_t;
-
-/**
- * sat32(round(p 2^-sh)) for 1 <= sh <= 31 and |p| < 2^63 - 2^31, on the two words of p:
- * q = p + 2^(sh-1); q >> sh fits 32 bits iff hi(q) >> (sh - 1) is 0 or -1, else it saturates to q's sign.
- */
-static inline int32_t mrs_round_sat_s32_lt32(int64_t p, uint32_t sh)
-{
-    const int64_t q = p + (int64_t)((int32_t)1 << (sh - 1u));
-    const int32_t qh = (int32_t)(q >> 32);
-    const int32_t top = qh >> (sh - 1u);
-    if (((uint32_t)top + 1u) > 1u) { /* top is neither 0 nor -1 */
-        return (top < 0) ? INT32_MIN : INT32_MAX;
-    }
-    return (int32_t)(((uint32_t)q >> sh) | ((uint32_t)qh << (32u - sh)));
-}
 
 /**
  * x * c with c = m 2^-sh: 32x32->64 product, round to nearest, saturate.

@@ -5,7 +5,7 @@
 #include "batch.h"
 
 void mrs_adrc_run(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, const int32_t *y, const int32_t *r,
-                  const int32_t *f_applied, size_t n, int32_t *f_out, int64_t *xi_out)
+                  const int32_t *f_applied, size_t n, int32_t *f_out, int32_t *xi_out)
 {
     for (size_t k = 0; k < n; k++) {
         const int32_t f = mrs_adrc_update(s, c, y[k], (r != NULL) ? r[k] : 0);

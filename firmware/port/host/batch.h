@@ -5,7 +5,8 @@
  * Used by the Python binding and the C test program so that an open-loop
  * sequence costs one call, not one per sample. Each call does exactly what a
  * loop of the block's own update/predict calls does; output pointers may be
- * NULL where a trace is not wanted. ADRC states are traced as int64 (Q0.63 m).
+ * NULL where a trace is not wanted. ADRC states are traced as int32, each in
+ * its own format (adrc.h).
  */
 #ifndef MRS_PORT_HOST_BATCH_H
 #define MRS_PORT_HOST_BATCH_H
@@ -28,7 +29,7 @@ extern "C" {
  * sample (xi1, xi2, xi3 after predict) when not NULL.
  */
 void mrs_adrc_run(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, const int32_t *y, const int32_t *r,
-                  const int32_t *f_applied, size_t n, int32_t *f_out, int64_t *xi_out);
+                  const int32_t *f_applied, size_t n, int32_t *f_out, int32_t *xi_out);
 
 /** PID over n samples; st_out holds (f_i, dq) after commit when not NULL. */
 void mrs_pid_run(mrs_pid_t *s, const mrs_pid_coeffs_t *c, const int32_t *y, const int32_t *f_applied,

@@ -50,8 +50,8 @@ def run_design(a) -> int:
 class _PeakTracker:
     """Wraps a FirmwareController and records the peak of every C state after each step."""
 
-    FIELDS = (("adrc.xi1", "adrc", "xi1", 2**63), ("adrc.xi2", "adrc", "xi2", 2**63),
-              ("adrc.xi3", "adrc", "xi3", 2**63), ("pid.f_i", "pid", "f_i", 2**31),
+    FIELDS = (("adrc.xi1", "adrc", "xi1", 2**31), ("adrc.xi2", "adrc", "xi2", 2**31),
+              ("adrc.xi3", "adrc", "xi3", 2**31), ("pid.f_i", "pid", "f_i", 2**31),
               ("pid.dq", "pid", "dq", 2**31), ("est.v0", "est", "v0", 2**31), ("est.vs", "est", "vs", 2**31),
               ("est.zs", "est", "zs", 2**31), ("hyst.zeta", "hyst", "zeta", 2**31))
 
