@@ -128,6 +128,13 @@ def test_bad_configuration_is_refused():
         coefdesign.controller_config("adrc", DP, T, i_failsafe=3.0)
     with pytest.raises(coefdesign.DesignError, match="n = 1"):
         coefdesign.controller_config("adrc", DP.with_(n=2.0), T)
+    # rho = (gamma + beta) / (gamma - beta) is Q2.30: 2 or more is refused, not clamped
+    with pytest.raises(coefdesign.DesignError, match="gamma > 3 beta"):
+        coefdesign.controller_config("adrc", DP.with_(beta=DP.gamma / 2), T)
+    cfg = coefdesign.controller_config("adrc", DP, T)
+    cfg["hyst"]["rho"] = 0
+    with pytest.raises(firmware.FirmwareError, match="configuration is invalid"):
+        firmware.Controller(cfg)
 
 
 def test_exp_and_log_tables_accuracy():

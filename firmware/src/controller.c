@@ -14,7 +14,7 @@ static bool config_ok(const mrs_controller_cfg_t *cfg)
     const bool lim_ok = (cfg->sup.i_max > 0) && (cfg->sup.i_failsafe >= 0) &&
                         (cfg->sup.i_failsafe <= cfg->sup.i_max) && (cfg->sup.slew > 0) &&
                         (cfg->damper.i_max == cfg->sup.i_max) && (cfg->sup.v_max >= 0) && (cfg->sup.a_max >= 0) &&
-                        (cfg->sup.f_max >= 0) && (cfg->sup.dx_max >= 0) && mrs_damper_coeffs_ok(&cfg->damper) &&
+                        (cfg->sup.f_max >= 0) && (cfg->sup.dx_max >= 0) && (cfg->hyst.rho > 0) && mrs_damper_coeffs_ok(&cfg->damper) &&
                         ((cfg->law != MRS_LAW_ADRC) || mrs_adrc_coeffs_ok(&cfg->adrc)) &&
                         mrs_absmotion_coeffs_ok(&cfg->est);
     return law_ok && inv_ok && lim_ok;

@@ -46,10 +46,10 @@ static uint32_t norm_shift(uint32_t m)
     return (bits > MRS_NORM_BITS) ? (bits - MRS_NORM_BITS) : 0u;
 }
 
-/* |v| for |v| < 2^32. */
-static uint32_t mag(int64_t v)
+/* |v| (2^31 for INT32_MIN). */
+static uint32_t mag(int32_t v)
 {
-    return (uint32_t)((v < 0) ? -v : v);
+    return (v < 0) ? (0u - (uint32_t)v) : (uint32_t)v;
 }
 
 void mrs_damper_range(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, mrs_damper_range_t *r)
@@ -140,12 +140,13 @@ int32_t mrs_damper_inverse_in(const mrs_damper_coeffs_t *c, const mrs_damper_qua
     const bool up = r->i_hi > r->i_lo;
     const int32_t i0 = up ? r->i_lo : r->i_hi;
     const int32_t i1 = up ? r->i_hi : r->i_lo;
-    const int64_t k = (int64_t)q->c - (int64_t)f_desired; /* |k| < 2^32 */
+    /* c and f are both in [lo, hi]: k saturates only where the range spans 32 kN */
+    const int32_t k = mrs_sub_sat_s32(q->c, f_desired);
     /* a, b, k normalised to 14 bits: the discriminant and the quotients fit 32 bits */
     const uint32_t s = norm_shift(mag(q->a) | mag(q->b) | mag(k));
     const int32_t an = q->a >> s;
     const int32_t bn = q->b >> s;
-    const int32_t kn = (int32_t)(k >> s);
+    const int32_t kn = k >> s;
     int32_t i = i0;
     if ((an == 0) || (mag(q->a) <= (mag(q->b) >> 12))) { /* a negligible over the current range: linear */
         if (bn != 0) {

@@ -15,17 +15,27 @@ void mrs_hyst_reset(mrs_hyst_t *s)
     s->started = false;
 }
 
-/* target + (zeta - target) * e, e in Q2.30 */
-static int32_t relax(int32_t zeta, int32_t target, int32_t e)
+/*
+ * target + (zeta - target) e (e in Q2.30, rounded to nearest, ties toward +infinity) for the branch
+ * against zeta: target = +rho moving up with zeta < 0, -rho moving down with zeta > 0. On magnitudes:
+ * X = rho + |zeta| < 3 2^30 (rho < 2, coefdesign) and X e < 2^62 in uint64; the result lies between
+ * zeta and target. Moving up it is rho - ceil(X e 2^-30 - 1/2), the same value as the signed rounding
+ * of -X e. Saturating nothing, the same value as the 64-bit signed form in the twin (fxcontrol._relax).
+ */
+static int32_t relax_against(int32_t zeta, bool up, int32_t rho, int32_t e)
 {
-    const int64_t d = (int64_t)zeta - (int64_t)target;
-    return mrs_sat_s32((int64_t)target + mrs_rshift_round_s64(d * (int64_t)e, 30u));
+    const uint32_t az = (zeta < 0) ? (0u - (uint32_t)zeta) : (uint32_t)zeta;
+    const uint64_t p = (uint64_t)((uint32_t)rho + az) * (uint64_t)(uint32_t)e;
+    if (up) {
+        return rho - (int32_t)(uint32_t)((p + (((uint64_t)1 << 29) - 1u)) >> 30);
+    }
+    return (int32_t)(uint32_t)((p + ((uint64_t)1 << 29)) >> 30) - rho;
 }
 
 /*
- * relax() toward s1 = +-1 from zeta on s1's side (or 0): |zeta| <= 1 always (every branch keeps it in
+ * target + (zeta - target) e toward s1 = +-1 from zeta on s1's side (or 0): |zeta| <= 1 always (every branch keeps it in
  * [-1, 1]) and e in [0, 1], so zeta - s1, the product's rounded value and the result all lie in
- * [-2^30, 2^30]: the same value as relax() without its 64-bit difference and saturation.
+ * [-2^30, 2^30]: the same value as the twin's 64-bit, saturating form.
  */
 static int32_t relax_with(int32_t zeta, int32_t s1, int32_t e)
 {
@@ -59,7 +69,7 @@ int32_t mrs_hyst_update(mrs_hyst_t *s, const mrs_hyst_coeffs_t *c, int32_t x)
     const int32_t l24 = mrs_shr_round_s32(mrs_log1p_q30(t), 6u); /* Q7.24, as the exponent */
     const int32_t xa = mrs_mul_coef(u, c->k_against);
     if (xa < l24) {
-        s->zeta = relax(z, up ? c->rho : -c->rho, mrs_exp_neg_q30(xa)); /* still on the old side of zero */
+        s->zeta = relax_against(z, up, c->rho, mrs_exp_neg_q30(xa)); /* still on the old side of zero */
         return s->zeta;
     }
     /* crossed zero after u0: the rest on the other branch, k_with (u - u0) = rho (k_against u - ln(..)) */

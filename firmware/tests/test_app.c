@@ -26,6 +26,7 @@ int main(void)
     cfg.inverse = MRS_INVERSE_ANALYTIC;
     cfg.passive_current = 65536; /* 1 A */
     cfg.damper.i_max = 98304;    /* 1.5 A */
+    cfg.hyst.rho = 1 << 30;      /* the observer runs in every law: rho = 1 */
     cfg.sup.x_min = -(1 << 24) / 10;
     cfg.sup.x_max = (1 << 24) / 10;
     cfg.sup.v_max = 10 << 20;

@@ -247,6 +247,9 @@ def hysteresis_coeffs(p) -> dict:
     k_with = (p.gamma + p.beta) * 1000.0  # 1/m
     k_against = (p.gamma - p.beta) * 1000.0
     rho = k_with / k_against
+    if not rho < 2.0:
+        raise DesignError(f"the firmware hysteresis observer needs (gamma + beta) / (gamma - beta) < 2 "
+                          f"(Q2.30), i.e. gamma > 3 beta; this damper has {rho:.3f}")
     return {
         "k_with": coef(k_with, "k_with"),
         "k_against": coef(k_against, "k_against"),

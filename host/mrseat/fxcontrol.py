@@ -292,7 +292,7 @@ def damper_inverse_in(c: dict, q, rg, f_desired: int) -> int:
     up = i_hi > i_lo
     i0, i1 = (i_lo, i_hi) if up else (i_hi, i_lo)
     a, b, qc = q
-    k = qc - f_desired
+    k = fx.sub_sat_s32(qc, f_desired)  # c and f are both in [lo, hi]
     s = _norm_shift(abs(a) | abs(b) | abs(k))
     an, bn, kn = a >> s, b >> s, k >> s
     i = i0

@@ -260,24 +260,33 @@ typedef struct {
  * 32-bit words so that a 32-bit core needs no 64-bit shift by a variable count:
  * - sh >= 32: round(p 2^-sh) = (hi + 2^(sh-33)) >> (sh - 32), or hi + (lo >> 31) for sh = 32, as the low
  *   word cannot carry into the rounded result; |hi| <= 2^30, so nothing overflows and nothing saturates;
- * - 1 <= sh <= 31: q = p + 2^(sh-1) (|p| <= 2^62: no overflow); q >> sh fits 32 bits iff
+ * - 1 <= sh <= 31 and x 2^(32-sh) fits int32 (|x| < 2^(sh-1), the usual case): x m 2^-sh is the same
+ *   rational as (x 2^(32-sh)) m 2^-32, so the result is that product's high word rounded by the low
+ *   word's top bit; |result| <= 2^30, nothing saturates;
+ * - 1 <= sh <= 31 otherwise: q = p + 2^(sh-1) (|p| <= 2^62: no overflow); q >> sh fits 32 bits iff
  *   hi(q) >> (sh - 1) is 0 or -1, else it saturates to the sign of q.
  */
 static inline int32_t mrs_mul_coef(int32_t x, mrs_coef_t c)
 {
-    const int64_t p = (int64_t)x * (int64_t)c.m;
-    if (c.sh >= 32u) {
-        const int32_t hi = (int32_t)(p >> 32);
-        const uint32_t t = c.sh - 32u;
-        if (t == 0u) {
-            return hi + (int32_t)((uint32_t)p >> 31);
+    if ((c.sh - 1u) < 31u) {
+        const uint32_t k = 32u - c.sh;
+        const int32_t xs = (int32_t)((uint32_t)x << k);
+        if ((xs >> k) == x) {
+            const int64_t ps = (int64_t)xs * (int64_t)c.m;
+            return (int32_t)(ps >> 32) + (int32_t)((uint32_t)ps >> 31);
         }
-        return (hi + ((int32_t)1 << (t - 1u))) >> t;
+        return mrs_round_sat_s32_lt32((int64_t)x * (int64_t)c.m, c.sh);
     }
+    const int64_t p = (int64_t)x * (int64_t)c.m;
     if (c.sh == 0u) {
         return mrs_sat_s32(p);
     }
-    return mrs_round_sat_s32_lt32(p, c.sh);
+    const int32_t hi = (int32_t)(p >> 32);
+    const uint32_t t = c.sh - 32u;
+    if (t == 0u) {
+        return hi + (int32_t)((uint32_t)p >> 31);
+    }
+    return (hi + ((int32_t)1 << (t - 1u))) >> t;
 }
 
 /**

@@ -37,7 +37,7 @@ extern "C" {
 typedef struct {
     mrs_coef_t k_with;    /**< (gamma + beta) [1/m]: Q7.24 m -> Q7.24 exponent */
     mrs_coef_t k_against; /**< (gamma - beta) [1/m]: Q7.24 m -> Q7.24 exponent */
-    int32_t rho;          /**< k_with / k_against, Q2.30 */
+    int32_t rho;          /**< k_with / k_against, Q2.30, in (0, 2) */
     mrs_coef_t inv_rho;   /**< 1 / rho [-] */
 } mrs_hyst_coeffs_t;
 
