@@ -65,7 +65,7 @@ int32_t mrs_hyst_update(mrs_hyst_t *s, const mrs_hyst_coeffs_t *c, int32_t x)
     }
     /* moving against zeta: zeta reaches zero where k_against u0 = ln(1 + |zeta| / rho) */
     const int32_t az = (z > 0) ? z : mrs_neg_sat_s32(z);
-    const int32_t t = mrs_clamp_s32(mrs_mul_coef(az, c->inv_rho), 0, MRS_ONE_Q30);
+    const int32_t t = mrs_mul_coef(az, c->inv_rho); /* mrs_log1p_q30 takes t <= 0 as 0, t >= 1 as 1 */
     const int32_t l24 = mrs_shr_round_s32(mrs_log1p_q30(t), 6u); /* Q7.24, as the exponent */
     const int32_t xa = mrs_mul_coef(u, c->k_against);
     if (xa < l24) {

@@ -193,7 +193,7 @@ class FxHyst:
             self.zeta = _relax(z, sgn_one, exp_neg_q30(mul_coef(u, c["k_with"])))
             return self.zeta
         az = z if z > 0 else fx.neg_sat_s32(z)
-        t = fx.clamp_s32(mul_coef(az, c["inv_rho"]), 0, ONE_Q30)
+        t = mul_coef(az, c["inv_rho"])  # log1p_q30 takes t <= 0 as 0, t >= 1 as 1
         l24 = fx.shr_round_s32(log1p_q30(t), 6)
         xa = mul_coef(u, c["k_against"])
         if xa < l24:
