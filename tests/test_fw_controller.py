@@ -173,9 +173,9 @@ def test_hysteresis_observer_fixed_matches_float():
 def test_limiter_and_inverse_fixed_match_float():
     """Envelope and inverse against the float model on 20 000 random motions and forces in the envelope.
 
-    The inverse is compared by the force its current makes: near the vertex (dF/dI ~ 0) the current is
-    ill-conditioned, and there the 14-bit closed form and one Newton step leave up to ~0.12 N (a 1e-4
-    part of the force); elsewhere a few mN. (The inverse before the bracketed solve sometimes took a
+    The inverse is compared by the force its current makes (near the vertex, dF/dI ~ 0, the current
+    itself is ill-conditioned): the 20-bit closed form leaves 0.04 N at most, 0.007 N typically (half
+    a Q15.16 current LSB times dF/dI). (The inverse before the bracketed solve sometimes took a
     spurious root at the edge of [0, i_max], 2 N off: this many samples shows that.)
     """
     c = coefdesign.damper_coeffs(DP)
@@ -201,7 +201,7 @@ def test_limiter_and_inverse_fixed_match_float():
         errs.append(abs(DP.force(X, V, z, i_fx) - DP.force(X, V, z, i_fl)))
     errs = np.array(errs)
     assert worst_f < 0.05  # N
-    assert errs.max() < 0.15 and np.quantile(errs, 0.99) < 0.03 and np.median(errs) < 0.01, \
+    assert errs.max() < 0.06 and np.quantile(errs, 0.99) < 0.04 and np.median(errs) < 0.01, \
         (errs.max(), np.quantile(errs, 0.99), np.median(errs))
 
 
@@ -236,7 +236,8 @@ def test_cli_design_and_headroom():
        f=st.integers(-(2**31), 2**31 - 1))
 @settings(max_examples=400, deadline=None)
 def test_range_and_inverse_match_the_python_twin(q, f):
-    """damper.c's range, limiter and inverse (32-bit, normalised, Newton step) equal fxcontrol's on any quadratic."""
+    """damper.c's range, limiter and inverse (normalised closed forms, exact divisions) equal fxcontrol's on any
+    quadratic."""
     c = coefdesign.damper_coeffs(DP)
     cc = firmware._fill(firmware.ffi.new("mrs_damper_coeffs_t *"), c)
     qq = firmware.ffi.new("mrs_damper_quad_t *", q)

@@ -97,7 +97,7 @@ def test_map_parser_splits_the_unity_object(tmp_path):
     m.write_text("Linker script and memory map\n"
                  f" .text.mrs_adrc_update\n                0x00000100      0x120 {obj}\n"
                  f" .text.mrs_hyst_update.part.0\n                0x00000220       0x80 {obj}\n"
-                 f" .text.polish    0x000002a0       0x40 {obj}\n"
+                 f" .text.div_q16   0x000002a0       0x40 {obj}\n"
                  f" .rodata.mrs_tab_crc8_j1850\n                0x00000300      0x100 {obj}\n"
                  f" .rodata.str1.1  0x00000400        0x6 {obj}\n"
                  f" .bss.g_nothing  0x20000000        0x4 {obj}\n")

@@ -104,25 +104,25 @@ int32_t mrs_damper_limit(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *
     return mrs_damper_clip(&r, v, f_demand);
 }
 
+/* Significant bits the inverse keeps of the largest of a, b and k = c - f. */
+#define MRS_INV_BITS 20u
+
 /*
- * One Newton step on the full-precision quadratic: I -= e / F'(I), e = F(I) - f, F'(I) = 2 a I + b (from
- * Horner's a I). On a quadratic it leaves the residual a delta^2 (delta = e / F'), so it is taken only where
- * that is below |e|: |a| |e| < F'^2; not when e is 0, beyond 2^22 (64 N) or F' below 1 N/A. The result
- * stays in the bracket [i0, i1].
+ * trunc(n 2^16 / d) for |n| < 2^23, d != 0, exact: two 8-bit digits of long division on magnitudes
+ * (each partial dividend below 2^31); a quotient of 2^23 or more (far beyond any current range) comes
+ * back as +-2^23.
  */
-static int32_t polish(const mrs_damper_quad_t *q, int32_t i, int32_t f, int32_t i0, int32_t i1)
+static int32_t div_q16(int32_t n, int32_t d)
 {
-    const int32_t u = mrs_mul_shift_s32(q->a, i, 16u); /* a I, Q15.16 N/A */
-    const int32_t t = mrs_add_sat_s32(u, q->b);
-    const int32_t e = mrs_sub_sat_s32(mrs_add_sat_s32(mrs_mul_shift_s32(t, i, 16u), q->c), f); /* Q15.16 N */
-    const int32_t d = mrs_add_sat_s32(mrs_add_sat_s32(u, u), q->b); /* dF/dI, Q15.16 N/A */
-    const uint32_t ae = mag(e);
-    const uint32_t ad = mag(d);
-    if ((ae == 0u) || (ae >= ((uint32_t)1 << 22)) || (ad < 65536u) ||
-        (((uint64_t)mag(q->a) * ae) >= ((uint64_t)ad * ad))) {
-        return i;
+    const uint32_t un = mag(n);
+    const uint32_t ud = mag(d);
+    const uint32_t q1 = (un << 8) / ud;
+    uint32_t q = (uint32_t)1 << 23;
+    if (q1 < ((uint32_t)1 << 15)) {
+        const uint32_t r1 = (un << 8) - (q1 * ud);
+        q = (q1 << 8) + ((r1 << 8) / ud);
     }
-    return mrs_clamp_s32(i - ((e * 256) / (d / 256)), i0, i1);
+    return ((n < 0) != (d < 0)) ? -(int32_t)q : (int32_t)q;
 }
 
 int32_t mrs_damper_inverse_in(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, const mrs_damper_range_t *r,
@@ -142,32 +142,36 @@ int32_t mrs_damper_inverse_in(const mrs_damper_coeffs_t *c, const mrs_damper_qua
     const int32_t i1 = up ? r->i_hi : r->i_lo;
     /* c and f are both in [lo, hi]: k saturates only where the range spans 32 kN */
     const int32_t k = mrs_sub_sat_s32(q->c, f_desired);
-    /* a, b, k normalised to 14 bits: the discriminant and the quotients fit 32 bits */
-    const uint32_t s = norm_shift(mag(q->a) | mag(q->b) | mag(k));
+    /* a, b, k normalised to 20 bits: the discriminant fits 64 bits, its root's top 16 bits come from
+     * mrs_isqrt_u32 of its top 31, the quotients from div_q16 */
+    const uint32_t m = mag(q->a) | mag(q->b) | mag(k);
+    const uint32_t bits = (m == 0u) ? 0u : (32u - (uint32_t)__builtin_clz(m));
+    const uint32_t s = (bits > MRS_INV_BITS) ? (bits - MRS_INV_BITS) : 0u;
     const int32_t an = q->a >> s;
     const int32_t bn = q->b >> s;
     const int32_t kn = k >> s;
     int32_t i = i0;
     if ((an == 0) || (mag(q->a) <= (mag(q->b) >> 12))) { /* a negligible over the current range: linear */
         if (bn != 0) {
-            i = (-kn * 65536) / bn;
+            i = div_q16(-kn, bn);
         }
     } else {
-        const int32_t disc = (bn * bn) - (4 * an * kn); /* |.| < 2^28 + 2^30; below 0 only by truncation */
-        const int32_t sq = (disc > 0) ? (int32_t)mrs_isqrt_u32((uint32_t)disc) : 0;
-        /* qq = -(b + sgn(b) sq) / 2 without cancellation, |qq| < 2^15: the roots are qq / a, whose slope is
-         * -sgn(b) sq, and k / qq, whose slope is sgn(b) sq */
+        /* |disc| < 2^40 + 2^42; below 0 only by truncation */
+        const int64_t disc = ((int64_t)bn * (int64_t)bn) - (4 * (int64_t)an * (int64_t)kn);
+        const int32_t sq = (disc > 0) ? (int32_t)(mrs_isqrt_u32((uint32_t)(disc >> 12)) << 6) : 0;
+        /* qq = -(b + sgn(b) sq) / 2 without cancellation, |qq| < 2^21: the roots are qq / a, whose slope
+         * is -sgn(b) sq, and k / qq, whose slope is sgn(b) sq */
         const bool b_pos = bn >= 0;
         const int32_t qq = b_pos ? (-(bn + sq) / 2) : (-(bn - sq) / 2);
         if (up != b_pos) {
-            i = (qq * 65536) / an;
+            i = div_q16(qq, an);
         } else if (qq != 0) {
-            i = (kn * 65536) / qq;
+            i = div_q16(kn, qq);
         } else {
             /* b = 0 and a double root at 0: i0 */
         }
     }
-    return polish(q, mrs_clamp_s32(i, i0, i1), f_desired, i0, i1);
+    return mrs_clamp_s32(i, i0, i1);
 }
 
 int32_t mrs_damper_inverse(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t f_desired)

@@ -268,15 +268,17 @@ def damper_limit(c: dict, q, v: int, f_demand: int) -> int:
     return damper_clip(damper_range(c, q), v, f_demand)
 
 
-def _polish(q, i: int, f: int, i0: int, i1: int) -> int:
-    a, b, k = q
-    u = fx.mul_shift_s32(a, i, 16)
-    t = fx.add_sat_s32(u, b)
-    e = fx.sub_sat_s32(fx.add_sat_s32(fx.mul_shift_s32(t, i, 16), k), f)
-    d = fx.add_sat_s32(fx.add_sat_s32(u, u), b)
-    if e == 0 or abs(e) >= (1 << 22) or abs(d) < 65536 or abs(a) * abs(e) >= d * d:
-        return i
-    return fx.clamp_s32(i - cdiv(e * 256, cdiv(d, 256)), i0, i1)
+INV_BITS = 20  # significant bits the inverse keeps of the largest of a, b, k (damper.c)
+
+
+def _div_q16(n: int, d: int) -> int:
+    """div_q16: trunc(n 2^16 / d) by two 8-bit long-division digits; 2^23 or more comes back as +-2^23."""
+    un, ud = abs(n), abs(d)
+    q1 = (un << 8) // ud
+    q = 1 << 23
+    if q1 < 1 << 15:
+        q = (q1 << 8) + ((((un << 8) - q1 * ud) << 8) // ud)
+    return -q if (n < 0) != (d < 0) else q
 
 
 def damper_inverse_in(c: dict, q, rg, f_desired: int) -> int:
@@ -293,21 +295,21 @@ def damper_inverse_in(c: dict, q, rg, f_desired: int) -> int:
     i0, i1 = (i_lo, i_hi) if up else (i_hi, i_lo)
     a, b, qc = q
     k = fx.sub_sat_s32(qc, f_desired)  # c and f are both in [lo, hi]
-    s = _norm_shift(abs(a) | abs(b) | abs(k))
+    s = max(0, (abs(a) | abs(b) | abs(k)).bit_length() - INV_BITS)
     an, bn, kn = a >> s, b >> s, k >> s
     i = i0
     if an == 0 or abs(a) <= abs(b) >> 12:
         if bn != 0:
-            i = cdiv(-kn * 65536, bn)
+            i = _div_q16(-kn, bn)
     else:
         disc = bn * bn - 4 * an * kn
-        sq = math.isqrt(disc) if disc > 0 else 0
+        sq = math.isqrt(disc >> 12) << 6 if disc > 0 else 0
         qq = cdiv(-(bn + sq), 2) if bn >= 0 else cdiv(-(bn - sq), 2)
         if up != (bn >= 0):
-            i = cdiv(qq * 65536, an)
+            i = _div_q16(qq, an)
         elif qq != 0:
-            i = cdiv(kn * 65536, qq)
-    return _polish(q, fx.clamp_s32(i, i0, i1), f_desired, i0, i1)
+            i = _div_q16(kn, qq)
+    return fx.clamp_s32(i, i0, i1)
 
 
 def damper_inverse(c: dict, q, f_desired: int) -> int:

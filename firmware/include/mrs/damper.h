@@ -20,16 +20,15 @@
  * Scaling and overflow: x Q7.24 m, v Q11.20 m/s, zeta Q2.30, forces and
  * a, b, c Q15.16 (N, N/A, N/A^2), currents Q15.16 A. a, b, c are clamped to
  * +-2^30 (16 kN, far beyond any damper force).
- * 32-bit arithmetic only (no 64-bit division, no 64-bit root): the vertex and the
- * inverse first shift a, b (and k = c - F_desired) right by a common amount so
- * that the largest keeps 14 significant bits; then b^2 - 4ak, the quotients
- * (C integer division, truncation toward zero) and the root (mrs_isqrt_u32, exact
- * floor) fit int32; of the two roots it takes the one whose slope 2 a I + b has the
- * stretch's sign (one division). The root then gets one Newton step on the unshifted
- * quadratic, I -= (F(I) - F_desired) / F'(I), taken only where it brings F(I) closer
- * to F_desired, and stays on the stretch: the closed form gives ~14 bits, the step
- * the rest (below 0.2 N of force error against the float model on 20 000 random
- * motions, 0.01 N typical, tests/test_fw_controller.py).
+ * No 64-bit division and no 64-bit root. The vertex shifts a and b right by a
+ * common amount so that the larger keeps 14 significant bits; b / 2a is then a
+ * 32-bit division. The inverse shifts a, b and k = c - F_desired so that the
+ * largest keeps 20 bits: b^2 - 4ak fits 64 bits, its root comes from mrs_isqrt_u32
+ * of its top 31 bits (16 bits of root), and each quotient n 2^16 / d is exact by two
+ * 8-bit digits of long division. Of the two roots it takes the one whose slope
+ * 2 a I + b has the stretch's sign (one division, no cancellation), clamped to the
+ * stretch. Against the float model on 20 000 random motions: below 0.05 N of force
+ * error, 0.007 N typical (half a current LSB times dF/dI), tests/test_fw_controller.py.
  * Shifting a negative value right rounds toward -infinity (fixed.h).
  */
 #ifndef MRS_DAMPER_H
