@@ -216,7 +216,9 @@ def test_design_rejects_unrepresentable():
     c = coefdesign.adrc_coeffs(125, 8.5, 42.5, T)
     q = coefdesign.quantisation_report(c)
     # round to nearest: at most half an LSB of the mantissa; 31 bits for each coefficient of its own shift,
-    # the law's three folded gains share one (the largest keeps 30 bits, f_ep about 19)
+    # the law's three folded gains share one (the largest keeps 30 bits; with the state formats folded in
+    # none keeps fewer than 28)
     assert all(err <= 0.5 / abs(c[name].m) for name, _, err in q)
     assert all(err < 1e-9 for name, _, err in q if name not in ("f_ep", "f_xi2"))
     assert abs(c["f_xi3"].m) >= 2**29 and c["f_ep"].sh == c["f_xi2"].sh == c["f_xi3"].sh
+    assert all(abs(c[n].m) >= 2**27 for n in ("f_ep", "f_xi2", "f_xi3"))

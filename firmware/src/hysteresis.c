@@ -26,10 +26,12 @@ static int32_t relax_against(int32_t zeta, bool up, int32_t rho, int32_t e)
 {
     const uint32_t az = (zeta < 0) ? (0u - (uint32_t)zeta) : (uint32_t)zeta;
     const uint64_t p = (uint64_t)((uint32_t)rho + az) * (uint64_t)(uint32_t)e;
+    /* the rounded product can exceed INT32_MAX (rho + |zeta| up to 3 2^30): the difference is taken in
+     * uint32, the two's complement of the result, which lies between zeta and the target */
     if (up) {
-        return rho - (int32_t)(uint32_t)((p + (((uint64_t)1 << 29) - 1u)) >> 30);
+        return (int32_t)((uint32_t)rho - (uint32_t)((p + (((uint64_t)1 << 29) - 1u)) >> 30));
     }
-    return (int32_t)(uint32_t)((p + ((uint64_t)1 << 29)) >> 30) - rho;
+    return (int32_t)((uint32_t)((p + ((uint64_t)1 << 29)) >> 30) - (uint32_t)rho);
 }
 
 /*
