@@ -48,7 +48,8 @@ uint8_t mrs_crc8_j1850(const uint8_t *d, size_t n, uint8_t start, uint8_t xorout
 /**
  * The Profile 1 CRC over data_id's low and high byte: the start of every frame's CRC for that Data ID.
  * The *_seeded calls take it instead of the Data ID (hil/mrseat.dbc's IDs have theirs generated as
- * MRS_FRAME_<F>_E2E_SEED), which saves two table look-ups per frame.
+ * MRS_FRAME_<F>_E2E_SEED): two table look-ups fewer per frame wherever the compiler cannot fold them
+ * (the unity build on target does).
  */
 uint8_t mrs_e2e_p01_seed(uint16_t data_id);
 
