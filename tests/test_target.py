@@ -140,8 +140,16 @@ def test_trace_counter(tmp_path):
     lines += ["Trace 0: 0x7f [00800408/00000102/00000110/ff000201] mrs_mark_end"]
     lines += ["Trace 0: 0x7f [00800408/00000300/00000110/ff000201] g"]  # outside the marks
     log.write_text("\n".join(lines * 2) + "\n")
-    counts, per_fn = target_cost.count_between_marks(log, 0x100, 0x102)
-    assert counts == [7, 7] and per_fn == {"f": 14}
+    counts, per_fn, worst = target_cost.count_between_marks(log, 0x100, 0x102)
+    assert counts == [7, 7] and per_fn == {"f": 14} and worst == {"f": 7}
+    # the costliest step's own breakdown
+    extra = ["Trace 0: 0x7f [00800408/00000100/00000110/ff000201] mrs_mark_begin"]
+    extra += [f"Trace 0: 0x7f [00800408/{0x200 + 2 * i:08x}/00000110/ff000201] {'f' if i < 3 else 'h'}"
+              for i in range(9)]
+    extra += ["Trace 0: 0x7f [00800408/00000102/00000110/ff000201] mrs_mark_end"]
+    log.write_text("\n".join(lines + extra + lines) + "\n")
+    counts, per_fn, worst = target_cost.count_between_marks(log, 0x100, 0x102)
+    assert counts == [7, 9, 7] and per_fn == {"f": 17, "h": 6} and worst == {"f": 3, "h": 6}
 
 
 def test_misra_deviations_are_enforced(tmp_path):

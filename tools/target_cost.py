@@ -70,6 +70,7 @@ class TargetCost:
     modules: dict[str, tuple[int, int]] = field(default_factory=dict)  # name -> (flash, ram) bytes
     stack: int = 0
     top: dict[str, float] = field(default_factory=dict)  # per-function instructions per ecu step
+    worst_fn: dict[str, int] = field(default_factory=dict)  # per-function instructions in the worst ecu step
 
     def flash(self) -> int:
         return sum(f for f, _ in self.modules.values())
@@ -104,10 +105,11 @@ def symbols(elf: Path) -> dict[str, int]:
 _TRACE = re.compile(r"\[[0-9a-f]+/([0-9a-f]+)/[0-9a-f]+/[0-9a-f]+\]\s*(\S*)")
 
 
-def count_between_marks(log: Path, begin: int, end: int) -> tuple[list[int], dict[str, int]]:
-    """Instructions executed between each begin mark and the next end mark, and per function in all."""
-    counts, per_fn = [], {}
-    n = None
+def count_between_marks(log: Path, begin: int, end: int) -> tuple[list[int], dict[str, int], dict[str, int]]:
+    """Instructions executed between each begin mark and the next end mark; per function over all of
+    them; and per function in the costliest (the first of them on a tie)."""
+    counts, per_fn, worst = [], {}, {}
+    n, cur = None, {}
     with open(log) as f:
         for line in f:
             m = _TRACE.search(line)
@@ -115,18 +117,22 @@ def count_between_marks(log: Path, begin: int, end: int) -> tuple[list[int], dic
                 continue
             pc = int(m.group(1), 16)
             if pc == begin:
-                n = 0
+                n, cur = 0, {}
             elif pc == end:
                 if n is not None:
+                    if not counts or n > max(counts):
+                        worst = cur
                     counts.append(n)
                 n = None
             elif n is not None:
                 n += 1
-                per_fn[m.group(2)] = per_fn.get(m.group(2), 0) + 1
-    return counts, per_fn
+                fn = m.group(2)
+                per_fn[fn] = per_fn.get(fn, 0) + 1
+                cur[fn] = cur.get(fn, 0) + 1
+    return counts, per_fn, worst
 
 
-def trace_kind(machine: str, elf: Path, kind: str, work: Path) -> tuple[list[int], dict[str, int]]:
+def trace_kind(machine: str, elf: Path, kind: str, work: Path) -> tuple[list[int], dict[str, int], dict[str, int]]:
     s = symbols(elf)
     for name in ("__mrs_text_start", "__mrs_text_end", "mrs_mark_begin", "mrs_mark_end"):
         if name not in s:
@@ -144,11 +150,11 @@ def trace_kind(machine: str, elf: Path, kind: str, work: Path) -> tuple[list[int
                         "--", str(elf), prog_kind, str(vec)], capture_output=True, text=True, timeout=900)
     if r.returncode != 0 or " 0 failed" not in r.stdout:
         raise CostError(f"{kind} on {machine} did not pass:\n{r.stdout}{r.stderr}")
-    counts, per_fn = count_between_marks(log, s["mrs_mark_begin"] & ~1, s["mrs_mark_end"] & ~1)
+    counts, per_fn, worst = count_between_marks(log, s["mrs_mark_begin"] & ~1, s["mrs_mark_end"] & ~1)
     log.unlink()
     if not counts:
         raise CostError(f"{kind} on {machine}: no marked samples in the trace")
-    return counts, per_fn
+    return counts, per_fn, worst
 
 
 _SECTION = re.compile(r"^ (\.[\w.$]+|COMMON)\s*(?:\n\s+|\s+)(0x[0-9a-f]+)\s+(0x[0-9a-f]+)\s+(\S.*)$", re.M)
@@ -204,9 +210,10 @@ def measure(cpu: str, work: Path, build_type: str) -> TargetCost:
     tc = TargetCost(cpu, machine)
     tests = b / "firmware" / "tests" / "test_controllers.elf"
     for kind in KINDS:
-        tc.counts[kind], per_fn = trace_kind(machine, tests, kind, work)
+        tc.counts[kind], per_fn, worst = trace_kind(machine, tests, kind, work)
         if kind == "ecu":
             tc.top = {k: v / len(tc.counts[kind]) for k, v in sorted(per_fn.items(), key=lambda kv: -kv[1])}
+            tc.worst_fn = worst
     image = b / "firmware" / "port" / "mps2-an386" / "mrseat_mps2.elf"
     tc.modules = map_sizes(Path(str(image) + ".map"))
     tc.stack = image_stack(machine, image)
@@ -233,12 +240,16 @@ def render(results: list[TargetCost], build_type: str, compiler: str) -> str:
         for k in ("ecu", "controller", "controller-pid", "ecu-status", "anfis"):
             cells += [f"{int(statistics.median(c[k]))}", f"{max(c[k])}"]
         lines.append(f"| {r.cpu} ({r.machine}) | " + " | ".join(cells) + f" | {BUDGET_INSTR} |")
-    lines += ["", "Where the complete step's instructions go (per step, typical run, the largest; the core is one "
-              "translation unit on target, so a function's count includes what the compiler inlined into it):", "",
-              "| function | " + " | ".join(r.cpu for r in results) + " |", "|---|" + "---:|" * len(results)]
+    lines += ["", "Where the complete step's instructions go (per step: the mean over the run, and in the worst step; "
+              "the largest; the core is one translation unit on target, so a function's count includes what the "
+              "compiler inlined into it):", "",
+              "| function | " + " | ".join(f"{r.cpu}, mean | worst step" for r in results) + " |",
+              "|---|" + "---:|---:|" * len(results)]
     names = list(results[0].top)[:12]
+    names += [n for r in results for n in r.worst_fn if n not in names and r.worst_fn[n] > r.top.get(n, 0.0) + 20]
     for n in names:
-        lines.append(f"| `{n}` | " + " | ".join(f"{r.top.get(n, 0.0):.0f}" for r in results) + " |")
+        lines.append(f"| `{n}` | " + " | ".join(f"{r.top.get(n, 0.0):.0f} | {r.worst_fn.get(n, 0)}" for r in results)
+                     + " |")
     lines += ["", "Flash and static RAM of the flashable image (`mrseat_mps2.elf`, from its map file), bytes:", "",
               "| module | " + " | ".join(f"{r.cpu} flash | RAM" for r in results) + " |",
               "|---|" + "---:|---:|" * len(results)]
