@@ -36,14 +36,15 @@ int32_t mrs_damper_force(const mrs_damper_quad_t *q, int32_t current)
     return mrs_add_sat_s32(mrs_mul_shift_s32(t, current, 16u), q->c);
 }
 
-/* Significant bits the inverse and the vertex keep of the largest of their coefficients. */
-#define MRS_NORM_BITS 14u
+/* Significant bits the vertex keeps of the larger of a and b, the inverse of the largest of a, b and k. */
+#define MRS_VERTEX_BITS 14u
+#define MRS_INV_BITS 20u
 
-/* The right shift that brings a magnitude (or an OR of magnitudes) below 2^MRS_NORM_BITS. */
-static uint32_t norm_shift(uint32_t m)
+/* The right shift that brings a magnitude (or an OR of magnitudes) below 2^nbits. */
+static uint32_t norm_shift(uint32_t m, uint32_t nbits)
 {
     const uint32_t bits = (m == 0u) ? 0u : (32u - (uint32_t)__builtin_clz(m));
-    return (bits > MRS_NORM_BITS) ? (bits - MRS_NORM_BITS) : 0u;
+    return (bits > nbits) ? (bits - nbits) : 0u;
 }
 
 /* |v| (2^31 for INT32_MIN). */
@@ -65,7 +66,7 @@ void mrs_damper_range(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, 
         r->i_lo = 0; /* a tie: the smaller current */
     }
     /* vertex I = -b / (2a), Q15.16 A, from a and b normalised to 14 bits (32-bit division) */
-    const uint32_t s = norm_shift(mag(q->a) | mag(q->b));
+    const uint32_t s = norm_shift(mag(q->a) | mag(q->b), MRS_VERTEX_BITS);
     const int32_t an = q->a >> s;
     if (an != 0) {
         const int32_t iv = (-(q->b >> s) * 65536) / (2 * an);
@@ -104,9 +105,6 @@ int32_t mrs_damper_limit(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *
     return mrs_damper_clip(&r, v, f_demand);
 }
 
-/* Significant bits the inverse keeps of the largest of a, b and k = c - f. */
-#define MRS_INV_BITS 20u
-
 /*
  * trunc(n 2^16 / d) for |n| < 2^23, d != 0, exact: two 8-bit digits of long division on magnitudes
  * (each partial dividend below 2^31); a quotient of 2^23 or more (far beyond any current range) comes
@@ -144,9 +142,7 @@ int32_t mrs_damper_inverse_in(const mrs_damper_coeffs_t *c, const mrs_damper_qua
     const int32_t k = mrs_sub_sat_s32(q->c, f_desired);
     /* a, b, k normalised to 20 bits: the discriminant fits 64 bits, its root's top 16 bits come from
      * mrs_isqrt_u32 of its top 31, the quotients from div_q16 */
-    const uint32_t m = mag(q->a) | mag(q->b) | mag(k);
-    const uint32_t bits = (m == 0u) ? 0u : (32u - (uint32_t)__builtin_clz(m));
-    const uint32_t s = (bits > MRS_INV_BITS) ? (bits - MRS_INV_BITS) : 0u;
+    const uint32_t s = norm_shift(mag(q->a) | mag(q->b) | mag(k), MRS_INV_BITS);
     const int32_t an = q->a >> s;
     const int32_t bn = q->b >> s;
     const int32_t kn = k >> s;

@@ -224,11 +224,9 @@ def damper_force(q, current: int) -> int:
     return fx.add_sat_s32(fx.mul_shift_s32(t, current, 16), k)
 
 
-NORM_BITS = 14  # significant bits the inverse and the vertex keep (damper.c)
-
-
-def _norm_shift(m: int) -> int:
-    return max(0, m.bit_length() - NORM_BITS)
+VERTEX_BITS = 14  # significant bits the vertex keeps of the larger of a, b (damper.c)
+def _norm_shift(m: int, nbits: int) -> int:
+    return max(0, m.bit_length() - nbits)
 
 
 def damper_range(c: dict, q) -> tuple[int, int, int, int]:
@@ -242,7 +240,7 @@ def damper_range(c: dict, q) -> tuple[int, int, int, int]:
     hi, i_hi = (f1, imax) if up else (f0, 0)
     if f0 == f1:
         i_lo = 0
-    s = _norm_shift(abs(a) | abs(b))
+    s = _norm_shift(abs(a) | abs(b), VERTEX_BITS)
     an = a >> s
     if an != 0:
         iv = cdiv(-(b >> s) * 65536, 2 * an)
@@ -295,7 +293,7 @@ def damper_inverse_in(c: dict, q, rg, f_desired: int) -> int:
     i0, i1 = (i_lo, i_hi) if up else (i_hi, i_lo)
     a, b, qc = q
     k = fx.sub_sat_s32(qc, f_desired)  # c and f are both in [lo, hi]
-    s = max(0, (abs(a) | abs(b) | abs(k)).bit_length() - INV_BITS)
+    s = _norm_shift(abs(a) | abs(b) | abs(k), INV_BITS)
     an, bn, kn = a >> s, b >> s, k >> s
     i = i0
     if an == 0 or abs(a) <= abs(b) >> 12:
