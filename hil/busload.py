@@ -50,7 +50,12 @@ def check(schedule: list[Scheduled], bitrate: float, limit: float = 1.0) -> floa
     return total
 
 
-def hil_schedule(control_rate_hz: float, status_rate_hz: float = 10.0) -> list[Scheduled]:
-    """The HIL's frames: SENSOR, FORCE and CURRENT each period, STATUS at its own rate."""
-    return [Scheduled("SENSOR", 8, control_rate_hz), Scheduled("FORCE", 8, control_rate_hz),
+def hil_schedule(control_rate_hz: float, status_rate_hz: float = 10.0,
+                 monitor_rate_hz: float | None = None) -> list[Scheduled]:
+    """The HIL's frames: SENSOR and CURRENT each period, FORCE every ``frames.monitor_every`` periods
+    (the monitor rate, 100 Hz by default), STATUS at its own rate."""
+    from . import frames
+
+    every = frames.monitor_every(control_rate_hz, frames.MONITOR_RATE if monitor_rate_hz is None else monitor_rate_hz)
+    return [Scheduled("SENSOR", 8, control_rate_hz), Scheduled("FORCE", 8, control_rate_hz / every),
             Scheduled("CURRENT", 8, control_rate_hz), Scheduled("STATUS", 8, status_rate_hz)]

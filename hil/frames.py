@@ -7,12 +7,16 @@ identifier. Integer scaling, resolution and range per signal are in the DBC:
 frame     id      signals (resolution, range)                                   direction, period
 ========  ======  ============================================================  ====================
 SENSOR    0x110   X_rel (2 um, +-65.5 mm), V_rel (0.2 mm/s, +-6.55 m/s),       plant -> ECU, each
-                  A_seat (0.01 m/s^2, +-327 m/s^2)
-FORCE     0x111   Force (0.5 N, +-16 kN), A_floor (0.5 m/s^2, +-16 km/s^2),   plant -> ECU, each
-                  I_meas (50 uA, 0-3.28 A)
+                  A_floor (0.5 m/s^2, +-16 km/s^2)
+FORCE     0x111   Force (0.5 N, +-16 kN), A_seat (0.01 m/s^2, +-327 m/s^2),    plant -> ECU, 100 Hz
+                  I_meas (50 uA, 0-3.28 A)                                      (MONITOR_RATE), after
+                                                                                the period's CURRENT
 CURRENT   0x120   I_cmd (50 uA, 0-3.28 A), Mode (0 off, 1 run, 2 fail-safe)     ECU -> driver, each
 STATUS    0x130   State, Faults, E2E_Sensor, E2E_Force, Lost_frames             ECU, 10 Hz
 ========  ======  ============================================================  ====================
+
+SENSOR holds what the control law uses; FORCE only what the supervisor checks
+for plausibility, so it goes at the slower monitor rate (:func:`monitor_every`).
 
 Values beyond a signal's range are saturated to it when encoding (a sensor at
 its end of scale), never wrapped. Encoding goes through :func:`to_raw` (round
@@ -29,6 +33,15 @@ from pathlib import Path
 from . import e2e
 
 DBC_NAME = "mrseat.dbc"
+#: Hz: the FORCE frame's default rate (the plausibility-only readings; SENSOR and CURRENT go every period)
+MONITOR_RATE = 100.0
+
+
+def monitor_every(control_rate: float, monitor_rate: float = MONITOR_RATE) -> int:
+    """FORCE frame interval in control periods (at least 1: every period at or below the monitor rate)."""
+    if not monitor_rate > 0:
+        raise ValueError(f"the monitor rate must be positive, got {monitor_rate} Hz")
+    return max(1, int(round(control_rate / monitor_rate)))
 E2E_SIGNALS = ("E2E_CRC", "E2E_Counter")
 
 

@@ -2,14 +2,17 @@
 
 Both talk only through CAN frames (:mod:`.frames`), E2E-protected (:mod:`.e2e`):
 
-- :class:`PlantNode` sends SENSOR and FORCE each period, receives CURRENT,
-  applies it after the frame transmission time, and applies its own safe
-  current when commands are invalid or missing for more than
-  ``timeout_periods``;
+- :class:`PlantNode` sends SENSOR each period, receives CURRENT, applies it
+  after the frame transmission time, and applies its own safe current when
+  commands are invalid or missing for more than ``timeout_periods``; after the
+  command, every ``monitor_every`` periods (100 Hz by default), it sends FORCE
+  with that period's plausibility-only readings;
 - :class:`EcuNode` is the firmware's CAN side (``firmware/src/canio.c``: E2E,
   the generated frame codec, conversions to the firmware formats) and its
-  controller, through cffi -- an invalid or missing frame makes the sample
-  stale, so the supervisor takes it to fail-safe -- and sends CURRENT each
+  controller, through cffi -- an invalid or missing SENSOR frame makes the
+  sample stale, so the supervisor takes it to fail-safe; a usable FORCE frame
+  goes to ``mrs_controller_monitor`` as it arrives, and none for the
+  supervisor's ``monitor_limit`` is a fault too -- and sends CURRENT each
   period and STATUS at a lower rate.
 
 Timing is the caller's: the lock-step runner (:mod:`.runner`) calls the nodes
@@ -64,7 +67,8 @@ class PlantNode:
     """
 
     def __init__(self, bus, plant, sc: Scenario, tx_delay: float, log: FrameLog,
-                 safe_current: float = SAFE_CURRENT, timeout_periods: int = 2, log_received: bool = False):
+                 safe_current: float = SAFE_CURRENT, timeout_periods: int = 2, log_received: bool = False,
+                 monitor_every: int | None = None):
         self.bus, self.plant, self.log = bus, plant, log
         self.log_received = log_received  # a node on its own logs what it hears too
         self.dt = 1.0 / sc.fs
@@ -83,15 +87,18 @@ class PlantNode:
         self.outcomes: dict[str, int] = {}
         self.applied_safe = False
         self.s = plant.state_output()
+        self.monitor_every = frames.monitor_every(sc.fs) if monitor_every is None else max(1, int(monitor_every))
+        self.k = 0
+
+    def _send(self, name: str):
+        data, self.ctr[name] = frames.encode(name, frame_values(self.s), self.ctr[name])
+        m = _msg(name, data, self.plant.t)
+        self.bus.send(m)
+        self.log(m)
 
     def send(self):
-        vals = frame_values(self.s)
-        t = self.plant.t
-        for name in ("SENSOR", "FORCE"):
-            data, self.ctr[name] = frames.encode(name, vals, self.ctr[name])
-            m = _msg(name, data, t)
-            self.bus.send(m)
-            self.log(m)
+        """This period's SENSOR frame."""
+        self._send("SENSOR")
 
     def receive(self, timeout: float) -> float:
         """The current to apply from this period's CURRENT frames (or the fall-back).
@@ -129,7 +136,11 @@ class PlantNode:
         return self.safe_current if self.applied_safe else self.last_valid
 
     def step(self, current: float):
-        """Advance one period, the command acting after the transmission delay."""
+        """The period's FORCE frame when due (after the command: it never delays it), then advance one
+        period, the command acting after the transmission delay."""
+        if self.k % self.monitor_every == 0:
+            self._send("FORCE")
+        self.k += 1
         self.pending.append(current)
         cmd = self.pending.popleft()
         if self.frac > 0.0:
@@ -165,11 +176,13 @@ class EcuNode:
         self.outcomes[name][key] = self.outcomes[name].get(key, 0) + 1
 
     def poll(self, timeout: float, t: float | None = None, respond_if_silent: bool = True):
-        """Take this period's SENSOR and FORCE frames (or time out), run the controller, send CURRENT.
+        """Take this period's SENSOR frame (or time out), and any FORCE frame before it, run the
+        controller, send CURRENT.
 
-        ``t`` is the simulated time stamped on the frames sent (None: the SENSOR frame's own
-        timestamp). With ``respond_if_silent=False`` nothing is done and None returned when no frame
-        arrived at all (an ECU process waiting for a plant)."""
+        A usable FORCE frame's readings go to the controller's monitor as the frame arrives. ``t``
+        is the simulated time stamped on the frames sent (None: the SENSOR frame's own timestamp).
+        With ``respond_if_silent=False`` nothing more is done and None returned when no SENSOR frame
+        arrived (an ECU process waiting for a plant)."""
         ffi, lib = self.ffi, self.lib
         seen = {"SENSOR": False, "FORCE": False}
         wait = timeout
@@ -181,18 +194,22 @@ class EcuNode:
             if name is None:
                 continue
             seen[name] = True
-            self.last_t = m.timestamp
             data = bytes(m.data).ljust(8, b"\0")[:8]
-            self._count(name, lib.mrs_canio_rx_frame(self.io, m.arbitration_id, data))
-            # once both frames of this period are in, take only what is already queued
-            wait = 0.0 if (seen["SENSOR"] and seen["FORCE"]) else timeout
-        if not respond_if_silent and not (seen["SENSOR"] or seen["FORCE"]):
+            st = lib.mrs_canio_rx_frame(self.io, m.arbitration_id, data)
+            self._count(name, st)
+            if name == "FORCE":
+                if e2e.E2EStatus(int(st)).usable:
+                    self.ctrl.fw.monitor_struct(ffi.addressof(self.io, "monitor"))
+                continue
+            self.last_t = m.timestamp
+            # once this period's SENSOR is in, take only what is already queued
+            wait = 0.0
+        if not respond_if_silent and not seen["SENSOR"]:
             return None
         if t is None:
             t = self.last_t
-        for name in ("SENSOR", "FORCE"):
-            if not seen[name]:
-                self._count(name, e2e.E2EStatus.NO_NEW_DATA)
+        if not seen["SENSOR"]:
+            self._count("SENSOR", e2e.E2EStatus.NO_NEW_DATA)
         lib.mrs_canio_sample(self.io, self.sens)
         cur, f_dem, f_des, faults, state = self.ctrl.fw.step_struct(self.sens)
         self.ctrl.last_status = (faults, state)

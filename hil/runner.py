@@ -1,8 +1,10 @@
 """The HIL runner: plant and ECU nodes over a python-can bus, lock-step in simulated time.
 
-Lock-step: each period the plant sends SENSOR and FORCE, the ECU answers with
-CURRENT, and the plant applies it after the frames' transmission time at the
-bitrate (worst-case stuffing: 3 x 135 bits = 405 us at 1 Mbit/s), then steps.
+Lock-step: each period the plant sends SENSOR, the ECU answers with CURRENT,
+and the plant applies it after the two frames' transmission time at the
+bitrate (worst-case stuffing: 2 x 135 bits = 270 us at 1 Mbit/s), then sends
+FORCE when it is due (every ``frames.monitor_every`` periods, 100 Hz by
+default: it never delays the command) and steps.
 The closed loop is deterministic, and equals ``mrseat simulate`` run with the
 same seed, ``frames=True`` (the frames' resolution) and that delay -- bit for
 bit (tested).
@@ -74,8 +76,8 @@ def open_bus(interface: str, channel: str, bitrate: float, receive_own_messages:
         raise BusError(f"cannot open python-can interface {interface!r} channel {channel!r}: {exc}") from None
 
 
-def tx_delay(bitrate: float, n_frames: int = 3) -> float:
-    """Worst-case transmission time of SENSOR + FORCE + CURRENT [s]."""
+def tx_delay(bitrate: float, n_frames: int = 2) -> float:
+    """Worst-case transmission time of SENSOR + CURRENT [s] (FORCE goes after the command)."""
     return n_frames * busload.frame_bits(8) / bitrate
 
 
@@ -87,7 +89,7 @@ def _check_controller(controller: str):
 
 def run_ecu(sc: Scenario, controller: str, interface: str, channel: str, bitrate: float = 1e6,
             status_rate: float = 10.0, idle_timeout: float = 3.0, first_timeout: float = 30.0) -> dict:
-    """The ECU node on its own (a process of its own): answers every SENSOR/FORCE pair until the bus
+    """The ECU node on its own (a process of its own): answers every SENSOR frame until the bus
     is silent for ``idle_timeout`` seconds (``first_timeout`` before the first frame)."""
     _check_controller(controller)
     ctx = sc.context()

@@ -33,14 +33,20 @@ def test_controller_vectors_through_cffi(law):
     v = read_controller(f"controller_{law}.csv")
     cfg = coefdesign.controller_config(law, DP, T, slew=0.25)
     out = firmware.Controller(cfg).run(v["x_rel"], v["v_rel"], v["a_seat"], v["a_floor"], v["force"],
-                                        v["sample_age"], v["cmd_age"], v["enable"])
+                                        v["sample_age"], v["cmd_age"], v["enable"], monitor=v["monitor"])
     for k in ("current", "f_demand", "f_desired", "faults", "state"):
         assert np.array_equal(out[k], v[k]), k
     # the file exercises every supervisor state and the main faults
     assert set(v["state"]) == {0, 1, 2}
     seen = int(np.bitwise_or.reduce(v["faults"]))
-    for flag in ("STALE", "CMD_TIMEOUT", "X_RANGE", "V_RANGE", "A_RANGE"):
-        assert seen & getattr(firmware.lib, f"MRS_FAULT_{flag}")
+    for flag in ("STALE", "CMD_TIMEOUT", "X_RANGE", "V_RANGE", "A_RANGE", "F_RANGE", "MONITOR_STALE"):
+        assert seen & getattr(firmware.lib, f"MRS_FAULT_{flag}"), flag
+    # and the twin gives the same rows one step at a time
+    twin = fxcontrol.FxController(cfg)
+    for k in range(0, len(v["x_rel"])):
+        got = twin.step(*(int(v[n][k]) for n in ("x_rel", "v_rel", "a_seat", "a_floor", "force", "sample_age",
+                                                  "cmd_age")), bool(v["enable"][k]), monitor=bool(v["monitor"][k]))
+        assert got == tuple(int(v[n][k]) for n in ("current", "f_demand", "f_desired", "faults", "state")), k
 
 
 I32 = st.integers(-(2**31), 2**31 - 1)
@@ -108,6 +114,45 @@ def test_failsafe_on_implausible_input_and_command_timeout():
     assert out[3] & lib.MRS_FAULT_CMD_TIMEOUT and out[4] == lib.MRS_STATE_FAILSAFE
     out = c.step(0, 0, 0, 0, 0, enable=False)
     assert out[0] == cfg["sup"]["i_failsafe"]
+
+
+def test_monitor_readings_held_and_timed_out():
+    """Force and seat acceleration come at the monitor rate: their range check holds until the next
+    readings, and none for more than monitor_limit periods is a fault (counted from reset)."""
+    lib = firmware.lib
+    cfg = coefdesign.controller_config("passive", DP, T, passive_current=1.0, slew=None)
+    lim, rec = cfg["sup"]["monitor_limit"], cfg["sup"]["recover_count"]
+    assert lim == 50  # 25 ms at 2 kHz: one 100 Hz FORCE frame may be lost, not two
+    c, twin = firmware.Controller(cfg), fxcontrol.FxController(cfg)
+
+    def step(**kw):
+        a = c.step(0, 0, 0, 0, 0, monitor=False, **kw)
+        assert a == twin.step(0, 0, 0, 0, 0, monitor=False, **kw)
+        return a
+
+    outs = [step() for _ in range(lim + 2)]
+    assert outs[lim][4] == lib.MRS_STATE_RUN and not outs[lim][3] & lib.MRS_FAULT_MONITOR_STALE
+    assert outs[lim + 1][3] & lib.MRS_FAULT_MONITOR_STALE and outs[lim + 1][0] == cfg["sup"]["i_failsafe"]
+    # readings every 20 periods (100 Hz): recovery after recover_count good periods, then it stays
+    for k in range(200):
+        if k % 20 == 0:
+            c.monitor(0, 0)
+            twin.monitor(0, 0)
+        o = step()
+        if k == rec - 1:
+            assert o[4] == lib.MRS_STATE_RUN and o[3] == 0
+    assert o[4] == lib.MRS_STATE_RUN and o[3] == 0
+    # an implausible force is raised every period until plausible readings come
+    f_bad = cfg["sup"]["f_max"] + 1
+    c.monitor(f_bad, 0)
+    twin.monitor(f_bad, 0)
+    assert all(step()[3] & lib.MRS_FAULT_F_RANGE for _ in range(15))
+    c.monitor(0, 0)
+    twin.monitor(0, 0)
+    outs = [step() for _ in range(rec)]
+    assert outs[-2][4] == lib.MRS_STATE_FAILSAFE and outs[-1][4] == lib.MRS_STATE_RUN
+    with pytest.raises(coefdesign.DesignError, match="monitor_timeout"):
+        coefdesign.controller_config("passive", DP, T, monitor_timeout=0.0)
 
 
 def test_slew_limit_toward_failsafe():

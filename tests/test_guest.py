@@ -55,13 +55,14 @@ wait $ECU || {{ cat $O/ecu.txt; exit 5; }}
     for k in ("x_rel", "a1", "a_seat", "a_floor", "force", "current", "z0"):
         assert np.array_equal(h[k], ref.history[k]), k
     n_status = len(range(0, PERIODS, 200))
+    n_force = len(range(0, PERIODS, 20))  # FORCE at 100 Hz
     blf = list(can.LogReader(str(out / "plant" / "frames.blf")))
-    assert len(blf) == 3 * PERIODS + n_status
+    assert len(blf) == 2 * PERIODS + n_force + n_status
     db = frames.database()
     names = {}
     for m in can.LogReader(str(out / "plant" / "frames.log")):
         names[db.get_message_by_frame_id(m.arbitration_id).name] = names.get(
             db.get_message_by_frame_id(m.arbitration_id).name, 0) + 1
         db.decode_message(m.arbitration_id, m.data)
-    assert names == {"SENSOR": PERIODS, "FORCE": PERIODS, "CURRENT": PERIODS, "STATUS": n_status}
+    assert names == {"SENSOR": PERIODS, "FORCE": n_force, "CURRENT": PERIODS, "STATUS": n_status}
     assert "2 passed" in (out / "pytest.txt").read_text()

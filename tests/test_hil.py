@@ -30,7 +30,9 @@ def test_frame_log_decodes_and_replays(tmp_path, fmt):
     path = tmp_path / f"frames.{fmt}"
     res = run_lockstep(Scenario(duration=0.5).validate(), "fw-adrc", bus="virtual", log_path=path, log_format=fmt)
     msgs = list(can.LogReader(str(path)))
-    assert len(msgs) == res.stats["frames_total"] == 3 * 1000 + 5
+    # SENSOR and CURRENT each of the 1000 periods, FORCE every 20th (100 Hz), STATUS at 10 Hz
+    assert len(msgs) == res.stats["frames_total"] == 2 * 1000 + 1000 // 20 + 5
+    assert res.stats["frames_sent"]["FORCE"] == 50 and res.stats["e2e_ecu"]["FORCE"] == {"OK": 50}
     db = frames.database()
     names = {}
     for m in msgs:
@@ -63,7 +65,7 @@ def test_socketcan_without_kernel_support_gives_one_clear_line(tmp_path):
 def test_schedule_that_does_not_fit_is_refused(tmp_path):
     r = subprocess.run([sys.executable, "-m", "mrseat", "hil", "run", "--bus", "virtual", "--bitrate", "500000",
                         "--duration", "0.2", "--out", str(tmp_path)], capture_output=True, text=True)
-    assert r.returncode == 2 and "162.3 % of a 500 kbit/s bus" in r.stderr
+    assert r.returncode == 2 and "111.0 % of a 500 kbit/s bus" in r.stderr
 
 
 def test_cli_run_writes_the_simulate_report(tmp_path):
@@ -74,7 +76,7 @@ def test_cli_run_writes_the_simulate_report(tmp_path):
     assert "aw_operator" in doc["results"]["fw-adrc"] and doc["scenario"]["frames"] is True
     st = json.loads((tmp_path / "hil.json").read_text())
     assert st["frames_total"] == len(list(can.LogReader(str(tmp_path / "frames.blf"))))
-    assert st["bus_load_scheduled"] == pytest.approx(0.81135)
+    assert st["bus_load_scheduled"] == pytest.approx(0.55485)  # 2 kHz, 1 Mbit/s: SENSOR, CURRENT, FORCE 100 Hz
 
 
 def test_cli_hil_numbers_equal_simulate_numbers(tmp_path):
@@ -82,7 +84,7 @@ def test_cli_hil_numbers_equal_simulate_numbers(tmp_path):
     r1 = subprocess.run([sys.executable, "-m", "mrseat", "hil", "run", "--bus", "virtual", *common,
                          "--out", str(tmp_path / "hil")], capture_output=True, text=True)
     r2 = subprocess.run([sys.executable, "-m", "mrseat", "simulate", "--controllers", "fw-adrc", "--frames",
-                         "--delay", "0.000405", "--no-plots", "--jobs", "1", *common, "--out", str(tmp_path / "sim")],
+                         "--delay", "0.00027", "--no-plots", "--jobs", "1", *common, "--out", str(tmp_path / "sim")],
                         capture_output=True, text=True)
     assert r1.returncode == 0 and r2.returncode == 0, r1.stderr + r2.stderr
     a = json.loads((tmp_path / "hil" / "results.json").read_text())["results"]["fw-adrc"]

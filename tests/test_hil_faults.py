@@ -24,7 +24,7 @@ def run(*faults, duration=1.0, seed=0):
     ("stuck", "SENSOR", "REPEATED"),
     ("wrong_id", "FORCE", "WRONG_CRC"),
     ("delay", "SENSOR", "NO_NEW_DATA"),
-    ("silence", "FORCE", "NO_NEW_DATA"),
+    ("silence", "FORCE", "WRONG_SEQUENCE"),  # FORCE (100 Hz) has no per-period timeout: the counter jumps
 ])
 def test_receiver_reports_each_fault(kind, frame, expect):
     r = run(Fault(kind, (frame,), 0.3, 0.35))
@@ -47,6 +47,24 @@ def test_ecu_fails_safe_when_sensor_frames_stop_and_recovers():
     assert np.allclose(h["ecu_current"][first:k1], SUP["i_failsafe"])
     back = k1 + int(np.argmax(h["ecu_state"][k1:] == RUN))
     assert back - k1 <= SUP["recover_count"] + 2
+    assert np.all(h["ecu_state"][back:] == RUN)
+
+
+def test_ecu_fails_safe_when_force_frames_stop_and_recovers():
+    """The FORCE frame (100 Hz) carries only plausibility readings: without it for monitor_limit periods
+    the supervisor has nothing to check, and the ECU goes to fail-safe until it is back."""
+    t0, t1 = 0.40, 0.60
+    r = run(Fault("silence", ("FORCE",), t0, t1))
+    h = r.history
+    k0, k1 = int(t0 * FS), int(t1 * FS)
+    lim = int(round(SUP["monitor_timeout"] * FS))
+    assert np.all(h["ecu_state"][:k0 + lim - 20] == RUN)  # the last FORCE before t0 came at most 20 periods early
+    first = k0 + int(np.argmax(h["ecu_state"][k0:] == FAILSAFE))
+    assert first - k0 <= lim + 1 and h["ecu_faults"][first] & 0x80  # MRS_FAULT_MONITOR_STALE
+    assert np.allclose(h["ecu_current"][first:k1], SUP["i_failsafe"])
+    back = k1 + int(np.argmax(h["ecu_state"][k1:] == RUN))
+    # the first FORCE frame after the silence resynchronises the counter (WRONG_SEQUENCE), the next is used
+    assert back - k1 <= 2 * 20 + SUP["recover_count"] + 2
     assert np.all(h["ecu_state"][back:] == RUN)
 
 

@@ -126,8 +126,8 @@ def test_c_receiver_equals_python(events):
 
 
 @pytest.mark.parametrize("name, values", [
-    ("SENSOR", {"X_rel": 0.0123, "V_rel": -1.234, "A_seat": 9.81}),
-    ("FORCE", {"Force": -812.5, "A_floor": 1500.0, "I_meas": 0.75}),
+    ("SENSOR", {"X_rel": 0.0123, "V_rel": -1.234, "A_floor": 1500.0}),
+    ("FORCE", {"Force": -812.5, "A_seat": 9.81, "I_meas": 0.75}),
     ("CURRENT", {"I_cmd": 1.2345, "Mode": 1}),
     ("STATUS", {"State": 2, "Faults": 0x21, "E2E_Sensor": 5, "E2E_Force": 0, "Lost_frames": 17}),
 ])
@@ -142,21 +142,29 @@ def test_frames_round_trip(name, values):
 
 
 def test_frames_saturate_and_refuse_missing_signals():
-    data, _ = frames.encode("SENSOR", {"X_rel": 1.0, "V_rel": -99.0, "A_seat": 0.0}, 0)
+    data, _ = frames.encode("SENSOR", {"X_rel": 1.0, "V_rel": -99.0, "A_floor": 0.0}, 0)
     out = frames.decode("SENSOR", data)
     assert out["X_rel"] == pytest.approx(0.065534) and out["V_rel"] == pytest.approx(-6.5536)
     with pytest.raises(ValueError, match="V_rel missing"):
-        frames.encode("SENSOR", {"X_rel": 0.0, "A_seat": 0.0}, 0)
+        frames.encode("SENSOR", {"X_rel": 0.0, "A_floor": 0.0}, 0)
     with pytest.raises(ValueError, match="no frame"):
         frames.message("NOPE")
 
 
 def test_bus_load_figures():
     assert busload.frame_bits(8) == 135
-    three = busload.hil_schedule(1000.0)[:3]
+    # DOMAIN.md section 6: three 8-byte frames every 1 ms
+    three = [busload.Scheduled(n, 8, 1000.0) for n in ("A", "B", "C")]
     assert busload.load(three, 500e3)[0] == pytest.approx(0.81)
     assert busload.load(three, 1e6)[0] == pytest.approx(0.405)
     with pytest.raises(busload.ScheduleError, match=r"81\.\d % of a 500 kbit/s bus"):
         busload.check(three, 500e3, limit=0.8)
-    assert busload.check(busload.hil_schedule(1000.0), 1e6) < 0.41
+    # the HIL: SENSOR and CURRENT each period, FORCE at 100 Hz, STATUS at 10 Hz
+    rates = {s.name: s.rate_hz for s in busload.hil_schedule(2000.0)}
+    assert rates == {"SENSOR": 2000.0, "FORCE": 100.0, "CURRENT": 2000.0, "STATUS": 10.0}
+    assert busload.load(busload.hil_schedule(2000.0), 1e6)[0] == pytest.approx(0.55485)
+    assert busload.load(busload.hil_schedule(1000.0), 500e3)[0] == pytest.approx(0.5697)  # 500 kbit/s fits at 1 kHz
+    assert {s.name: s.rate_hz for s in busload.hil_schedule(50.0)}["FORCE"] == 50.0  # at most every period
+    with pytest.raises(ValueError, match="monitor rate"):
+        busload.hil_schedule(2000.0, monitor_rate_hz=0.0)
     assert np.isclose(busload.frame_bits(0), 47 + 8)  # 0 bytes: 47 bits + 8 stuff bits worst case

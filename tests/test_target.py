@@ -41,10 +41,10 @@ def test_ecu_vectors_through_cffi():
     e = ffi.new("mrs_ecu_t *")
     assert lib.mrs_ecu_init(e, ffi.addressof(lib.mrs_config_default), 2, 200) == lib.MRS_OK
     tx = ffi.new("mrs_ecu_tx_t *")
-    ids = (frames.message("SENSOR").frame_id, frames.message("FORCE").frame_id)
+    ids = (frames.message("FORCE").frame_id, frames.message("SENSOR").frame_id)
     states = []
     for k, (s, f, cur, st, state, faults) in enumerate(rows):
-        for fid, col in zip(ids, (s, f)):
+        for fid, col in zip(ids, (f, s)):  # the FORCE frame came after the previous period's CURRENT
             if col != "-":
                 lib.mrs_ecu_rx(e, fid, bytes.fromhex(col))
         assert lib.mrs_ecu_period(e, tx) == lib.MRS_OK
@@ -206,10 +206,14 @@ def test_vectors_bit_exact_on_target(cpu, tmp_path):
 
 @pytest.mark.slow
 def test_cost_on_cortex_m4_within_memory_budget(tmp_path):
-    """The cost tool runs; flash and RAM are within budget (the instruction budget is reported, see README)."""
+    """The cost tool runs; the step, flash and RAM are within budget (QEMU's counts are exact and repeatable for
+    the same compiler: this is not a timing test)."""
     _need("arm-none-eabi-gcc", "qemu-system-arm")
     tc = target_cost.measure("cortex-m4", tmp_path, "Release")
     assert len(tc.counts["ecu"]) == 1200  # every period was caught between the marks
+    rows = [ln.split(",") for ln in (VEC / "ecu_frames.csv").read_text().splitlines() if not ln.startswith("#")][1:]
+    assert len(tc.counts["ecu-force"]) == sum(r[1] != "-" for r in rows) == 57  # FORCE at 100 Hz, 3 lost
+    assert max(tc.counts["ecu"]) <= target_cost.BUDGET_INSTR, max(tc.counts["ecu"])
     assert min(tc.counts["ecu"]) > 100 and np.median(tc.counts["anfis"]) > np.median(tc.counts["ecu"]) / 2
     assert tc.flash() <= target_cost.BUDGET_FLASH and tc.ram() <= target_cost.BUDGET_RAM
     assert 0 < tc.stack < 2048

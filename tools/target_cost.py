@@ -11,10 +11,13 @@ For Cortex-M4 (QEMU mps2-an386) and Cortex-M0+ (the ARMv6-M build, run on QEMU's
    code and the libgcc/libc routines it calls) and counts the instructions between the program's
    ``mrs_mark_begin()`` and ``mrs_mark_end()`` calls, i.e. per sample of:
 
-   - ``ecu``: the complete control period, ``mrs_ecu_rx`` of the SENSOR and FORCE frames (E2E check,
-     decode, conversions) + ``mrs_ecu_period`` (sample, supervisor, absolute-motion estimate,
-     hysteresis observer, ADRC, limiter, analytic inverse, CURRENT frame), on
-     ``tests/vectors/ecu_frames.csv`` (a closed loop with dropped, corrupted and repeated frames);
+   - ``ecu``: the complete control period, ``mrs_ecu_rx`` of the SENSOR frame (E2E check, decode,
+     conversions) + ``mrs_ecu_period`` (sample, supervisor, absolute-motion estimate, hysteresis
+     observer, ADRC, limiter, analytic inverse, CURRENT frame), on ``tests/vectors/ecu_frames.csv``
+     (a closed loop with dropped, corrupted and repeated frames);
+   - ``ecu-force``: ``mrs_ecu_rx`` of the FORCE frame (E2E check, decode, the supervisor's range checks
+     of force and seat acceleration), every 20 periods (100 Hz), taken after the period's current is
+     out (ecu.h), on the same run;
    - ``ecu-status``: ``mrs_ecu_status``, the STATUS frame due every 200 periods (a 10 Hz diagnostic
      built outside the control step, see ecu.h), on the same run;
    - ``controller``: ``mrs_controller_step`` alone, on ``controller_adrc.csv`` (sensor faults injected),
@@ -50,7 +53,8 @@ VECTORS = REPO / "tests" / "vectors"
 QEMU_RUN = REPO / "tools" / "qemu_run.py"
 TARGETS = {"cortex-m4": "mps2-an386", "cortex-m0plus": "microbit"}
 # measured name -> (the test program's kind, vector file)
-KINDS = {"ecu": ("ecu", "ecu_frames.csv"), "ecu-status": ("ecu-status", "ecu_frames.csv"),
+KINDS = {"ecu": ("ecu", "ecu_frames.csv"), "ecu-force": ("ecu-force", "ecu_frames.csv"),
+         "ecu-status": ("ecu-status", "ecu_frames.csv"),
          "controller": ("controller", "controller_adrc.csv"),
          "controller-pid": ("controller", "controller_pid.csv"), "anfis": ("anfis", "anfis_default.csv")}
 MAX_ROWS = {"anfis": 400, "controller": 1500, "controller-pid": 1500}  # the first rows only: shorter traces
@@ -231,15 +235,20 @@ def render(results: list[TargetCost], build_type: str, compiler: str) -> str:
              "QEMU 7.2 instruction trace).", "",
              "Instructions per call (typical = median, worst = maximum over the vector file's samples):", "",
              "| target | complete step (`ecu`), typical | worst | `mrs_controller_step` (ADRC), typical | worst "
-             "| `mrs_controller_step` (PID), typical | worst | STATUS frame (10 Hz, outside the step), typical | worst "
+             "| `mrs_controller_step` (PID), typical | worst | FORCE frame (100 Hz, after the current), typical "
+             "| worst | STATUS frame (10 Hz, outside the step), typical | worst "
              "| ANFIS eval, typical | worst | budget (step) |",
-             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in results:
         c = r.counts
         cells = []
-        for k in ("ecu", "controller", "controller-pid", "ecu-status", "anfis"):
+        for k in ("ecu", "controller", "controller-pid", "ecu-force", "ecu-status", "anfis"):
             cells += [f"{int(statistics.median(c[k]))}", f"{max(c[k])}"]
         lines.append(f"| {r.cpu} ({r.machine}) | " + " | ".join(cells) + f" | {BUDGET_INSTR} |")
+    lines += ["", "A period that also takes a FORCE frame and builds a STATUS frame costs at most "
+              + ", ".join(f"{max(r.counts['ecu']) + max(r.counts['ecu-force']) + max(r.counts['ecu-status'])} "
+                          f"on {r.cpu}" for r in results)
+              + " (the sum of the three worsts, a bound: only the step is on the sample-to-current path)."]
     lines += ["", "Where the complete step's instructions go (per step: the mean over the run, and in the worst step; "
               "the largest; the core is one translation unit on target, so a function's count includes what the "
               "compiler inlined into it):", "",

@@ -283,7 +283,9 @@ def render_absmotion() -> str:
 
 
 def render_controller(law: str) -> str:
-    """The whole mrs_controller_step: sensor walks with injected faults."""
+    """The whole mrs_controller_step: sensor walks with injected faults. The force and a_seat of a row with
+    monitor = 1 go to mrs_controller_monitor before its step (every 4th row, none for 120 rows from 3200:
+    the monitor timeout)."""
     from mrseat import coefdesign, fxcontrol
     from mrseat.bouc_wen import BoucWenParams
 
@@ -297,7 +299,8 @@ def render_controller(law: str) -> str:
         xs.append(x)
     af = _walk(rng, n, 14, 1 << 24, spikes=False)
     aseat = _walk(rng, n, 13, 1 << 23, spikes=False)
-    rows = ["x_rel,v_rel,a_seat,a_floor,force,sample_age,cmd_age,enable,current,f_demand,f_desired,faults,state"]
+    rows = ["x_rel,v_rel,a_seat,a_floor,force,monitor,sample_age,cmd_age,enable,current,f_demand,f_desired,"
+            "faults,state"]
     m = fxcontrol.FxController(cfg)
     age = cmd = 0
     for k in range(n):
@@ -306,20 +309,25 @@ def render_controller(law: str) -> str:
         if ev < 0.01:  # a burst of stale samples
             age = rng.randint(1, 6)
         age = max(0, age - 1) if ev >= 0.01 else age
+        mon = k % 4 == 0 and not 3200 <= k < 3320
         if ev > 0.995:  # an implausible value
-            which = rng.randrange(4)
+            which = rng.randrange(6)
             if which == 0:
                 xr = 1 << 30
             elif which == 1:
                 vr = -(1 << 31)
             elif which == 2:
                 a0 = (1 << 31) - 1
-            else:
+            elif which == 3:
                 xr = xs[k] + (1 << 23)  # a 0.5 m jump
+            elif which == 4:
+                fm, mon = cfg["sup"]["f_max"] + 1, True  # an implausible force, held until the next readings
+            else:
+                a1, mon = -cfg["sup"]["a_max"] - 1, True
         cmd = cmd + 1 if 1500 <= k < 1700 else 0  # a command timeout spell
         enable = not (k < 5 or 2500 <= k < 2600)  # starts disabled: the INIT state
-        out = m.step(xr, vr, a1, a0, fm, age, cmd, enable)
-        rows.append(",".join(str(int(w)) for w in (xr, vr, a1, a0, fm, age, cmd, int(enable)) + out))
+        out = m.step(xr, vr, a1, a0, fm, age, cmd, enable, monitor=mon)
+        rows.append(",".join(str(int(w)) for w in (xr, vr, a1, a0, fm, int(mon), age, cmd, int(enable)) + out))
     return (_banner("controller", f"law {law}, T = {T_VEC} s, {n} samples, faults injected")
             + _config_lines(cfg) + "\n".join(rows) + "\n")
 
@@ -385,9 +393,11 @@ ECU_STATUS_EVERY = 200
 
 
 def _ecu_faults(k: int) -> tuple[str, str]:
-    """What happens to period k's SENSOR and FORCE frames on the way to the ECU ('ok', 'drop', 'crc', 'repeat')."""
+    """What happens to period k's SENSOR frame, and the FORCE frame sent after it when one is due, on the
+    way to the ECU ('ok', 'drop', 'crc', 'repeat'). Two FORCE frames lost in a row (300, 320) outlast the
+    monitor timeout (50 periods): fail-safe, then recovery."""
     sensor = {300: "drop", 301: "drop", 420: "crc", 560: "repeat", 700: "drop"}.get(k, "ok")
-    force = {300: "drop", 301: "drop", 480: "crc", 640: "repeat"}.get(k, "ok")
+    force = {300: "drop", 320: "drop", 480: "crc", 640: "repeat"}.get(k, "ok")
     if 800 <= k < 806:  # a silence of 6 periods: stale, fail-safe, then recovery
         sensor = force = "drop"
     return sensor, force
@@ -397,10 +407,12 @@ def render_ecu() -> str:
     """The complete control period (mrs_ecu_period) on frames a closed loop produced, with frame faults.
 
     A 0.6 s closed loop of the plant (ISO 8608 class C, Table 2 damper) and the firmware ADRC at 2 kHz,
-    the plant's SENSOR and FORCE frames encoded as on the bus (hil/frames.py, E2E Profile 1). On the way
-    to the ECU some are dropped, corrupted (CRC) or repeated (same counter). The expected CURRENT and
-    STATUS frames come from the host build through cffi, called in the Python ECU node's order
-    (hil/nodes.py: canio rx per frame, sample, controller step, CURRENT, STATUS every 200 periods).
+    the plant's SENSOR frames (every period) and FORCE frames (every frames.monitor_every periods, 20 at 2 kHz, after the
+    period's CURRENT: row k + 1's force column) encoded as on the bus (hil/frames.py, E2E Profile 1). On
+    the way to the ECU some are dropped, corrupted (CRC) or repeated (same counter). The expected CURRENT
+    and STATUS frames come from the host build through cffi, called in the Python ECU node's order
+    (hil/nodes.py: the FORCE frame's rx and monitor, SENSOR rx, sample, controller step, CURRENT, STATUS
+    every 200 periods).
     """
     from mrseat.controllers.firmware import frame_values
     from mrseat.firmware import Controller, ffi, lib
@@ -422,19 +434,30 @@ def render_ecu() -> str:
     last = {"SENSOR": None, "FORCE": None}
     s = plant.state_output()
     rows = ["sensor,force,current,status,state,faults"]
+
+    def on_the_way(name, fault):
+        data, ctr[name] = frames.encode(name, frame_values(s), ctr[name])
+        if fault == "crc":
+            data = bytes([data[0] ^ 0x5A]) + data[1:]
+        elif fault == "repeat" and last[name] is not None:
+            data = last[name]
+        last[name] = data
+        return None if fault == "drop" else data
+
+    every = frames.monitor_every(1.0 / T_CONTROL)
+    force = None  # the FORCE frame sent after the previous period's CURRENT
     for k in range(ECU_PERIODS):
-        vals = frame_values(s)
+        f_sensor, f_force = _ecu_faults(k)
         got = {}
-        for name, fault in zip(("SENSOR", "FORCE"), _ecu_faults(k)):
-            data, ctr[name] = frames.encode(name, vals, ctr[name])
-            if fault == "crc":
-                data = bytes([data[0] ^ 0x5A]) + data[1:]
-            elif fault == "repeat" and last[name] is not None:
-                data = last[name]
-            last[name] = data
-            if fault != "drop":
-                got[name] = data
-                lib.mrs_canio_rx_frame(io, ids[name], data)
+        if force is not None:
+            got["FORCE"] = force
+            st = lib.mrs_canio_rx_frame(io, ids["FORCE"], force)
+            if st in (lib.MRS_E2E_OK, lib.MRS_E2E_OK_SOME_LOST):
+                ctrl.monitor_struct(ffi.addressof(io, "monitor"))
+        sensor = on_the_way("SENSOR", f_sensor)
+        if sensor is not None:
+            got["SENSOR"] = sensor
+            lib.mrs_canio_rx_frame(io, ids["SENSOR"], sensor)
         lib.mrs_canio_sample(io, sens)
         cur, _, _, faults, state = ctrl.step_struct(sens)
         lib.mrs_canio_current_frame(io, cur, 1 if state == 1 else 2, buf)
@@ -446,10 +469,11 @@ def render_ecu() -> str:
         rows.append(",".join([got["SENSOR"].hex() if "SENSOR" in got else "-",
                               got["FORCE"].hex() if "FORCE" in got else "-", current.hex(), status,
                               str(int(state)), str(int(faults))]))
+        force = on_the_way("FORCE", f_force) if k % every == 0 else None
         s = plant.step(frames.decode("CURRENT", current)["I_cmd"], T_CONTROL)
     return (_banner("ecu", f"closed loop, road C, fw-adrc configuration (mrs_config_default), T = {T_CONTROL} s, "
                     f"{ECU_PERIODS} periods; frames as hex bytes, '-' = not received / not sent; "
-                    f"status every {ECU_STATUS_EVERY} periods")
+                    f"status every {ECU_STATUS_EVERY} periods, FORCE after every {every}th period's CURRENT")
             + f"#int max_delta 2\n#int status_every {ECU_STATUS_EVERY}\n" + _config_lines(cfg) + "\n".join(rows) + "\n")
 
 

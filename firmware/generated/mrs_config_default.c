@@ -14,6 +14,6 @@ const mrs_controller_cfg_t mrs_config_default = {
     .est = {.e = {1073067384, 30u}, .g_a = {1099166278, 30u}, .g_v = {8587237, 30u}},
     .hyst = {.k_with = {1429733376, 19u}, .k_against = {1422393344, 19u}, .rho = 1079282696, .inv_rho = {2136458796, 31u}},
     .damper = {.c0_v = {{1833749709, 28u}, {1359793357, 27u}, {1993133261, 30u}}, .alpha_z = {{2741227, 28u}, {15528086, 27u}, {-42147188, 30u}}, .k0_x = {2105540608, 29u}, .k0_x0 = 0, .i_max = 98304},
-    .sup = {.x_min = -1677722, .x_max = 1677722, .v_max = 10485760, .a_max = 1966080000, .f_max = 1310720000, .dx_max = 83886, .stale_limit = 2, .cmd_timeout = 100, .recover_count = 10, .i_max = 98304, .i_failsafe = 19661, .slew = 98304},
+    .sup = {.x_min = -1677722, .x_max = 1677722, .v_max = 10485760, .a_max = 1966080000, .f_max = 1310720000, .dx_max = 83886, .stale_limit = 2, .cmd_timeout = 100, .recover_count = 10, .monitor_limit = 50, .i_max = 98304, .i_failsafe = 19661, .slew = 98304},
     .anfis = &mrs_anfis_model_default,
 };

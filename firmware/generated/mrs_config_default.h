@@ -7,6 +7,7 @@
 #include "mrs/controller.h"
 
 #define MRS_CONFIG_DEFAULT_PERIOD_US 500u /**< the control period the coefficients were designed for */
+#define MRS_CONFIG_DEFAULT_MONITOR_EVERY 20u /**< FORCE frame interval, periods (100 Hz; sup.monitor_limit allows for it) */
 
 extern const mrs_controller_cfg_t mrs_config_default;
 

@@ -36,6 +36,13 @@ mrs_status_t mrs_app_tick(mrs_app_t *a)
         return st;
     }
     mrs_hal_set_current(a->out.current);
+    mrs_monitor_t m;
+    if (mrs_hal_read_monitor(&m)) { /* after the current is out: the supervisor holds the outcome */
+        st = mrs_controller_monitor(&a->ctrl, &m);
+        if (st != MRS_OK) {
+            return st;
+        }
+    }
     st = mrs_controller_background(&a->ctrl);
     a->ticks++;
     return st;

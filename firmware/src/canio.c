@@ -31,21 +31,18 @@ mrs_e2e_status_t mrs_canio_rx_frame(mrs_canio_t *io, uint32_t id, const uint8_t 
             mrs_frame_sensor_unpack(&f, data);
             io->last.x_rel = mrs_frame_sensor_x_rel_to_q(f.x_rel);
             io->last.v_rel = mrs_frame_sensor_v_rel_to_q(f.v_rel);
-            io->last.a_seat = mrs_frame_sensor_a_seat_to_q(f.a_seat);
+            io->last.a_floor = mrs_frame_sensor_a_floor_to_q(f.a_floor);
             io->fresh_sensor = true;
             io->have_sensor = true;
         }
     } else if (id == MRS_FRAME_FORCE_ID) {
-        io->seen_force = true;
         st = mrs_e2e_p01_check_seeded(&io->rx_force, data, 8u, MRS_FRAME_FORCE_E2E_SEED, true);
         io->st_force = st;
         if ((st == MRS_E2E_OK) || (st == MRS_E2E_OK_SOME_LOST)) {
             mrs_frame_force_t f;
             mrs_frame_force_unpack(&f, data);
-            io->last.force = mrs_frame_force_force_to_q(f.force);
-            io->last.a_floor = mrs_frame_force_a_floor_to_q(f.a_floor);
-            io->fresh_force = true;
-            io->have_force = true;
+            io->monitor.force = mrs_frame_force_force_to_q(f.force);
+            io->monitor.a_seat = mrs_frame_force_a_seat_to_q(f.a_seat);
         }
     } else {
         /* not a frame for the ECU */
@@ -56,25 +53,20 @@ mrs_e2e_status_t mrs_canio_rx_frame(mrs_canio_t *io, uint32_t id, const uint8_t 
 const mrs_sensors_t *mrs_canio_sample_in_place(mrs_canio_t *io)
 {
     if (!io->seen_sensor) {
-        io->st_sensor = mrs_e2e_p01_check_seeded(&io->rx_sensor, NULL, 8u, MRS_FRAME_SENSOR_E2E_SEED, false);
+        io->st_sensor = MRS_E2E_NO_NEW_DATA; /* what the receiver says without new data */
     }
-    if (!io->seen_force) {
-        io->st_force = mrs_e2e_p01_check_seeded(&io->rx_force, NULL, 8u, MRS_FRAME_FORCE_E2E_SEED, false);
-    }
-    if (io->fresh_sensor && io->fresh_force) {
+    if (io->fresh_sensor) {
         io->age = 0u;
     } else if (io->age < UINT16_MAX) {
         io->age++;
     } else {
         /* saturated: stays stale */
     }
-    io->last.sample_age = (io->have_sensor && io->have_force) ? io->age : UINT16_MAX;
+    io->last.sample_age = io->have_sensor ? io->age : UINT16_MAX;
     io->last.cmd_age = 0u;
     io->last.enable = true;
     io->fresh_sensor = false;
-    io->fresh_force = false;
     io->seen_sensor = false;
-    io->seen_force = false;
     return &io->last;
 }
 

@@ -119,6 +119,15 @@ mrs_status_t mrs_controller_sample(mrs_controller_t *c, const mrs_sensors_t *in,
     return MRS_OK;
 }
 
+mrs_status_t mrs_controller_monitor(mrs_controller_t *c, const mrs_monitor_t *m)
+{
+    if ((c == NULL) || (c->cfg == NULL) || (m == NULL)) {
+        return MRS_ERR_NULL;
+    }
+    mrs_supervisor_monitor(&c->sup, &c->cfg->sup, m);
+    return MRS_OK;
+}
+
 mrs_status_t mrs_controller_background(mrs_controller_t *c)
 {
     if ((c == NULL) || (c->cfg == NULL)) {

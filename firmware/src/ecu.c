@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "mrs/supervisor.h"
+#include "mrs_frames.h"
 
 mrs_status_t mrs_ecu_init(mrs_ecu_t *e, const mrs_controller_cfg_t *cfg, uint8_t max_delta, uint16_t status_every)
 {
@@ -29,7 +30,13 @@ mrs_e2e_status_t mrs_ecu_rx(mrs_ecu_t *e, uint32_t id, const uint8_t data[8])
     if ((e == NULL) || (data == NULL)) {
         return MRS_E2E_NO_NEW_DATA;
     }
-    return mrs_canio_rx_frame(&e->io, id, data);
+    const mrs_e2e_status_t st = mrs_canio_rx_frame(&e->io, id, data);
+    if ((id == MRS_FRAME_FORCE_ID) && ((st == MRS_E2E_OK) || (st == MRS_E2E_OK_SOME_LOST))) {
+        if (mrs_controller_monitor(&e->ctrl, &e->io.monitor) != MRS_OK) {
+            return MRS_E2E_NO_NEW_DATA; /* not initialised: nothing taken */
+        }
+    }
+    return st;
 }
 
 mrs_status_t mrs_ecu_period(mrs_ecu_t *e, mrs_ecu_tx_t *tx)

@@ -14,6 +14,8 @@ void mrs_supervisor_reset(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *cfg)
     s->have_prev = false;
     s->x_prev = 0;
     s->i_out = mrs_clamp_s32(cfg->i_failsafe, 0, cfg->i_max);
+    s->mon_flags = 0u;
+    s->mon_age = 0u; /* the monitor's timeout runs from reset */
 }
 
 /* |x| > lim for 0 <= lim (checked by the controller's configuration): x + lim, taken modulo 2^32, is in
@@ -34,11 +36,15 @@ uint16_t mrs_supervisor_check(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *c
     if (outside(in->v_rel, cfg->v_max)) {
         f |= MRS_FAULT_V_RANGE;
     }
-    if (outside(in->a_seat, cfg->a_max) || outside(in->a_floor, cfg->a_max)) {
+    if (outside(in->a_floor, cfg->a_max)) {
         f |= MRS_FAULT_A_RANGE;
     }
-    if (outside(in->force, cfg->f_max)) {
-        f |= MRS_FAULT_F_RANGE;
+    f |= s->mon_flags;
+    if (s->mon_age > cfg->monitor_limit) {
+        f |= MRS_FAULT_MONITOR_STALE;
+    }
+    if (s->mon_age < UINT16_MAX) {
+        s->mon_age++;
     }
     if (in->sample_age > cfg->stale_limit) {
         f |= MRS_FAULT_STALE;
@@ -78,6 +84,19 @@ uint16_t mrs_supervisor_check(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *c
         *restart = (prev != MRS_STATE_RUN);
     }
     return f;
+}
+
+void mrs_supervisor_monitor(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *cfg, const mrs_monitor_t *m)
+{
+    uint16_t f = 0u;
+    if (outside(m->a_seat, cfg->a_max)) {
+        f |= MRS_FAULT_A_RANGE;
+    }
+    if (outside(m->force, cfg->f_max)) {
+        f |= MRS_FAULT_F_RANGE;
+    }
+    s->mon_flags = f;
+    s->mon_age = 0u;
 }
 
 int32_t mrs_supervisor_output(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *cfg, int32_t i_request)

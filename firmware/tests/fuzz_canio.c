@@ -47,7 +47,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (((flags & 0x40u) != 0u) && (id == MRS_FRAME_SENSOR_ID || id == MRS_FRAME_FORCE_ID)) {
             mrs_e2e_p01_protect(frame, 8u, (uint16_t)id, &ctr[id == MRS_FRAME_FORCE_ID ? 1 : 0]);
         }
-        (void)mrs_canio_rx_frame(&io, id, frame);
+        const mrs_e2e_status_t st = mrs_canio_rx_frame(&io, id, frame);
+        if ((id == MRS_FRAME_FORCE_ID) && ((st == MRS_E2E_OK) || (st == MRS_E2E_OK_SOME_LOST))) {
+            if (mrs_controller_monitor(&c, &io.monitor) != MRS_OK) {
+                abort();
+            }
+        }
         if ((flags & 0x80u) != 0u) {
             mrs_sensors_t s;
             mrs_output_t out;

@@ -36,6 +36,7 @@ int main(void)
     cfg.sup.stale_limit = 2u;
     cfg.sup.cmd_timeout = 100u;
     cfg.sup.recover_count = 3u;
+    cfg.sup.monitor_limit = 12u;
     cfg.sup.i_max = 98304;
     cfg.sup.i_failsafe = 19661; /* 0.3 A */
     cfg.sup.slew = 98304;
@@ -49,6 +50,8 @@ int main(void)
     mrs_sensors_t s;
     (void)memset(&s, 0, sizeof s);
     s.enable = true;
+    mrs_monitor_t m;
+    (void)memset(&m, 0, sizeof m);
     for (int k = 0; k < 5; k++) {
         mrs_host_put_sensors(&s);
         CHECK(mrs_app_tick(&app) == MRS_OK);
@@ -69,6 +72,39 @@ int main(void)
         CHECK(mrs_app_tick(&app) == MRS_OK);
     }
     CHECK(app.out.state == MRS_STATE_RUN && mrs_host_current() == 65536);
+
+    /* no monitor readings since reset: on the 14th tick, past monitor_limit (12), the fail-safe current */
+    CHECK(app.ticks == 12u);
+    for (int k = 0; k < 2; k++) {
+        mrs_host_put_sensors(&s);
+        CHECK(mrs_app_tick(&app) == MRS_OK);
+    }
+    CHECK((app.out.faults & MRS_FAULT_MONITOR_STALE) != 0u);
+    CHECK(mrs_host_current() == cfg.sup.i_failsafe);
+    /* readings return every 4 ticks: recovery after recover_count good samples */
+    for (int k = 0; k < 8; k++) {
+        if ((k % 4) == 0) {
+            mrs_host_put_monitor(&m);
+        }
+        mrs_host_put_sensors(&s);
+        CHECK(mrs_app_tick(&app) == MRS_OK);
+    }
+    CHECK(app.out.state == MRS_STATE_RUN && mrs_host_current() == 65536);
+    /* an implausible force is raised each tick until plausible readings come */
+    m.force = cfg.sup.f_max + 1;
+    mrs_host_put_monitor(&m);
+    mrs_host_put_sensors(&s);
+    CHECK(mrs_app_tick(&app) == MRS_OK); /* taken after this tick's current */
+    mrs_host_put_sensors(&s);
+    CHECK(mrs_app_tick(&app) == MRS_OK);
+    CHECK((app.out.faults & MRS_FAULT_F_RANGE) != 0u && mrs_host_current() == cfg.sup.i_failsafe);
+    m.force = 0;
+    mrs_host_put_monitor(&m);
+    for (int k = 0; k < 5; k++) {
+        mrs_host_put_sensors(&s);
+        CHECK(mrs_app_tick(&app) == MRS_OK);
+    }
+    CHECK(app.out.state == MRS_STATE_RUN && app.out.faults == 0u);
     CHECK(mrs_host_current_writes() == app.ticks);
     CHECK(mrs_app_init(NULL, &cfg) == MRS_ERR_NULL);
 

@@ -2,8 +2,9 @@
  * @file test_controllers.c
  * @brief Runs the fixed-point controllers against the shared vector files.
  *
- * Usage: test_controllers adrc|pid|absmotion|controller|anfis|ecu|ecu-status FILE.csv
- * (ecu-status: the ecu run, with the cost markers around the STATUS frame instead of the period)
+ * Usage: test_controllers adrc|pid|absmotion|controller|anfis|ecu|ecu-status|ecu-force FILE.csv
+ * (ecu-status, ecu-force: the ecu run, with the cost markers around the STATUS frame, or the FORCE
+ * frame's reception and monitor check, instead of the period)
  * The same files are read by tests/test_fxcontrol.py through cffi (which also
  * checks the batch calls' output buffers against a sentinel past the end).
  * Every output and state of every sample must match bit for bit. Prints
@@ -254,7 +255,8 @@ static int fill_config(mrs_controller_cfg_t *c)
     e |= int_get("sup.x_min", &c->sup.x_min) | int_get("sup.x_max", &c->sup.x_max) | int_get("sup.v_max", &c->sup.v_max);
     e |= int_get("sup.a_max", &c->sup.a_max) | int_get("sup.f_max", &c->sup.f_max) | int_get("sup.dx_max", &c->sup.dx_max);
     e |= int_get16("sup.stale_limit", &c->sup.stale_limit) | int_get16("sup.cmd_timeout", &c->sup.cmd_timeout);
-    e |= int_get16("sup.recover_count", &c->sup.recover_count) | int_get("sup.i_max", &c->sup.i_max);
+    e |= int_get16("sup.recover_count", &c->sup.recover_count) | int_get16("sup.monitor_limit", &c->sup.monitor_limit);
+    e |= int_get("sup.i_max", &c->sup.i_max);
     e |= int_get("sup.i_failsafe", &c->sup.i_failsafe) | int_get("sup.slew", &c->sup.slew);
     c->anfis = NULL; /* the vectors use the analytic inverse */
     return e;
@@ -274,18 +276,23 @@ static int run_controller(FILE *f)
     long long v[MAX_COLS];
     long row = 0;
     int r;
-    while ((r = read_row(f, v, 13)) == 1) {
+    while ((r = read_row(f, v, 14)) == 1) {
         row++;
         const long before = g_fail;
         mrs_sensors_t in;
         in.x_rel = (int32_t)v[0];
         in.v_rel = (int32_t)v[1];
-        in.a_seat = (int32_t)v[2];
         in.a_floor = (int32_t)v[3];
-        in.force = (int32_t)v[4];
-        in.sample_age = (uint16_t)v[5];
-        in.cmd_age = (uint16_t)v[6];
-        in.enable = v[7] != 0;
+        in.sample_age = (uint16_t)v[6];
+        in.cmd_age = (uint16_t)v[7];
+        in.enable = v[8] != 0;
+        if (v[5] != 0) { /* new monitor readings before this sample (outside the step's cost) */
+            const mrs_monitor_t m = {(int32_t)v[4], (int32_t)v[2]};
+            if (mrs_controller_monitor(&c, &m) != MRS_OK) {
+                fprintf(stderr, "row %ld: mrs_controller_monitor failed\n", row);
+                return -1;
+            }
+        }
         mrs_output_t out;
         mrs_mark_begin();
         const mrs_status_t st = mrs_controller_step(&c, &in, &out);
@@ -294,11 +301,11 @@ static int run_controller(FILE *f)
             fprintf(stderr, "row %ld: mrs_controller_step failed\n", row);
             return -1;
         }
-        check(row, "current", out.current, v[8]);
-        check(row, "f_demand", out.f_demand, v[9]);
-        check(row, "f_desired", out.f_desired, v[10]);
-        check(row, "faults", out.faults, v[11]);
-        check(row, "state", out.state, v[12]);
+        check(row, "current", out.current, v[9]);
+        check(row, "f_demand", out.f_demand, v[10]);
+        check(row, "f_desired", out.f_desired, v[11]);
+        check(row, "faults", out.faults, v[12]);
+        check(row, "state", out.state, v[13]);
         if (g_fail == before) {
             g_pass++;
         }
@@ -391,9 +398,14 @@ static void check_frame(long row, const char *what, const uint8_t got[8], const 
     }
 }
 
-/* mark_status: the cost markers go around the STATUS frame (mrs_ecu_status) instead of the period */
-static int run_ecu(FILE *f, int mark_status)
+/* What the cost markers go around in run_ecu. */
+enum { MARK_PERIOD, MARK_STATUS, MARK_FORCE };
+
+/* Per row: the FORCE frame (it came after the previous period's CURRENT), then the SENSOR frame and the
+ * period, then the STATUS frame when due. */
+static int run_ecu(FILE *f, int mark)
 {
+    const int mark_status = mark == MARK_STATUS;
     static mrs_controller_cfg_t cfg;
     int32_t max_delta = 0;
     int32_t status_every = 0;
@@ -423,17 +435,23 @@ static int run_ecu(FILE *f, int mark_status)
         }
         const long before = g_fail;
         mrs_ecu_tx_t tx;
-        if (!mark_status) {
+        if (has_f == 1) {
+            if (mark == MARK_FORCE) {
+                mrs_mark_begin();
+            }
+            (void)mrs_ecu_rx(&e, MRS_FRAME_FORCE_ID, force);
+            if (mark == MARK_FORCE) {
+                mrs_mark_end();
+            }
+        }
+        if (mark == MARK_PERIOD) {
             mrs_mark_begin();
         }
         if (has_s == 1) {
             (void)mrs_ecu_rx(&e, MRS_FRAME_SENSOR_ID, sensor);
         }
-        if (has_f == 1) {
-            (void)mrs_ecu_rx(&e, MRS_FRAME_FORCE_ID, force);
-        }
         const mrs_status_t st = mrs_ecu_period(&e, &tx);
-        if (!mark_status) {
+        if (mark == MARK_PERIOD) {
             mrs_mark_end();
         }
         if (st != MRS_OK) {
@@ -466,7 +484,7 @@ static int run_ecu(FILE *f, int mark_status)
 int main(int argc, char **argv)
 {
     if (argc != 3) {
-        fprintf(stderr, "usage: %s adrc|pid|absmotion|controller|anfis|ecu|ecu-status FILE.csv\n", argv[0]);
+        fprintf(stderr, "usage: %s adrc|pid|absmotion|controller|anfis|ecu|ecu-status|ecu-force FILE.csv\n", argv[0]);
         return 2;
     }
     int ncols = 0;
@@ -481,14 +499,16 @@ int main(int argc, char **argv)
         r = run_pid(f);
     } else if (strcmp(argv[1], "absmotion") == 0 && ncols == 5) {
         r = run_absmotion(f);
-    } else if (strcmp(argv[1], "controller") == 0 && ncols == 13) {
+    } else if (strcmp(argv[1], "controller") == 0 && ncols == 14) {
         r = run_controller(f);
     } else if (strcmp(argv[1], "anfis") == 0 && ncols == 6) {
         r = run_anfis(f);
     } else if (strcmp(argv[1], "ecu") == 0 && ncols == 6) {
-        r = run_ecu(f, 0);
+        r = run_ecu(f, MARK_PERIOD);
     } else if (strcmp(argv[1], "ecu-status") == 0 && ncols == 6) {
-        r = run_ecu(f, 1);
+        r = run_ecu(f, MARK_STATUS);
+    } else if (strcmp(argv[1], "ecu-force") == 0 && ncols == 6) {
+        r = run_ecu(f, MARK_FORCE);
     } else {
         fprintf(stderr, "%s: unknown kind '%s' or wrong column count %d\n", argv[2], argv[1], ncols);
         fclose(f);

@@ -117,17 +117,19 @@ int32_t mrs_damper_inverse(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t
 #define MRS_FAULT_X_RATE ...
 #define MRS_FAULT_STALE ...
 #define MRS_FAULT_CMD_TIMEOUT ...
+#define MRS_FAULT_MONITOR_STALE ...
 #define MRS_FAULT_SENSOR_MASK ...
 #define MRS_STATE_INIT ...
 #define MRS_STATE_RUN ...
 #define MRS_STATE_FAILSAFE ...
 typedef struct {
     int32_t x_min; int32_t x_max; int32_t v_max; int32_t a_max; int32_t f_max; int32_t dx_max;
-    uint16_t stale_limit; uint16_t cmd_timeout; uint16_t recover_count;
+    uint16_t stale_limit; uint16_t cmd_timeout; uint16_t recover_count; uint16_t monitor_limit;
     int32_t i_max; int32_t i_failsafe; int32_t slew;
 } mrs_supervisor_cfg_t;
 typedef struct {
     uint16_t faults; uint16_t good; uint8_t state; bool have_prev; int32_t x_prev; int32_t i_out;
+    uint16_t mon_flags; uint16_t mon_age;
 } mrs_supervisor_t;
 
 /* anfis.h, generated/mrs_anfis_model.h */
@@ -159,14 +161,14 @@ mrs_e2e_status_t mrs_e2e_p01_check(mrs_e2e_rx_t *s, const uint8_t *frame, size_t
 
 /* controller.h types first (canio.h uses them) */
 typedef struct {
-    int32_t x_rel; int32_t v_rel; int32_t a_seat; int32_t a_floor; int32_t force;
-    uint16_t sample_age; uint16_t cmd_age; bool enable;
+    int32_t x_rel; int32_t v_rel; int32_t a_floor; uint16_t sample_age; uint16_t cmd_age; bool enable;
 } mrs_sensors_t;
+typedef struct { int32_t force; int32_t a_seat; } mrs_monitor_t;
 typedef struct { int32_t current; int32_t f_demand; int32_t f_desired; uint16_t faults; uint8_t state; } mrs_output_t;
 
 /* generated/mrs_frames.h */
-typedef struct { uint32_t e2e_crc; uint32_t e2e_counter; int32_t x_rel; int32_t v_rel; int32_t a_seat; } mrs_frame_sensor_t;
-typedef struct { uint32_t e2e_crc; uint32_t e2e_counter; int32_t force; int32_t a_floor; uint32_t i_meas; } mrs_frame_force_t;
+typedef struct { uint32_t e2e_crc; uint32_t e2e_counter; int32_t x_rel; int32_t v_rel; int32_t a_floor; } mrs_frame_sensor_t;
+typedef struct { uint32_t e2e_crc; uint32_t e2e_counter; int32_t force; int32_t a_seat; uint32_t i_meas; } mrs_frame_force_t;
 typedef struct { uint32_t e2e_crc; uint32_t e2e_counter; uint32_t mode; uint32_t i_cmd; } mrs_frame_current_t;
 typedef struct {
     uint32_t e2e_crc; uint32_t e2e_counter; uint32_t state; uint32_t faults; uint32_t e2e_sensor; uint32_t e2e_force;
@@ -183,8 +185,8 @@ void mrs_frame_status_unpack(mrs_frame_status_t *dst, const uint8_t src[8]);
 
 /* canio.h */
 typedef struct {
-    mrs_e2e_rx_t rx_sensor; mrs_e2e_rx_t rx_force; mrs_sensors_t last; bool fresh_sensor; bool fresh_force;
-    bool seen_sensor; bool seen_force; bool have_sensor; bool have_force; uint16_t age; uint8_t ctr_current;
+    mrs_e2e_rx_t rx_sensor; mrs_e2e_rx_t rx_force; mrs_sensors_t last; mrs_monitor_t monitor; bool fresh_sensor;
+    bool seen_sensor; bool have_sensor; uint16_t age; uint8_t ctr_current;
     uint8_t ctr_status; mrs_e2e_status_t st_sensor; mrs_e2e_status_t st_force;
 } mrs_canio_t;
 void mrs_canio_init(mrs_canio_t *io, uint8_t max_delta);
@@ -212,12 +214,14 @@ typedef struct {
 mrs_status_t mrs_controller_init(mrs_controller_t *c, const mrs_controller_cfg_t *cfg);
 mrs_status_t mrs_controller_reset(mrs_controller_t *c);
 mrs_status_t mrs_controller_sample(mrs_controller_t *c, const mrs_sensors_t *in, mrs_output_t *out);
+mrs_status_t mrs_controller_monitor(mrs_controller_t *c, const mrs_monitor_t *m);
 mrs_status_t mrs_controller_background(mrs_controller_t *c);
 mrs_status_t mrs_controller_step(mrs_controller_t *c, const mrs_sensors_t *in, mrs_output_t *out);
 
 /* ecu.h */
 typedef struct {
     mrs_controller_t ctrl; mrs_canio_t io; mrs_output_t out; uint32_t period; uint16_t status_every;
+    uint16_t status_countdown;
 } mrs_ecu_t;
 typedef struct { uint8_t current[8]; bool status_due; } mrs_ecu_tx_t;
 mrs_status_t mrs_ecu_init(mrs_ecu_t *e, const mrs_controller_cfg_t *cfg, uint8_t max_delta, uint16_t status_every);
@@ -233,7 +237,8 @@ void mrs_pid_run(mrs_pid_t *s, const mrs_pid_coeffs_t *c, const int32_t *y, cons
                  size_t n, int32_t *f_out, int32_t *st_out);
 void mrs_absmotion_run(mrs_absmotion_t *s, const mrs_absmotion_coeffs_t *c, const int32_t *v_rel,
                        const int32_t *a_floor, size_t n, int32_t *st_out);
-mrs_status_t mrs_controller_run(mrs_controller_t *c, const mrs_sensors_t *in, size_t n, mrs_output_t *out);
+mrs_status_t mrs_controller_run(mrs_controller_t *c, const mrs_sensors_t *in, const mrs_monitor_t *mon,
+                                const uint8_t *mon_new, size_t n, mrs_output_t *out);
 """
 
 SOURCE = r"""

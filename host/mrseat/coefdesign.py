@@ -284,6 +284,7 @@ SUPERVISOR_DEFAULTS = {
     "stale_limit": 2,     # periods
     "cmd_timeout": 100,   # periods
     "recover_count": 10,  # periods
+    "monitor_timeout": 0.025,  # s: the FORCE frame's readings (100 Hz) may miss one frame, not two
     "i_failsafe": 0.3,    # A
     "slew": None,         # A per period; None: i_max (the driver's own bandwidth)
 }
@@ -302,12 +303,17 @@ def supervisor_cfg(i_max: float, T: float, **overrides) -> dict:
     for k in ("stale_limit", "cmd_timeout", "recover_count"):
         if not 0 <= int(s[k]) <= 65535:
             raise DesignError(f"{k} must be 0..65535 periods")
+    if not s["monitor_timeout"] > 0:
+        raise DesignError("monitor_timeout must be positive [s]")
+    monitor_limit = int(round(s["monitor_timeout"] / T))
+    if not 1 <= monitor_limit <= 65535:
+        raise DesignError(f"monitor_timeout {s['monitor_timeout']} s is {monitor_limit} periods: must be 1..65535")
     return {
         "x_min": q(-s["x_limit"], POS_FRAC), "x_max": q(s["x_limit"], POS_FRAC),
         "v_max": q(s["v_max"], VEL_FRAC), "a_max": q(s["a_max"], ACC_FRAC), "f_max": q(s["f_max"], FORCE_FRAC),
         "dx_max": q(s["dx_max"], POS_FRAC),
         "stale_limit": int(s["stale_limit"]), "cmd_timeout": int(s["cmd_timeout"]),
-        "recover_count": int(s["recover_count"]),
+        "recover_count": int(s["recover_count"]), "monitor_limit": monitor_limit,
         "i_max": q(i_max, CUR_FRAC), "i_failsafe": q(s["i_failsafe"], CUR_FRAC), "slew": q(slew, CUR_FRAC),
     }
 

@@ -203,7 +203,10 @@ class Controller:
 
     ``step(...)`` takes one sensor sample in the Q formats of ``formats.h`` and
     returns ``(current, f_demand, f_desired, faults, state)``; ``run(...)`` does
-    a whole array of samples in one C call.
+    a whole array of samples in one C call. The force and seat acceleration go
+    to ``mrs_controller_monitor`` before the sample (every sample unless told
+    otherwise: a seat wired straight to the ECU); ``monitor()`` alone is what a
+    FORCE frame at the monitor rate does.
     """
 
     def __init__(self, cfg: dict):
@@ -211,19 +214,34 @@ class Controller:
         self._c = ffi.new("mrs_controller_t *")
         _check(lib.mrs_controller_init(self._c, self._cfg))
         self._in = ffi.new("mrs_sensors_t *")
+        self._mon = ffi.new("mrs_monitor_t *")
         self._out = ffi.new("mrs_output_t *")
 
     def reset(self):
         _check(lib.mrs_controller_reset(self._c))
 
+    def monitor(self, force: int, a_seat: int) -> None:
+        """New plausibility-only readings (Q15.16 N, Q15.16 m/s^2): checked, held until the next ones."""
+        try:
+            self._mon.force, self._mon.a_seat = force, a_seat
+        except OverflowError as exc:
+            raise FirmwareError(f"monitor value does not fit its fixed-point field: {exc}") from None
+        _check(lib.mrs_controller_monitor(self._c, self._mon))
+
+    def monitor_struct(self, monitor) -> None:
+        """New readings from an ``mrs_monitor_t *`` (as a usable FORCE frame leaves them in mrs_canio_t)."""
+        _check(lib.mrs_controller_monitor(self._c, monitor))
+
     def step(self, x_rel: int, v_rel: int, a_seat: int, a_floor: int, force: int,
-             sample_age: int = 0, cmd_age: int = 0, enable: bool = True):
+             sample_age: int = 0, cmd_age: int = 0, enable: bool = True, monitor: bool = True):
         i = self._in
         try:
-            i.x_rel, i.v_rel, i.a_seat, i.a_floor, i.force = x_rel, v_rel, a_seat, a_floor, force
+            i.x_rel, i.v_rel, i.a_floor = x_rel, v_rel, a_floor
             i.sample_age, i.cmd_age, i.enable = sample_age, cmd_age, enable
         except OverflowError as exc:
             raise FirmwareError(f"sensor value does not fit its fixed-point field: {exc}") from None
+        if monitor:
+            self.monitor(force, a_seat)
         _check(lib.mrs_controller_step(self._c, i, self._out))
         o = self._out
         return o.current, o.f_demand, o.f_desired, o.faults, o.state
@@ -238,8 +256,9 @@ class Controller:
         o = self._out
         return o.current, o.f_demand, o.f_desired, o.faults, o.state
 
-    def run(self, x_rel, v_rel, a_seat, a_floor, force, sample_age=None, cmd_age=None, enable=None):
-        """Batch over arrays; returns a dict of int arrays (current, f_demand, f_desired, faults, state)."""
+    def run(self, x_rel, v_rel, a_seat, a_floor, force, sample_age=None, cmd_age=None, enable=None, monitor=None):
+        """Batch over arrays; returns a dict of int arrays (current, f_demand, f_desired, faults, state).
+        ``monitor``: per sample, whether force and a_seat are new readings (None: every sample)."""
         cols = [_i32(a, n) for a, n in ((x_rel, "x_rel"), (v_rel, "v_rel"), (a_seat, "a_seat"),
                                         (a_floor, "a_floor"), (force, "force"))]
         n = len(cols[0])
@@ -250,12 +269,20 @@ class Controller:
         sa = np.zeros(n, int) if sample_age is None else np.asarray(sample_age)
         ca = np.zeros(n, int) if cmd_age is None else np.asarray(cmd_age)
         en = np.ones(n, bool) if enable is None else np.asarray(enable, bool)
+        mons = ffi.new("mrs_monitor_t[]", n)
         for k in range(n):
             s = ins[k]
-            s.x_rel, s.v_rel, s.a_seat, s.a_floor, s.force = (int(c_[k]) for c_ in cols)
+            s.x_rel, s.v_rel, s.a_floor = int(cols[0][k]), int(cols[1][k]), int(cols[3][k])
             s.sample_age, s.cmd_age, s.enable = int(sa[k]), int(ca[k]), bool(en[k])
+            mons[k].force, mons[k].a_seat = int(cols[4][k]), int(cols[2][k])
+        new = ffi.NULL
+        if monitor is not None:
+            flags = np.asarray(monitor, bool)
+            if len(flags) != n:
+                raise FirmwareError("the monitor flags need the sensor arrays' length")
+            new = ffi.new("uint8_t[]", [int(b) for b in flags])
         outs = ffi.new("mrs_output_t[]", n)
-        _check(lib.mrs_controller_run(self._c, ins, n, outs))
+        _check(lib.mrs_controller_run(self._c, ins, mons, new, n, outs))
         return {f: np.array([getattr(outs[k], f) for k in range(n)], np.int64)
                 for f in ("current", "f_demand", "f_desired", "faults", "state")}
 

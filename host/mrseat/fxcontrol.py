@@ -317,7 +317,7 @@ def damper_inverse(c: dict, q, f_desired: int) -> int:
 
 # -- supervisor (supervisor.c) ----------------------------------------------------------
 FAULT_X_RANGE, FAULT_V_RANGE, FAULT_A_RANGE, FAULT_F_RANGE = 0x1, 0x2, 0x4, 0x8
-FAULT_X_RATE, FAULT_STALE, FAULT_CMD_TIMEOUT = 0x10, 0x20, 0x40
+FAULT_X_RATE, FAULT_STALE, FAULT_CMD_TIMEOUT, FAULT_MONITOR_STALE = 0x10, 0x20, 0x40, 0x80
 FAULT_SENSOR_MASK = 0x3F
 STATE_INIT, STATE_RUN, STATE_FAILSAFE = 0, 1, 2
 
@@ -335,8 +335,21 @@ class FxSupervisor:
         self.have_prev = False
         self.x_prev = 0
         self.i_out = fx.clamp_s32(cfg["i_failsafe"], 0, cfg["i_max"])
+        self.mon_flags = 0
+        self.mon_age = 0  # the monitor's timeout runs from reset
 
-    def check(self, x, v, a_seat, a_floor, force, sample_age, cmd_age, enable):
+    def monitor(self, force, a_seat):
+        """The plausibility-only readings as they arrive: their flags hold until the next ones."""
+        cfg = self.cfg
+        f = 0
+        if a_seat > cfg["a_max"] or a_seat < -cfg["a_max"]:
+            f |= FAULT_A_RANGE
+        if force > cfg["f_max"] or force < -cfg["f_max"]:
+            f |= FAULT_F_RANGE
+        self.mon_flags = f
+        self.mon_age = 0
+
+    def check(self, x, v, a_floor, sample_age, cmd_age, enable):
         cfg = self.cfg
         out = lambda w, lim: w > lim or w < -lim  # noqa: E731
         f = 0
@@ -344,10 +357,12 @@ class FxSupervisor:
             f |= FAULT_X_RANGE
         if out(v, cfg["v_max"]):
             f |= FAULT_V_RANGE
-        if out(a_seat, cfg["a_max"]) or out(a_floor, cfg["a_max"]):
+        if out(a_floor, cfg["a_max"]):
             f |= FAULT_A_RANGE
-        if out(force, cfg["f_max"]):
-            f |= FAULT_F_RANGE
+        f |= self.mon_flags
+        if self.mon_age > cfg["monitor_limit"]:
+            f |= FAULT_MONITOR_STALE
+        self.mon_age = min(self.mon_age + 1, 0xFFFF)
         if sample_age > cfg["stale_limit"]:
             f |= FAULT_STALE
         if not f & (FAULT_X_RANGE | FAULT_STALE):
@@ -409,9 +424,13 @@ class FxController:
         self.f_desired = 0
         self.pending = False
 
-    def sample(self, x, v, a_seat, a_floor, force, sample_age=0, cmd_age=0, enable=True):
+    def monitor(self, force, a_seat):
+        """``mrs_controller_monitor``: new plausibility-only readings."""
+        self.sup.monitor(force, a_seat)
+
+    def sample(self, x, v, a_floor, sample_age=0, cmd_age=0, enable=True):
         cfg = self.cfg
-        raised, restart = self.sup.check(x, v, a_seat, a_floor, force, sample_age, cmd_age, enable)
+        raised, restart = self.sup.check(x, v, a_floor, sample_age, cmd_age, enable)
         f_dem = f_des = 0
         i_req = cfg["sup"]["i_failsafe"]
         self.pending = False
@@ -443,7 +462,11 @@ class FxController:
                 self.pid.commit(self.f_desired)
             self.pending = False
 
-    def step(self, *args, **kw):
-        out = self.sample(*args, **kw)
+    def step(self, x, v, a_seat, a_floor, force, sample_age=0, cmd_age=0, enable=True, monitor=True):
+        """One period; with ``monitor``, new force and a_seat readings first (as every period on a seat
+        wired straight to the ECU)."""
+        if monitor:
+            self.monitor(force, a_seat)
+        out = self.sample(x, v, a_floor, sample_age, cmd_age, enable)
         self.background()
         return out

@@ -11,7 +11,9 @@
  * Each tick: take the newest sample (mrs_hal_read_sensors); when none came,
  * reuse the last one with its sample_age increased, so the supervisor sees a
  * stale sample; run mrs_controller_sample; write the current at once
- * (mrs_hal_set_current); then do the observer's background part.
+ * (mrs_hal_set_current); then hand new force and seat-acceleration readings,
+ * if any (mrs_hal_read_monitor), to the supervisor (mrs_controller_monitor),
+ * and do the observer's background part.
  */
 #ifndef MRS_APP_H
 #define MRS_APP_H

@@ -8,6 +8,8 @@
  *         mrs_controller_sample(&ctrl, &sensors, &out); // short: sample -> current
  *         ... write out.current to the driver ...
  *         mrs_controller_background(&ctrl);            // observer prediction, before the next sample
+ *     at the monitor rate (100 Hz by default), whenever new readings arrive:
+ *         mrs_controller_monitor(&ctrl, &monitor);     // force, a_seat: range checks, held
  *
  * Chain (paper Fig. 11, DOMAIN.md sections 4-5): supervisor check ->
  * absolute-motion estimator (floor accelerometer + v_rel) and hysteresis
@@ -18,9 +20,12 @@
  * The law sees the LIMITED force (mrs_controller_background).
  *
  * How each input is obtained: x_rel from the linkage potentiometer, v_rel its
- * filtered derivative, a_floor from the cab-floor accelerometer, a_seat and the
- * force are checked for plausibility only; the absolute seat motion the laws
- * need is estimated (absmotion.h); nothing absolute is measured.
+ * filtered derivative, a_floor from the cab-floor accelerometer, every period
+ * (mrs_sensors_t); the absolute seat motion the laws need is estimated
+ * (absmotion.h); nothing absolute is measured. The seat acceleration and the
+ * damper force (mrs_monitor_t) are checked for plausibility only, at the
+ * slower monitor rate: the supervisor holds their outcome between readings and
+ * goes to fail-safe when none came for monitor_limit periods.
  */
 #ifndef MRS_CONTROLLER_H
 #define MRS_CONTROLLER_H
@@ -109,6 +114,9 @@ MRS_MUST_CHECK mrs_status_t mrs_controller_reset(mrs_controller_t *c);
 
 /** After a sensor sample: the current to command now (short path). */
 MRS_MUST_CHECK mrs_status_t mrs_controller_sample(mrs_controller_t *c, const mrs_sensors_t *in, mrs_output_t *out);
+
+/** New plausibility-only readings (any time between samples): range-checked, held until the next ones. */
+MRS_MUST_CHECK mrs_status_t mrs_controller_monitor(mrs_controller_t *c, const mrs_monitor_t *m);
 
 /** Before the next sample: the law's prediction with the limited force. */
 MRS_MUST_CHECK mrs_status_t mrs_controller_background(mrs_controller_t *c);

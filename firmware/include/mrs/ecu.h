@@ -5,19 +5,27 @@
  *     static mrs_ecu_t ecu;
  *     if (mrs_ecu_init(&ecu, &mrs_config_default, 2u, 200u) != MRS_OK) { ... }
  *     // in the control-rate interrupt:
- *     while (mrs_hal_can_receive(&f)) { (void)mrs_ecu_rx(&ecu, f.id, f.data); }
+ *     while (mrs_hal_can_receive(&f)) {          // SENSOR now; FORCE kept for after the current
+ *         if (f.id == MRS_FRAME_FORCE_ID) { monitor_frame = f; have_monitor = true; }
+ *         else { (void)mrs_ecu_rx(&ecu, f.id, f.data); }
+ *     }
  *     if (mrs_ecu_period(&ecu, &tx) == MRS_OK) { mrs_hal_set_current(ecu.out.current); ... send tx.current ... }
- *     // when tx.status_due, before the next period (the main loop, or the end of the interrupt):
- *     mrs_ecu_status(&ecu, status); ... send status ...
+ *     // after the current is out (the end of the interrupt, or the main loop):
+ *     if (have_monitor) { (void)mrs_ecu_rx(&ecu, monitor_frame.id, monitor_frame.data); }
+ *     if (tx.status_due) { mrs_ecu_status(&ecu, status); ... send status ... }
  *
  * The period is the sequence the Python ECU node (hil/nodes.py) runs through
- * cffi: the received SENSOR/FORCE frames are E2E-checked and decoded
- * (canio.h), the sample goes through mrs_controller_step (supervisor, ADRC or
- * PID, limiter, inverse), and the protected CURRENT frame is built. Every
- * status_every periods (the first in period 0) a STATUS frame is due: a
- * diagnostic at 10 Hz, built by mrs_ecu_status() outside the control step (it
- * reports this period's state and E2E outcomes, so it is built before the next
- * period's frames are received). Both costs, on Cortex-M4 and M0+, are measured
+ * cffi: the received SENSOR frame is E2E-checked and decoded (canio.h), the
+ * sample goes through mrs_controller_step (supervisor, ADRC or PID, limiter,
+ * inverse), and the protected CURRENT frame is built. The FORCE frame comes at
+ * the slower monitor rate (100 Hz by default) with the plausibility-only
+ * readings: mrs_ecu_rx() hands a usable one to mrs_controller_monitor(), whose
+ * outcome the supervisor holds until the next; a port takes it after the
+ * period's current is out, off the sample-to-current path. Every status_every
+ * periods (the first in period 0) a STATUS frame is due: a diagnostic at
+ * 10 Hz, built by mrs_ecu_status() outside the control step (it reports this
+ * period's state and E2E outcomes, so it is built before the next period's
+ * frames are received). The three costs, on Cortex-M4 and M0+, are measured
  * by tools/target_cost.py.
  */
 #ifndef MRS_ECU_H
@@ -55,7 +63,8 @@ typedef struct {
 MRS_MUST_CHECK mrs_status_t mrs_ecu_init(mrs_ecu_t *e, const mrs_controller_cfg_t *cfg, uint8_t max_delta,
                                          uint16_t status_every);
 
-/** One received frame (other identifiers are ignored: MRS_E2E_NO_NEW_DATA). */
+/** One received frame (other identifiers are ignored: MRS_E2E_NO_NEW_DATA); a usable FORCE frame's
+ * readings go to mrs_controller_monitor(). */
 mrs_e2e_status_t mrs_ecu_rx(mrs_ecu_t *e, uint32_t id, const uint8_t data[8]);
 
 /** End of the period: sample, controller step, CURRENT frame. */

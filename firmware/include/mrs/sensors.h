@@ -1,6 +1,6 @@
 /**
  * @file sensors.h
- * @brief One sensor sample, in the firmware's formats (formats.h), as the controller and supervisor take it.
+ * @brief The sensor readings, in the firmware's formats (formats.h), as the controller and supervisor take them.
  */
 #ifndef MRS_SENSORS_H
 #define MRS_SENSORS_H
@@ -12,17 +12,25 @@
 extern "C" {
 #endif
 
-/** One sensor sample, as the sensor frame delivers it. */
+/** One control sample, as the SENSOR frame delivers it every period: what the control law uses. */
 typedef struct {
     int32_t x_rel;       /**< deflection zs - z0, Q7.24 m */
     int32_t v_rel;       /**< relative velocity, Q11.20 m/s */
-    int32_t a_seat;      /**< seat acceleration, Q15.16 m/s^2 */
     int32_t a_floor;     /**< cab-floor acceleration, Q15.16 m/s^2 */
-    int32_t force;       /**< measured damper force, Q15.16 N */
     uint16_t sample_age; /**< periods since this sample was taken (0: fresh) */
     uint16_t cmd_age;    /**< periods since the last valid enable command */
     bool enable;         /**< the vehicle enables semi-active control */
 } mrs_sensors_t;
+
+/**
+ * The plausibility-only readings, as the FORCE frame delivers them at the monitor rate (100 Hz by
+ * default): no law uses them; the supervisor range-checks them when they arrive
+ * (mrs_controller_monitor) and holds the outcome until the next ones.
+ */
+typedef struct {
+    int32_t force;  /**< measured damper force (load cell), Q15.16 N */
+    int32_t a_seat; /**< seat acceleration (cushion accelerometer), Q15.16 m/s^2 */
+} mrs_monitor_t;
 
 #ifdef __cplusplus
 }

@@ -2,11 +2,15 @@
  * @file supervisor.h
  * @brief Safety supervisor: sensor plausibility, timeouts, fail-safe and the current limits.
  *
- * Each period, mrs_supervisor_check() looks at the sensor sample and sets
- * fault flags: value out of range (deflection, velocity, accelerations,
- * force), implausible rate (deflection step larger than physically possible
- * in one period), stale sample (sample_age beyond the limit), command timeout
- * (no valid enable command for too long). While any fault is active, or the
+ * Each period, mrs_supervisor_check() looks at the control sample and sets
+ * fault flags: value out of range (deflection, velocity, floor acceleration),
+ * implausible rate (deflection step larger than physically possible in one
+ * period), stale sample (sample_age beyond the limit), command timeout (no
+ * valid enable command for too long). The plausibility-only readings (force,
+ * seat acceleration) arrive at the slower monitor rate: mrs_supervisor_monitor()
+ * range-checks them when they come and the outcome is raised again each period
+ * until the next ones; none for more than monitor_limit periods is a fault too
+ * (the count starts at reset, so the first may take that long). While any fault is active, or the
  * controller is not enabled, the output is the configured fail-safe current.
  * Faults clear after recover_count consecutive good samples (the caller then
  * restarts the control law bumplessly). mrs_supervisor_output() keeps the
@@ -32,10 +36,11 @@ extern "C" {
 #define MRS_FAULT_X_RANGE 0x0001u     /**< deflection outside [x_min, x_max] */
 #define MRS_FAULT_V_RANGE 0x0002u     /**< |relative velocity| > v_max */
 #define MRS_FAULT_A_RANGE 0x0004u     /**< |seat or floor acceleration| > a_max */
-#define MRS_FAULT_F_RANGE 0x0008u     /**< |measured force| > f_max */
+#define MRS_FAULT_F_RANGE 0x0008u     /**< |measured force| > f_max (the last monitor readings) */
 #define MRS_FAULT_X_RATE 0x0010u      /**< deflection step > dx_max in one period */
 #define MRS_FAULT_STALE 0x0020u       /**< sensor sample older than stale_limit periods */
 #define MRS_FAULT_CMD_TIMEOUT 0x0040u /**< no enable command for cmd_timeout periods */
+#define MRS_FAULT_MONITOR_STALE 0x0080u /**< no monitor readings (force, a_seat) for monitor_limit periods */
 /** Faults that make the sensor values unusable for the control law. */
 #define MRS_FAULT_SENSOR_MASK 0x003Fu
 
@@ -55,6 +60,7 @@ typedef struct {
     uint16_t stale_limit;   /**< largest acceptable sample_age, periods */
     uint16_t cmd_timeout;   /**< largest acceptable cmd_age, periods */
     uint16_t recover_count; /**< good samples needed to clear faults */
+    uint16_t monitor_limit; /**< largest acceptable age of the monitor readings, periods */
     int32_t i_max;          /**< Q15.16 A */
     int32_t i_failsafe;     /**< fail-safe current, Q15.16 A, in [0, i_max] */
     int32_t slew;           /**< largest current change per period, Q15.16 A, > 0 */
@@ -68,6 +74,8 @@ typedef struct {
     bool have_prev;   /**< x_prev is valid */
     int32_t x_prev;   /**< last plausible deflection, Q7.24 m */
     int32_t i_out;    /**< last output current, Q15.16 A */
+    uint16_t mon_flags; /**< flags the last monitor readings raised (held until the next ones) */
+    uint16_t mon_age;   /**< periods since the last monitor readings (or reset), saturating */
 } mrs_supervisor_t;
 
 void mrs_supervisor_reset(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *cfg);
@@ -79,6 +87,9 @@ void mrs_supervisor_reset(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *cfg);
  */
 uint16_t mrs_supervisor_check(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *cfg, const mrs_sensors_t *in,
                               bool *restart);
+
+/** Range-check the plausibility-only readings as they arrive; the outcome holds until the next ones. */
+void mrs_supervisor_monitor(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *cfg, const mrs_monitor_t *m);
 
 /** The output current for a requested one: fail-safe if faulted, clamped, slew-limited. */
 int32_t mrs_supervisor_output(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *cfg, int32_t i_request);

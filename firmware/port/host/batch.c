@@ -50,9 +50,16 @@ void mrs_absmotion_run(mrs_absmotion_t *s, const mrs_absmotion_coeffs_t *c, cons
     }
 }
 
-mrs_status_t mrs_controller_run(mrs_controller_t *c, const mrs_sensors_t *in, size_t n, mrs_output_t *out)
+mrs_status_t mrs_controller_run(mrs_controller_t *c, const mrs_sensors_t *in, const mrs_monitor_t *mon,
+                                const uint8_t *mon_new, size_t n, mrs_output_t *out)
 {
     for (size_t k = 0; k < n; k++) {
+        if ((mon != NULL) && ((mon_new == NULL) || (mon_new[k] != 0u))) {
+            const mrs_status_t sm = mrs_controller_monitor(c, &mon[k]);
+            if (sm != MRS_OK) {
+                return sm;
+            }
+        }
         const mrs_status_t st = mrs_controller_step(c, &in[k], &out[k]);
         if (st != MRS_OK) {
             return st;

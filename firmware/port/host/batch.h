@@ -39,8 +39,11 @@ void mrs_pid_run(mrs_pid_t *s, const mrs_pid_coeffs_t *c, const int32_t *y, cons
 void mrs_absmotion_run(mrs_absmotion_t *s, const mrs_absmotion_coeffs_t *c, const int32_t *v_rel,
                        const int32_t *a_floor, size_t n, int32_t *st_out);
 
-/** The whole controller over n sensor samples (mrs_controller_step each); stops at the first error. */
-mrs_status_t mrs_controller_run(mrs_controller_t *c, const mrs_sensors_t *in, size_t n, mrs_output_t *out);
+/** The whole controller over n sensor samples (mrs_controller_step each); before sample k,
+ * mrs_controller_monitor with mon[k] where mon is not NULL and mon_new is NULL or mon_new[k] != 0;
+ * stops at the first error. */
+mrs_status_t mrs_controller_run(mrs_controller_t *c, const mrs_sensors_t *in, const mrs_monitor_t *mon,
+                                const uint8_t *mon_new, size_t n, mrs_output_t *out);
 
 #ifdef __cplusplus
 }

@@ -8,6 +8,8 @@
 
 static mrs_sensors_t g_sensors;
 static bool g_sensors_new;
+static mrs_monitor_t g_monitor;
+static bool g_monitor_new;
 static int32_t g_current;
 static uint32_t g_writes;
 static mrs_can_frame_t g_rx;
@@ -20,6 +22,8 @@ void mrs_hal_init(void)
 {
     (void)memset(&g_sensors, 0, sizeof g_sensors);
     g_sensors_new = false;
+    (void)memset(&g_monitor, 0, sizeof g_monitor);
+    g_monitor_new = false;
     g_current = 0;
     g_writes = 0u;
     g_rx_full = false;
@@ -34,6 +38,16 @@ bool mrs_hal_read_sensors(mrs_sensors_t *s)
     }
     *s = g_sensors;
     g_sensors_new = false;
+    return true;
+}
+
+bool mrs_hal_read_monitor(mrs_monitor_t *m)
+{
+    if (!g_monitor_new) {
+        return false;
+    }
+    *m = g_monitor;
+    g_monitor_new = false;
     return true;
 }
 
@@ -74,6 +88,12 @@ void mrs_host_put_sensors(const mrs_sensors_t *s)
 {
     g_sensors = *s;
     g_sensors_new = true;
+}
+
+void mrs_host_put_monitor(const mrs_monitor_t *m)
+{
+    g_monitor = *m;
+    g_monitor_new = true;
 }
 
 int32_t mrs_host_current(void)

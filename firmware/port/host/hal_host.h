@@ -16,6 +16,8 @@ extern "C" {
 
 /** Offer one sensor sample; the next mrs_hal_read_sensors() returns it. */
 void mrs_host_put_sensors(const mrs_sensors_t *s);
+/** Offer monitor readings; the next mrs_hal_read_monitor() returns them. */
+void mrs_host_put_monitor(const mrs_monitor_t *m);
 /** The last current written through mrs_hal_set_current(), Q15.16 A. */
 int32_t mrs_host_current(void);
 /** Number of mrs_hal_set_current() calls since mrs_hal_init(). */

@@ -72,6 +72,12 @@ bool mrs_hal_read_sensors(mrs_sensors_t *s)
     return false;
 }
 
+bool mrs_hal_read_monitor(mrs_monitor_t *m)
+{
+    (void)m; /* the readings arrive in the FORCE frame (canio.h) */
+    return false;
+}
+
 void mrs_hal_set_current(int32_t current_q16)
 {
     g_current_ref = current_q16;

@@ -11,8 +11,11 @@
  * inverse, the current goes to the driver and the CURRENT (and every 200th
  * period a STATUS) frame is queued for transmission.
  * The emulated board has no CAN bus and no plant, so the "bus" delivers, at
- * the start of every period, the SENSOR and FORCE frames of a seat at rest
- * (all values 0, E2E-protected, counters running). After MRS_RUN_PERIODS
+ * the start of every period, the SENSOR frame of a seat at rest, and every
+ * MRS_CONFIG_DEFAULT_MONITOR_EVERY periods its FORCE frame (all values 0,
+ * E2E-protected, counters running). The FORCE frame is taken after the
+ * period's current is out (ecu.h), like the STATUS frame, off the
+ * sample-to-current path. After MRS_RUN_PERIODS
  * periods the image prints a summary over semihosting and exits with status
  * 0 if every period ran, every CURRENT frame was queued and the controller
  * is in MRS_STATE_RUN; 1 otherwise. It also reports the stack's high-water
@@ -46,9 +49,11 @@ static mrs_ecu_t g_ecu;
 static volatile uint32_t g_periods;
 static uint32_t g_current_frames;
 static uint32_t g_status_frames;
+static uint32_t g_force_frames;
 static uint32_t g_errors;
 static uint8_t g_ctr_sensor;
 static uint8_t g_ctr_force;
+static uint32_t g_force_countdown; /* periods until the next FORCE frame (0: this one) */
 
 /* The stand-in bus: a seat at rest. */
 static void deliver_rest_frames(void)
@@ -61,10 +66,14 @@ static void deliver_rest_frames(void)
     mrs_frame_sensor_pack(f.data, &s);
     mrs_e2e_p01_protect(f.data, 8u, (uint16_t)MRS_FRAME_SENSOR_ID, &g_ctr_sensor);
     g_errors += mrs_board_can_inject(&f) ? 0u : 1u;
-    f.id = MRS_FRAME_FORCE_ID;
-    mrs_frame_force_pack(f.data, &fo);
-    mrs_e2e_p01_protect(f.data, 8u, (uint16_t)MRS_FRAME_FORCE_ID, &g_ctr_force);
-    g_errors += mrs_board_can_inject(&f) ? 0u : 1u;
+    if (g_force_countdown == 0u) {
+        g_force_countdown = MRS_CONFIG_DEFAULT_MONITOR_EVERY;
+        f.id = MRS_FRAME_FORCE_ID;
+        mrs_frame_force_pack(f.data, &fo);
+        mrs_e2e_p01_protect(f.data, 8u, (uint16_t)MRS_FRAME_FORCE_ID, &g_ctr_force);
+        g_errors += mrs_board_can_inject(&f) ? 0u : 1u;
+    }
+    g_force_countdown--;
 }
 
 void mrs_board_on_tick(void)
@@ -74,8 +83,15 @@ void mrs_board_on_tick(void)
     }
     deliver_rest_frames();
     mrs_can_frame_t f;
+    mrs_can_frame_t monitor;
+    bool have_monitor = false;
     while (mrs_hal_can_receive(&f)) {
-        (void)mrs_ecu_rx(&g_ecu, f.id, f.data);
+        if (f.id == MRS_FRAME_FORCE_ID) { /* plausibility only: after the current is out */
+            monitor = f;
+            have_monitor = true;
+        } else {
+            (void)mrs_ecu_rx(&g_ecu, f.id, f.data);
+        }
     }
     mrs_ecu_tx_t tx;
     if (mrs_ecu_period(&g_ecu, &tx) != MRS_OK) {
@@ -86,6 +102,10 @@ void mrs_board_on_tick(void)
     f.id = MRS_FRAME_CURRENT_ID;
     (void)memcpy(f.data, tx.current, 8u);
     g_errors += mrs_hal_can_transmit(&f) ? 0u : 1u;
+    if (have_monitor) {
+        g_force_frames++;
+        (void)mrs_ecu_rx(&g_ecu, monitor.id, monitor.data);
+    }
     if (tx.status_due) { /* the 10 Hz diagnostic, after the current is out */
         f.id = MRS_FRAME_STATUS_ID;
         if (mrs_ecu_status(&g_ecu, f.data) != MRS_OK) {
@@ -166,12 +186,14 @@ int main(int argc, char **argv)
     put_u32("mrseat: periods ", g_periods);
     put_u32("mrseat: current frames ", g_current_frames);
     put_u32("mrseat: status frames ", g_status_frames);
+    put_u32("mrseat: force frames taken ", g_force_frames);
     put_u32("mrseat: state ", g_ecu.out.state);
     put_u32("mrseat: faults ", g_ecu.out.faults);
     put_u32("mrseat: errors ", g_errors);
     put_u32("mrseat: stack peak bytes ", stack_peak());
+    const uint32_t force_due = (MRS_RUN_PERIODS + MRS_CONFIG_DEFAULT_MONITOR_EVERY - 1u) / MRS_CONFIG_DEFAULT_MONITOR_EVERY;
     const bool ok = (g_periods == MRS_RUN_PERIODS) && (g_current_frames == MRS_RUN_PERIODS) && (g_errors == 0u) &&
-                    (g_ecu.out.state == MRS_STATE_RUN);
+                    (g_force_frames == force_due) && (g_ecu.out.state == MRS_STATE_RUN) && (g_ecu.out.faults == 0u);
     mrs_sh_write0(ok ? "mrseat: ok\n" : "mrseat: FAILED\n");
     return ok ? 0 : 1;
 }

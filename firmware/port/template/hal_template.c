@@ -23,6 +23,15 @@ bool mrs_hal_read_sensors(mrs_sensors_t *s)
     return false;
 }
 
+/* Copy the newest plausibility-only readings (load cell, seat accelerometer; a
+ * slower rate is enough, 100 Hz by default) into *m and return true; false if
+ * none arrived. */
+bool mrs_hal_read_monitor(mrs_monitor_t *m)
+{
+    (void)m;
+    return false;
+}
+
 /* Set the current-driver reference, Q15.16 A (the core has already clamped
  * it to [0, I_max] and slew-limited it). */
 void mrs_hal_set_current(int32_t current_q16)

@@ -26,7 +26,7 @@ def add_scenario_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--seeds", type=int, default=1, help="number of random seeds [1]")
     g.add_argument("--seed", type=int, default=0, help="first seed [0]")
     g.add_argument("--delay", type=float, default=0.0,
-                   help="actuation delay [s]: the command acts from t_k + delay (the HIL uses 405e-6) [0]")
+                   help="actuation delay [s]: the command acts from t_k + delay (the HIL uses 270e-6 at 1 Mbit/s) [0]")
     g.add_argument("--sensing", default="measured", metavar="MODE",
                    help="measured (real sensors + estimators) or ideal (true absolute motion) [measured]")
     g.add_argument("--damper", default="table2", help="damper preset name or JSON file [table2]")

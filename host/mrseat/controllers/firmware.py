@@ -6,8 +6,12 @@ limiter, analytic inverse, current limits -- in fixed point; ``fw-adrc-anfis``
 and ``fw-adrc-table3-anfis`` the paper's full chain with the compiled ANFIS
 inverse (``firmware/generated/mrs_anfis_model.c``) in the inverse slot. The plant's
 float sensor readings are quantised to the firmware formats (round to
-nearest, ``formats.h``) exactly as the HIL's sensor frame will carry them;
-the commanded current comes back as Q15.16 A.
+nearest, ``formats.h``); the commanded current comes back as Q15.16 A.
+Offline, every period's force and seat acceleration go to the supervisor (a
+seat wired to the ECU). With ``frames`` (the HIL's twin) the readings are the
+frames' integers instead, and force and seat acceleration come as the HIL
+plant sends its FORCE frame: at the monitor rate, sampled in period k and taken
+by the ECU before period k + 1's sample.
 """
 from __future__ import annotations
 
@@ -50,7 +54,7 @@ def _frame_conversions():
 
 
 def frame_values(s) -> dict:
-    """The physical values the plant puts into its SENSOR and FORCE frames."""
+    """The physical values the plant puts into its SENSOR and FORCE frames (each frame takes its own)."""
     return {"X_rel": s.x_rel, "V_rel": s.v_rel, "A_seat": s.a_seat, "Force": s.force, "A_floor": s.a_floor,
             "I_meas": s.current}
 
@@ -77,10 +81,14 @@ class FirmwareController(Controller):
 
     def reset(self, ctx: ControlContext) -> None:
         from ..firmware import Controller as FwController
+        from ..hil.frames import monitor_every
 
         self.fw = FwController(self.config(ctx))
         self._step = self.fw.step
         self.frames = ctx.frames
+        self._k = 0
+        self._mon_every = monitor_every(1.0 / ctx.dt)
+        self._mon_pending = None
 
     def step(self, s) -> Command:
         if self.frames:
@@ -96,12 +104,18 @@ class FirmwareController(Controller):
         from ..hil import frames as fr
 
         conv = _frame_conversions()
-        rs, rf = fr.to_raw("SENSOR", values), fr.to_raw("FORCE", values)
         q = lambda raw, key: _fx.mul_shift_s32(raw, conv[key][0].m, conv[key][0].sh)  # noqa: E731
+        if self._mon_pending is not None:  # the FORCE frame sent after the previous period's CURRENT
+            self.fw.monitor(*self._mon_pending)
+            self._mon_pending = None
+        rs = fr.to_raw("SENSOR", values)
         cur, f_dem, f_des, faults, state = self._step(
-            q(rs["X_rel"], ("SENSOR", "X_rel")), q(rs["V_rel"], ("SENSOR", "V_rel")),
-            q(rs["A_seat"], ("SENSOR", "A_seat")), q(rf["A_floor"], ("FORCE", "A_floor")),
-            q(rf["Force"], ("FORCE", "Force")))
+            q(rs["X_rel"], ("SENSOR", "X_rel")), q(rs["V_rel"], ("SENSOR", "V_rel")), 0,
+            q(rs["A_floor"], ("SENSOR", "A_floor")), 0, monitor=False)
+        if self._k % self._mon_every == 0:
+            rf = fr.to_raw("FORCE", values)
+            self._mon_pending = (q(rf["Force"], ("FORCE", "Force")), q(rf["A_seat"], ("FORCE", "A_seat")))
+        self._k += 1
         self.last_status = (faults, state)
         back, lo, hi, scale = conv["current"]
         raw = _fx.clamp_s32(_fx.mul_shift_s32(cur, back.m, back.sh), lo, hi)
