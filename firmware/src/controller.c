@@ -75,12 +75,10 @@ mrs_status_t mrs_controller_init(mrs_controller_t *c, const mrs_controller_cfg_t
     return mrs_controller_reset(c);
 }
 
-mrs_status_t mrs_controller_sample(mrs_controller_t *c, const mrs_sensors_t *in, mrs_output_t *out)
+/* The sample's work on a checked controller (c and its configuration, in and out not NULL). */
+static void sample_in(mrs_controller_t *c, const mrs_controller_cfg_t *cfg, const mrs_sensors_t *in,
+                      mrs_output_t *out)
 {
-    if ((c == NULL) || (c->cfg == NULL) || (in == NULL) || (out == NULL)) {
-        return MRS_ERR_NULL;
-    }
-    const mrs_controller_cfg_t *cfg = c->cfg;
     bool restart = false;
     const uint16_t raised = mrs_supervisor_check(&c->sup, &cfg->sup, in, &restart);
     int32_t f_dem = 0;
@@ -116,6 +114,29 @@ mrs_status_t mrs_controller_sample(mrs_controller_t *c, const mrs_sensors_t *in,
     out->f_desired = f_des;
     out->faults = c->sup.faults;
     out->state = c->sup.state;
+}
+
+/* The background part on a checked controller. */
+static void background_in(mrs_controller_t *c, const mrs_controller_cfg_t *cfg)
+{
+    if (c->pending) {
+        if (cfg->law == MRS_LAW_ADRC) {
+            mrs_adrc_predict(&c->adrc, &cfg->adrc, c->f_desired);
+        } else if (cfg->law == MRS_LAW_PID) {
+            mrs_pid_commit(&c->pid, &cfg->pid, c->f_desired);
+        } else {
+            /* passive: nothing to predict */
+        }
+        c->pending = false;
+    }
+}
+
+mrs_status_t mrs_controller_sample(mrs_controller_t *c, const mrs_sensors_t *in, mrs_output_t *out)
+{
+    if ((c == NULL) || (c->cfg == NULL) || (in == NULL) || (out == NULL)) {
+        return MRS_ERR_NULL;
+    }
+    sample_in(c, c->cfg, in, out);
     return MRS_OK;
 }
 
@@ -133,24 +154,16 @@ mrs_status_t mrs_controller_background(mrs_controller_t *c)
     if ((c == NULL) || (c->cfg == NULL)) {
         return MRS_ERR_NULL;
     }
-    if (c->pending) {
-        if (c->cfg->law == MRS_LAW_ADRC) {
-            mrs_adrc_predict(&c->adrc, &c->cfg->adrc, c->f_desired);
-        } else if (c->cfg->law == MRS_LAW_PID) {
-            mrs_pid_commit(&c->pid, &c->cfg->pid, c->f_desired);
-        } else {
-            /* passive: nothing to predict */
-        }
-        c->pending = false;
-    }
+    background_in(c, c->cfg);
     return MRS_OK;
 }
 
 mrs_status_t mrs_controller_step(mrs_controller_t *c, const mrs_sensors_t *in, mrs_output_t *out)
 {
-    const mrs_status_t st = mrs_controller_sample(c, in, out);
-    if (st != MRS_OK) {
-        return st;
+    if ((c == NULL) || (c->cfg == NULL) || (in == NULL) || (out == NULL)) {
+        return MRS_ERR_NULL;
     }
-    return mrs_controller_background(c);
+    sample_in(c, c->cfg, in, out);
+    background_in(c, c->cfg);
+    return MRS_OK;
 }

@@ -15,7 +15,7 @@ void mrs_supervisor_reset(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *cfg)
     s->x_prev = 0;
     s->i_out = mrs_clamp_s32(cfg->i_failsafe, 0, cfg->i_max);
     s->mon_flags = 0u;
-    s->mon_age = 0u; /* the monitor's timeout runs from reset */
+    s->mon_left = (uint32_t)cfg->monitor_limit + 1u; /* the monitor's timeout runs from reset */
 }
 
 /* |x| > lim for 0 <= lim (checked by the controller's configuration): x + lim, taken modulo 2^32, is in
@@ -40,11 +40,10 @@ uint16_t mrs_supervisor_check(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *c
         f |= MRS_FAULT_A_RANGE;
     }
     f |= s->mon_flags;
-    if (s->mon_age > cfg->monitor_limit) {
+    if (s->mon_left == 0u) { /* monitor_limit + 1 checks since the last readings: older than the limit */
         f |= MRS_FAULT_MONITOR_STALE;
-    }
-    if (s->mon_age < UINT16_MAX) {
-        s->mon_age++;
+    } else {
+        s->mon_left--;
     }
     if (in->sample_age > cfg->stale_limit) {
         f |= MRS_FAULT_STALE;
@@ -96,7 +95,7 @@ void mrs_supervisor_monitor(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *cfg
         f |= MRS_FAULT_F_RANGE;
     }
     s->mon_flags = f;
-    s->mon_age = 0u;
+    s->mon_left = (uint32_t)cfg->monitor_limit + 1u;
 }
 
 int32_t mrs_supervisor_output(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *cfg, int32_t i_request)

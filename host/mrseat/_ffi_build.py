@@ -129,7 +129,7 @@ typedef struct {
 } mrs_supervisor_cfg_t;
 typedef struct {
     uint16_t faults; uint16_t good; uint8_t state; bool have_prev; int32_t x_prev; int32_t i_out;
-    uint16_t mon_flags; uint16_t mon_age;
+    uint16_t mon_flags; uint32_t mon_left;
 } mrs_supervisor_t;
 
 /* anfis.h, generated/mrs_anfis_model.h */

@@ -336,7 +336,7 @@ class FxSupervisor:
         self.x_prev = 0
         self.i_out = fx.clamp_s32(cfg["i_failsafe"], 0, cfg["i_max"])
         self.mon_flags = 0
-        self.mon_age = 0  # the monitor's timeout runs from reset
+        self.mon_left = cfg["monitor_limit"] + 1  # the monitor's timeout runs from reset
 
     def monitor(self, force, a_seat):
         """The plausibility-only readings as they arrive: their flags hold until the next ones."""
@@ -347,7 +347,7 @@ class FxSupervisor:
         if force > cfg["f_max"] or force < -cfg["f_max"]:
             f |= FAULT_F_RANGE
         self.mon_flags = f
-        self.mon_age = 0
+        self.mon_left = cfg["monitor_limit"] + 1
 
     def check(self, x, v, a_floor, sample_age, cmd_age, enable):
         cfg = self.cfg
@@ -360,9 +360,10 @@ class FxSupervisor:
         if out(a_floor, cfg["a_max"]):
             f |= FAULT_A_RANGE
         f |= self.mon_flags
-        if self.mon_age > cfg["monitor_limit"]:
+        if self.mon_left == 0:  # monitor_limit + 1 checks since the last readings
             f |= FAULT_MONITOR_STALE
-        self.mon_age = min(self.mon_age + 1, 0xFFFF)
+        else:
+            self.mon_left -= 1
         if sample_age > cfg["stale_limit"]:
             f |= FAULT_STALE
         if not f & (FAULT_X_RANGE | FAULT_STALE):

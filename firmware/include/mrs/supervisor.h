@@ -75,7 +75,8 @@ typedef struct {
     int32_t x_prev;   /**< last plausible deflection, Q7.24 m */
     int32_t i_out;    /**< last output current, Q15.16 A */
     uint16_t mon_flags; /**< flags the last monitor readings raised (held until the next ones) */
-    uint16_t mon_age;   /**< periods since the last monitor readings (or reset), saturating */
+    uint32_t mon_left;  /**< checks left before the monitor readings are stale: monitor_limit + 1 after
+                             new ones (or reset), counting down to 0 */
 } mrs_supervisor_t;
 
 void mrs_supervisor_reset(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *cfg);
