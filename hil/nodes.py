@@ -184,7 +184,7 @@ class EcuNode:
         With ``respond_if_silent=False`` nothing more is done and None returned when no SENSOR frame
         arrived (an ECU process waiting for a plant)."""
         ffi, lib = self.ffi, self.lib
-        seen = {"SENSOR": False, "FORCE": False}
+        got_sensor = False
         wait = timeout
         while True:
             m = self.bus.recv(wait)
@@ -193,7 +193,6 @@ class EcuNode:
             name = self.ids.get(m.arbitration_id)
             if name is None:
                 continue
-            seen[name] = True
             data = bytes(m.data).ljust(8, b"\0")[:8]
             st = lib.mrs_canio_rx_frame(self.io, m.arbitration_id, data)
             self._count(name, st)
@@ -202,13 +201,13 @@ class EcuNode:
                     self.ctrl.fw.monitor_struct(ffi.addressof(self.io, "monitor"))
                 continue
             self.last_t = m.timestamp
-            # once this period's SENSOR is in, take only what is already queued
-            wait = 0.0
-        if not respond_if_silent and not seen["SENSOR"]:
+            got_sensor = True
+            wait = 0.0  # once this period's SENSOR is in, take only what is already queued
+        if not respond_if_silent and not got_sensor:
             return None
         if t is None:
             t = self.last_t
-        if not seen["SENSOR"]:
+        if not got_sensor:
             self._count("SENSOR", e2e.E2EStatus.NO_NEW_DATA)
         lib.mrs_canio_sample(self.io, self.sens)
         cur, f_dem, f_des, faults, state = self.ctrl.fw.step_struct(self.sens)
