@@ -26,7 +26,7 @@ mrs_e2e_status_t mrs_canio_rx_frame(mrs_canio_t *io, uint32_t id, const uint8_t 
         io->seen_sensor = true;
         st = mrs_e2e_p01_check_seeded(&io->rx_sensor, data, 8u, MRS_FRAME_SENSOR_E2E_SEED, true);
         io->st_sensor = st;
-        if ((st == MRS_E2E_OK) || (st == MRS_E2E_OK_SOME_LOST)) {
+        if (mrs_e2e_usable(st)) {
             mrs_frame_sensor_t f;
             mrs_frame_sensor_unpack(&f, data);
             io->last.x_rel = mrs_frame_sensor_x_rel_to_q(f.x_rel);
@@ -38,7 +38,7 @@ mrs_e2e_status_t mrs_canio_rx_frame(mrs_canio_t *io, uint32_t id, const uint8_t 
     } else if (id == MRS_FRAME_FORCE_ID) {
         st = mrs_e2e_p01_check_seeded(&io->rx_force, data, 8u, MRS_FRAME_FORCE_E2E_SEED, true);
         io->st_force = st;
-        if ((st == MRS_E2E_OK) || (st == MRS_E2E_OK_SOME_LOST)) {
+        if (mrs_e2e_usable(st)) {
             mrs_frame_force_t f;
             mrs_frame_force_unpack(&f, data);
             io->monitor.force = mrs_frame_force_force_to_q(f.force);

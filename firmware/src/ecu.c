@@ -31,7 +31,7 @@ mrs_e2e_status_t mrs_ecu_rx(mrs_ecu_t *e, uint32_t id, const uint8_t data[8])
         return MRS_E2E_NO_NEW_DATA;
     }
     const mrs_e2e_status_t st = mrs_canio_rx_frame(&e->io, id, data);
-    if ((id == MRS_FRAME_FORCE_ID) && ((st == MRS_E2E_OK) || (st == MRS_E2E_OK_SOME_LOST))) {
+    if ((id == MRS_FRAME_FORCE_ID) && mrs_e2e_usable(st)) {
         if (mrs_controller_monitor(&e->ctrl, &e->io.monitor) != MRS_OK) {
             return MRS_E2E_NO_NEW_DATA; /* not initialised: nothing taken */
         }

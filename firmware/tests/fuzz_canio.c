@@ -48,7 +48,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             mrs_e2e_p01_protect(frame, 8u, (uint16_t)id, &ctr[id == MRS_FRAME_FORCE_ID ? 1 : 0]);
         }
         const mrs_e2e_status_t st = mrs_canio_rx_frame(&io, id, frame);
-        if ((id == MRS_FRAME_FORCE_ID) && ((st == MRS_E2E_OK) || (st == MRS_E2E_OK_SOME_LOST))) {
+        if ((id == MRS_FRAME_FORCE_ID) && mrs_e2e_usable(st)) {
             if (mrs_controller_monitor(&c, &io.monitor) != MRS_OK) {
                 abort();
             }

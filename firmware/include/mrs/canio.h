@@ -46,7 +46,7 @@ typedef struct {
 void mrs_canio_init(mrs_canio_t *io, uint8_t max_delta);
 
 /** One received frame (any id; other ids are ignored and give MRS_E2E_NO_NEW_DATA). A usable FORCE
- * frame's readings are in io->monitor on return (MRS_E2E_OK or MRS_E2E_OK_SOME_LOST). */
+ * frame's readings are in io->monitor on return (mrs_e2e_usable()). */
 mrs_e2e_status_t mrs_canio_rx_frame(mrs_canio_t *io, uint32_t id, const uint8_t data[8]);
 
 /** This period's sample for mrs_controller_step (enable set, cmd_age 0), copied to out. */

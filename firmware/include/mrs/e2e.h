@@ -31,6 +31,12 @@ typedef enum {
     MRS_E2E_NO_NEW_DATA = 5     /**< no frame arrived this period */
 } mrs_e2e_status_t;
 
+/** Whether a frame with this outcome may be used (OK or OK-SOME-LOST; everything else is discarded). */
+static inline bool mrs_e2e_usable(mrs_e2e_status_t st)
+{
+    return (st == MRS_E2E_OK) || (st == MRS_E2E_OK_SOME_LOST);
+}
+
 /** Highest alive-counter value of Profile 1 (the counter counts 0..14). */
 #define MRS_E2E_COUNTER_MAX 14u
 
