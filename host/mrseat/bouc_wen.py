@@ -41,6 +41,15 @@ from .errors import InputError
 DAMPER_FORMAT = "mrseat-damper/1"
 
 
+def command_unit(data: dict) -> str:
+    """The command a damper preset's polynomials take: ``"A"`` (a coil current, every shipped preset) or
+    ``"V"`` (identified against the driver's voltage: ``"command": "voltage"`` or ``current_max`` in V)."""
+    d = data.get("driver", {})
+    cmax = d.get("current_max") if isinstance(d, dict) else None
+    volt = data.get("command") == "voltage" or (isinstance(cmax, dict) and cmax.get("unit") == "V")
+    return "V" if volt else "A"
+
+
 @dataclass(frozen=True)
 class BoucWenParams:
     """Bouc-Wen parameters in the paper's units (mm, N, A).
@@ -96,15 +105,18 @@ class BoucWenParams:
 
     # -- presets -------------------------------------------------------------
     @classmethod
-    def preset(cls, name_or_path: str | Path = "table2") -> "BoucWenParams":
-        """Load a damper preset file (shipped name such as ``table2``, or a path)."""
+    def preset(cls, name_or_path: str | Path = "table2", voltage_ok: bool = False) -> "BoucWenParams":
+        """Load a damper preset file (shipped name such as ``table2``, or a path).
+
+        A preset identified against the driver's voltage (:func:`command_unit` ``"V"``) is refused unless
+        ``voltage_ok`` (scoring it on a record, ``mrseat identify evaluate``): the plant takes a current."""
         data = presets.load("damper", name_or_path, DAMPER_FORMAT)
         origin = str(name_or_path)
         if data.get("model") != "bouc-wen":
             raise presets.PresetError(f"{origin}: model {data.get('model')!r} is not 'bouc-wen'")
         p = data.get("parameters", {})
         d = data.get("driver", {})
-        if data.get("command") == "voltage" or (isinstance(d.get("current_max"), dict) and d["current_max"].get("unit") == "V"):
+        if command_unit(data) == "V" and not voltage_ok:
             raise presets.PresetError(f"{origin}: identified against the driver's voltage (V), not the coil current; "
                                       "the plant takes a current in A: fit a record of the current (--command-unit A)")
         v = lambda sec, k: presets.value(sec, k, origin)  # noqa: E731

@@ -155,9 +155,16 @@ def _skip(t: Test, settle: float | None) -> int:
     return int(round((0.1 * len(t.x) / t.fs if settle is None else settle) * t.fs))
 
 
+def _tick(progress) -> None:
+    """One model evaluation done: ``progress(1)`` if the caller passed a progress callback (the CLI's bar)."""
+    if progress is not None:
+        progress(1)
+
+
 def fit_level(t: Test, A: float = 55.237, bounds: dict | None = None, start: dict | None = None,
-              settle: float | None = None) -> LevelFit:
-    """Bounded least-squares fit of c0, k0, x0, alpha, beta, gamma to one constant-current test."""
+              settle: float | None = None, progress=None) -> LevelFit:
+    """Bounded least-squares fit of c0, k0, x0, alpha, beta, gamma to one constant-current test;
+    ``progress(1)`` is called after each model evaluation."""
     from scipy.optimize import least_squares
 
     b = dict(TABLE1_BOUNDS, **(bounds or {}))
@@ -173,6 +180,7 @@ def fit_level(t: Test, A: float = 55.237, bounds: dict | None = None, start: dic
     scale = float(np.std(t.force[k0:])) or 1.0
 
     def res(p):
+        _tick(progress)
         d = dict(zip(LEVEL_PARAMS, p))
         return (_model(d, t.x, t.v, A=A)[k0:] - t.force[k0:]) / scale
 
@@ -195,7 +203,7 @@ def _params_from(levels: list[LevelFit], A: float, name: str, current_max: float
                          med["beta"], med["gamma"], 1.0, A, current_max=current_max, name=name)
 
 
-def _joint(tests: list[Test], p: BoucWenParams, settle: float | None) -> BoucWenParams:
+def _joint(tests: list[Test], p: BoucWenParams, settle: float | None, progress=None) -> BoucWenParams:
     from scipy.optimize import least_squares
 
     # the ten parameters: c0 polynomial (3), alpha polynomial (3), k0, x0, beta, gamma
@@ -210,6 +218,7 @@ def _joint(tests: list[Test], p: BoucWenParams, settle: float | None) -> BoucWen
         return p.with_(c0_poly=tuple(v[0:3]), alpha_poly=tuple(v[3:6]), k0=v[6], x0=v[7], beta=v[8], gamma=v[9])
 
     def res(v):
+        _tick(progress)
         q = build(v)
         out = []
         for t in tests:
@@ -222,19 +231,20 @@ def _joint(tests: list[Test], p: BoucWenParams, settle: float | None) -> BoucWen
 
 
 def identify(tests: list[Test], mode: str = "levels", A: float = 55.237, name: str = "identified",
-             current_max: float | None = None, settle: float | None = None) -> Identification:
-    """Fit every level, then Table 2's current dependence (``levels``) or everything at once (``joint``)."""
+             current_max: float | None = None, settle: float | None = None, progress=None) -> Identification:
+    """Fit every level, then Table 2's current dependence (``levels``) or everything at once (``joint``);
+    ``progress(1)`` after each model evaluation."""
     if mode not in ("levels", "joint"):
         raise IdentifyError(f"unknown mode {mode!r} (levels or joint)")
     if not tests:
         raise IdentifyError("no tests given")
     if not (0.0 < A <= TABLE1_BOUNDS["A"][1]):
         raise IdentifyError(f"A must be in (0, {TABLE1_BOUNDS['A'][1]:g}], got {A:g}")
-    levels = [fit_level(t, A=A, settle=settle) for t in tests]
+    levels = [fit_level(t, A=A, settle=settle, progress=progress) for t in tests]
     imax = current_max if current_max is not None else max(max(t.current for t in tests), 1e-3)
     p = _params_from(levels, A, name, imax)
     if mode == "joint":
-        p = _joint(tests, p, settle)
+        p = _joint(tests, p, settle, progress)
     q = []
     for t in tests:
         k0 = _skip(t, settle)
@@ -323,7 +333,7 @@ def _bw_design(rec: Record, beta: float, gamma: float, eta: float, A: float) -> 
 
 
 def fit_bouc_wen_driven(rec: Record, A: float = 55.237, settle: float | None = None, check_fraction: float = 0.3,
-                        name: str = "identified") -> DrivenFit:
+                        name: str = "identified", progress=None) -> DrivenFit:
     """The paper's Bouc-Wen (n = 1, A held) with c0, alpha quadratic in the lagged command u, u' = -eta (u - cmd).
 
     Given (beta, gamma, eta) the force is linear in the other eight coefficients (c0 and alpha
@@ -349,6 +359,7 @@ def fit_bouc_wen_driven(rec: Record, A: float = 55.237, settle: float | None = N
         return M, coef
 
     def res(th):
+        _tick(progress)
         M, coef = solve(th)
         return (M[fit] @ coef - f[fit]) / scale
 
@@ -385,7 +396,7 @@ SPENCER_FREE = ("alpha_a", "alpha_b", "c0a", "c0b", "c1a", "c1b", "k0", "k1", "x
 
 
 def fit_spencer(rec: Record, start=None, settle: float | None = None, check_fraction: float = 0.3,
-                max_nfev: int = 100, max_step: float = 1.0) -> DrivenFit:
+                max_nfev: int = 100, max_step: float = 1.0, progress=None) -> DrivenFit:
     """Spencer et al. (1997), all parameters but A and n (held, as alpha and A trade off exactly as in
     the paper's model), from ``start`` (default: their published values) by bounded least squares.
 
@@ -417,6 +428,7 @@ def fit_spencer(rec: Record, start=None, settle: float | None = None, check_frac
     last: dict = {}
 
     def sim(v):
+        _tick(progress)
         w = full(v)
         fm = spencer.simulate(spencer.SpencerParams.from_vector(w), rec.x[:end], rec.v[:end], rec.cmd[:end], rec.fs,
                               max_step=max_step)
@@ -469,10 +481,10 @@ def write_driven(rec: Record, fits: list[DrivenFit], out: Path, source: str, com
                            f"record's command, lag tau = 1/eta) from {source}")
             path = out / "damper.json"
         else:
-            d = ft.params.to_dict()
+            d = ft.params.to_dict(command_unit)
             d["source"] = f"mrseat identify (driven, Spencer et al. 1997, A and n held) from {source}"
             path = out / "spencer.json"
-        if command_unit == "V":
+        if command_unit == "V" and ft.model == "bouc-wen":
             d["command"] = "voltage"
             d.setdefault("units", {})["current"] = "V"
             if isinstance(d.get("driver", {}).get("current_max"), dict):
@@ -514,3 +526,126 @@ def write_driven(rec: Record, fits: list[DrivenFit], out: Path, source: str, com
     plt.close(fig)
     written.append(out / "fig4.png")
     return written
+
+
+# -- scoring a preset on a record (``mrseat identify evaluate``) -------------------------------------
+
+@dataclass
+class Evaluation:
+    """One damper preset run along one record. ``quality``: NRMSE, R^2, range NRMSE and rms error [N]
+    over the record after the settle time (:func:`quality`); ``force``: the model's force [N]."""
+
+    preset: str  # as the user named it
+    model: str  # "bouc-wen" or "spencer"
+    name: str
+    command_unit: str  # "A" or "V"
+    force: np.ndarray
+    quality: dict
+
+
+def load_model(name_or_path) -> tuple[str, object, str, str]:
+    """``(model, params, command unit, name)`` of a damper preset of either model.
+
+    A path is read by its ``format`` tag (``mrseat-damper/1``: the paper's Bouc-Wen; ``mrseat-spencer/1``:
+    Spencer et al. 1997); a name is a shipped preset: ``spencer-NAME`` for ``spencer_NAME.json``
+    (``spencer-1997``, the published values), any other name a Bouc-Wen damper (``table2``)."""
+    from . import bouc_wen, presets, spencer
+
+    path = Path(name_or_path)
+    text = str(name_or_path)
+    if path.suffix == ".json" or path.exists():
+        fmt = None
+        if path.is_file():
+            try:
+                fmt = json.loads(path.read_text()).get("format")
+            except (json.JSONDecodeError, AttributeError, UnicodeDecodeError):
+                fmt = None  # presets.load names what is wrong with it
+        if fmt == spencer.FORMAT:
+            p, unit = spencer.load(path)
+            return "spencer", p, unit, path.stem
+        data = presets.load("damper", path, bouc_wen.DAMPER_FORMAT)
+        p = BoucWenParams.preset(path, voltage_ok=True)
+        return "bouc-wen", p, bouc_wen.command_unit(data), p.name
+    if text.startswith("spencer-"):
+        p, unit = spencer.load(text[len("spencer-"):])
+        return "spencer", p, unit, text
+    data = presets.load("damper", text, bouc_wen.DAMPER_FORMAT)
+    return "bouc-wen", BoucWenParams.preset(text, voltage_ok=True), bouc_wen.command_unit(data), text
+
+
+def evaluate(rec: Record, preset, command_unit: str = "A", settle: float | None = None) -> Evaluation:
+    """Run a damper preset (:func:`load_model`) along a record's displacement, velocity and command and
+    score its force against the measured one, after ``settle`` seconds (default: the first 2 %, for the
+    model's hysteresis state to forget its start at z = 0).
+
+    The preset must take the record's command (``command_unit``, A or V): a model identified against
+    the driver's voltage, scored on a current, would mean nothing and is refused."""
+    from . import spencer
+
+    if command_unit not in ("A", "V"):
+        raise IdentifyError(f"the command unit is A or V, got {command_unit!r}")
+    model, p, unit, name = load_model(preset)
+    if unit != command_unit:
+        what = {"A": "a coil current (A)", "V": "the driver's voltage (V)"}
+        raise IdentifyError(f"{preset}: identified against {what[unit]}, but the record's command is "
+                            f"{what[command_unit]} (--command-unit {command_unit})")
+    if model == "bouc-wen":
+        f = simulate_driven(p, rec)
+    else:
+        f = spencer.simulate(p, rec.x, rec.v, rec.cmd, rec.fs)
+    n = len(rec.x)
+    k0 = int(round((0.02 * n / rec.fs if settle is None else settle) * rec.fs))
+    if n - k0 < MIN_SAMPLES:
+        raise IdentifyError(f"{rec.name}: {max(n - k0, 0)} samples left after the settle time; need {MIN_SAMPLES}")
+    return Evaluation(str(preset), model, name, unit, f, _q(f, rec.force, slice(k0, n)))
+
+
+def write_evaluation(rec: Record, evals: list[Evaluation], out: Path, source: str) -> list[Path]:
+    """``evaluate.json`` (the scores), ``evaluate.csv`` (time, measured and each model's force, N) and
+    ``evaluate.png`` (measured against predicted: 1 s of force in time, the force-displacement and
+    force-velocity loops, and every sample's predicted against measured force) in ``out``."""
+    out = Path(out)
+    report = {"record": rec.name, "source": source, "fs": rec.fs, "samples": len(rec.x),
+              "presets": [{"preset": e.preset, "model": e.model, "name": e.name, "command_unit": e.command_unit,
+                           **e.quality} for e in evals]}
+    (out / "evaluate.json").write_text(json.dumps(report, indent=2) + "\n")
+    t = np.arange(len(rec.x)) / rec.fs
+    cols = np.column_stack([t, rec.x, rec.v, rec.cmd, rec.force] + [e.force for e in evals])
+    head = ["t [s]", "x [mm]", "v [mm/s]", f"command [{evals[0].command_unit}]", "force measured [N]"]
+    head += [f"force {e.name} [N]" for e in evals]
+    np.savetxt(out / "evaluate.csv", cols, delimiter=",", fmt="%.6g", header=",".join(head), comments="")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    n = len(rec.x)
+    lo = max(0, n // 2 - int(0.5 * rec.fs))
+    w = slice(lo, min(n, lo + int(1.0 * rec.fs)))
+    fig, ax = plt.subplots(2, 2, figsize=(12, 8.5))
+    ax[0, 0].plot(t[w], rec.force[w], "k.", ms=1.5, label="measured")
+    ax[1, 0].plot(rec.x[w], rec.force[w], "k.", ms=1.5)
+    ax[1, 1].plot(rec.v[w], rec.force[w], "k.", ms=1.5)
+    step = max(1, n // 20000)
+    fmin, fmax = float(np.min(rec.force)), float(np.max(rec.force))
+    ax[0, 1].plot([fmin, fmax], [fmin, fmax], "k-", lw=0.8, label="predicted = measured")
+    for e in evals:
+        lab = f"{e.name} ({e.model}): NRMSE {e.quality['nrmse']:.3f}, R² {e.quality['r2']:.3f}"
+        ax[0, 0].plot(t[w], e.force[w], "-", lw=1, label=lab)
+        ax[1, 0].plot(rec.x[w], e.force[w], "-", lw=0.8)
+        ax[1, 1].plot(rec.v[w], e.force[w], "-", lw=0.8)
+        ax[0, 1].plot(rec.force[::step], e.force[::step], ".", ms=1, alpha=0.4, label=e.name)
+    ax[0, 0].set(xlabel="time [s]", ylabel="force [N]", title=f"force, 1 s from t = {t[lo]:.2f} s")
+    ax[0, 1].set(xlabel="measured force [N]", ylabel="predicted force [N]", 
+               title=f"predicted against measured (every {step}. sample)")
+    ax[1, 0].set(xlabel="displacement [mm]", ylabel="force [N]", title="force-displacement, the same 1 s")
+    ax[1, 1].set(xlabel="velocity [mm/s]", ylabel="force [N]", title="force-velocity, the same 1 s")
+    ax[0, 0].legend(fontsize=8)
+    ax[0, 1].legend(fontsize=8, markerscale=8)
+    for a in ax.flat:
+        a.grid(True, alpha=0.3)
+    fig.suptitle(f"{rec.name}: measured against predicted damper force")
+    fig.tight_layout()
+    fig.savefig(out / "evaluate.png", dpi=110)
+    plt.close(fig)
+    return [out / "evaluate.json", out / "evaluate.csv", out / "evaluate.png"]

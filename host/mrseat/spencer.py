@@ -9,15 +9,23 @@ the identification (``mrseat identify``), compared there with the paper's Bouc-W
 Spencer, B. F., Dyke, S. J., Sain, M. K., Carlson, J. D., "Phenomenological model for
 magnetorheological dampers", J. Eng. Mech. 123(3), 230-238, 1997, doi:10.1061/(ASCE)0733-9399(1997)123:3(230).
 Units here: x, y, z [mm], F [N], v the driver command [V], t [s]. The published values (their
-Table 1, in cm) are :data:`SPENCER_1997`, converted to mm; they are the identification's start for
-the Dyke data set, which was recorded on the same damper. The plant simulates the paper's Bouc-Wen only;
-a Spencer fit is reported and saved (``spencer.json``), not simulated in the closed loop.
+Table 1, in cm) are the shipped preset ``spencer_1997.json`` (:data:`SPENCER_1997`), converted to mm; they
+are the identification's start for the Dyke data set, which was recorded on the same damper. The plant
+simulates the paper's Bouc-Wen only; a Spencer fit is reported and saved (``spencer.json``), scored on any
+record by ``mrseat identify evaluate``, not simulated in the closed loop.
+
+A preset file (``mrseat-spencer/1``) holds every parameter as ``{"value", "unit"}`` and the command it was
+identified against (``"command": "voltage"`` or ``"current"``, V or A; files without the key are read from
+the unit of ``alpha_b``). :func:`load` reads one by shipped name (``1997``) or path.
 """
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
+from pathlib import Path
 
 import numpy as np
+
+from . import presets
 
 NAMES = ("alpha_a", "alpha_b", "c0a", "c0b", "c1a", "c1b", "k0", "k1", "x0", "gamma", "beta", "A", "n", "eta")
 UNITS = ("N/mm", "N/(mm V)", "N s/mm", "N s/(mm V)", "N s/mm", "N s/(mm V)", "N/mm", "N/mm", "mm", "1/mm^n",
@@ -51,14 +59,44 @@ class SpencerParams:
     def from_vector(cls, v) -> "SpencerParams":
         return cls(*(float(x) for x in v))
 
-    def to_dict(self) -> dict:
-        return {"format": FORMAT, "model": "spencer-1997",
-                "parameters": {k: {"value": val, "unit": u} for (k, val), u in zip(asdict(self).items(), UNITS)}}
+    def to_dict(self, command_unit: str = "V") -> dict:
+        """The preset-file form (inverse of :func:`load`); ``command_unit`` is the record's command, V (the
+        driver's voltage, Spencer et al.'s) or A (a coil current), and names the per-command units."""
+        if command_unit not in COMMAND:
+            raise presets.PresetError(f"the command unit is V or A, got {command_unit!r}")
+        units = [u.replace("V)", f"{command_unit})") for u in UNITS]
+        return {"format": FORMAT, "model": "spencer-1997", "command": COMMAND[command_unit],
+                "units": {"x": "mm", "v": "mm/s", "force": "N", "command": command_unit},
+                "parameters": {k: {"value": val, "unit": u} for (k, val), u in zip(asdict(self).items(), units)}}
+
+
+COMMAND = {"V": "voltage", "A": "current"}
+
+
+def load(name_or_path: str | Path = "1997") -> tuple[SpencerParams, str]:
+    """A Spencer preset (shipped ``spencer_<name>.json`` or a path) and its command unit, ``"V"`` or ``"A"``.
+
+    Raises :class:`mrseat.presets.PresetError` (one line) on a missing, malformed or incomplete file."""
+    data = presets.load("spencer", name_or_path, FORMAT)
+    origin = str(name_or_path)
+    if data.get("model") != "spencer-1997":
+        raise presets.PresetError(f"{origin}: model {data.get('model')!r} is not 'spencer-1997'")
+    par = data.get("parameters", {})
+    try:
+        p = SpencerParams(**{k: float(presets.value(par, k, origin)) for k in NAMES})
+    except (TypeError, ValueError) as exc:
+        raise presets.PresetError(f"{origin}: {exc}") from None
+    cmd = data.get("command")
+    if cmd is None:  # files written before the key: the per-command unit says it
+        alpha_b = par.get("alpha_b", {})
+        cmd = "current" if isinstance(alpha_b, dict) and str(alpha_b.get("unit", "")).endswith("A)") else "voltage"
+    if cmd not in COMMAND.values():
+        raise presets.PresetError(f"{origin}: command {cmd!r} is neither 'voltage' nor 'current'")
+    return p, "V" if cmd == "voltage" else "A"
 
 
 # Spencer et al. 1997, Table 1 (cm -> mm: N/cm / 10 = N/mm, N s/cm / 10, cm * 10, cm^-2 / 100)
-SPENCER_1997 = SpencerParams(alpha_a=14.0, alpha_b=69.5, c0a=2.10, c0b=0.350, c1a=28.3, c1b=0.295, k0=4.69,
-                             k1=0.500, x0=143.0, gamma=3.63, beta=3.63, A=301.0, n=2.0, eta=190.0)
+SPENCER_1997, _ = load("1997")
 
 
 def simulate(p: SpencerParams, x_mm, v_mm, cmd, fs: float, max_step: float = 0.5) -> np.ndarray:

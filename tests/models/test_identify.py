@@ -280,3 +280,76 @@ def test_a_voltage_driven_fit_is_labelled_and_refused_as_a_damper(tmp_path):
         BoucWenParams.preset(tmp_path / "damper.json")
     idf.write_driven(rec, [fit], tmp_path / "a", "test", command_unit="A")
     assert BoucWenParams.preset(tmp_path / "a" / "damper.json").current_max == BoucWenParams.preset("table2").current_max
+
+
+def _driven_csv(path, p, fs=1000.0, seed=6):
+    """A current-driven record of the Bouc-Wen preset ``p`` (switched 0 / 1 A, two-tone motion), no noise."""
+    rng = np.random.default_rng(seed)
+    x, v = _multisine(fs, 3.0, ((0.9, 6, 0.0), (2.7, 2, 1.0)))
+    cmd = _switched(rng, len(x), [0.0, 1.0], 100)
+    f = idf.simulate_driven(p, idf.Record("s", x, v, cmd, x, fs))
+    path.write_text("t,x,v,current,force\n" + "".join(f"{k / fs:.4f},{x[k]:.6f},{v[k]:.6f},{cmd[k]:.3f},{f[k]:.4f}\n"
+                                                      for k in range(len(x))))
+    return f
+
+
+def test_evaluate_scores_presets_on_a_record_without_fitting(tmp_path):
+    """The record's own model scores R^2 = 1 (to the CSV's rounding); a 30 % softer damper scores worse;
+    the plot, the CSV (measured and each model's force) and the scores are written."""
+    p = BoucWenParams.preset("table2").with_(tau=0.005)
+    data = tmp_path / "rig.csv"
+    _driven_csv(data, p)
+    own = tmp_path / "own.json"
+    own.write_text(json.dumps(p.to_dict()))
+    soft = tmp_path / "soft.json"
+    soft.write_text(json.dumps(p.with_(alpha_poly=tuple(0.7 * a for a in p.alpha_poly), name="soft").to_dict()))
+    r = _cli("evaluate", own, soft, data, "-o", tmp_path / "ev")
+    assert r.returncode == 0, r.stderr
+    rep = json.loads((tmp_path / "ev" / "evaluate.json").read_text())
+    q = {e["name"]: e for e in rep["presets"]}
+    assert q["table2"]["r2"] > 0.99999 and q["table2"]["nrmse"] < 1e-3
+    assert q["soft"]["nrmse"] > 0.05 and q["soft"]["r2"] < q["table2"]["r2"]
+    head = (tmp_path / "ev" / "evaluate.csv").read_text().splitlines()[0]
+    assert head == "t [s],x [mm],v [mm/s],command [A],force measured [N],force table2 [N],force soft [N]"
+    assert (tmp_path / "ev" / "evaluate.png").stat().st_size > 20_000
+    assert "soft" in r.stdout and "NRMSE/range" in r.stdout
+
+
+def test_evaluate_refuses_bad_presets_and_keeps_what_was_written(tmp_path):
+    data = tmp_path / "rig.csv"
+    _driven_csv(data, BoucWenParams.preset("table2").with_(tau=0.005))
+    out = tmp_path / "ev"
+    r = _cli("evaluate", "table2", data, "-o", out)
+    assert r.returncode == 0, r.stderr
+    before = {f.name: f.read_bytes() for f in out.iterdir()}
+    for args, message in ((("spencer-1997", data), "identified against the driver's voltage (V), but the record's "
+                                                   "command is a coil current (A)"),
+                          (("table2", "nosuch", data), "unknown damper preset 'nosuch'"),
+                          (("table2",), "one or more presets and then one record"),
+                          (("table2", tmp_path / "none.csv"), "cannot read")):
+        r = _cli("evaluate", *args, "-o", out)
+        errors = [ln for ln in r.stderr.splitlines() if not ln.startswith("mrseat identify: warning:")]
+        assert r.returncode == 2 and len(errors) == 1 and message in errors[0], r.stderr
+        assert {f.name: f.read_bytes() for f in out.iterdir()} == before
+
+
+def test_spencer_presets_load_with_their_command_unit(tmp_path):
+    """The shipped published values load by name; a written preset reads back equal, with its command unit
+    (a fit on a current record says A); an incomplete file is one clear error."""
+    from mrseat.presets import PresetError
+
+    p, unit = spencer.load("1997")
+    assert p == spencer.SPENCER_1997 and unit == "V" and p.c1a == pytest.approx(28.3)
+    for u in ("V", "A"):
+        f = tmp_path / f"s{u}.json"
+        f.write_text(json.dumps(p.to_dict(u)))
+        assert spencer.load(f) == (p, u)
+        assert json.loads(f.read_text())["parameters"]["alpha_b"]["unit"] == f"N/(mm {u})"
+        assert idf.load_model(f)[0:3] == ("spencer", p, u)
+    d = p.to_dict()
+    del d["parameters"]["eta"]
+    (tmp_path / "bad.json").write_text(json.dumps(d))
+    with pytest.raises(PresetError, match="missing parameter 'eta'"):
+        spencer.load(tmp_path / "bad.json")
+    assert idf.load_model("spencer-1997")[0:3] == ("spencer", p, "V")
+    assert idf.load_model("table2")[0] == "bouc-wen"

@@ -12,6 +12,15 @@ columns are named by the options and scaled to mm, mm/s, A and N (e.g. ``--x-col
 for displacement in cm). Writes OUT/damper.json (a damper preset: ``mrseat simulate --damper
 OUT/damper.json``), OUT/fit.json (parameters per level; per test the NRMSE (rms error over the rms of the
 measured force), R^2 and the range NRMSE (rms error over max - min)) and OUT/fig4.png.
+
+    mrseat identify evaluate PRESET [PRESET ...] DATA.csv [-o OUT] [--command-unit A|V] [column options]
+
+scores damper presets on a record without fitting: each PRESET is a Bouc-Wen damper file or shipped
+name (``table2``, a ``damper.json`` of this command) or a Spencer file or shipped name (``spencer.json``,
+``spencer-1997``: the published values). Each runs along the record's displacement, velocity and
+command; the table gives NRMSE, R^2, range NRMSE and rms error against the measured force, and
+OUT/evaluate.json, OUT/evaluate.csv and OUT/evaluate.png (measured against predicted) are written. A
+record literally named ``evaluate`` is given as ``./evaluate``.
 See :mod:`mrseat.identify` for the model and its assumptions.
 """
 from __future__ import annotations
@@ -26,7 +35,8 @@ from .options import count, real
 def add_parser(sub) -> None:
     p = sub.add_parser("identify", help="fit Bouc-Wen parameters to test-rig data",
                        description=__doc__.splitlines()[0])
-    p.add_argument("data", nargs="+", type=Path, help="CSV file(s) with displacement, velocity, current, force")
+    p.add_argument("data", nargs="+", metavar="DATA", help="CSV file(s) with displacement, velocity, current, force; "
+                   "or: evaluate PRESET [PRESET ...] DATA.csv")
     p.add_argument("-o", "--out", type=Path, default=Path("mrseat-identify"), help="output folder [mrseat-identify]")
     p.add_argument("--mode", choices=("levels", "joint", "driven"), default="levels",
                    help="per level then quadratics in I (levels), all parameters over all tests (joint), or one "
@@ -50,8 +60,8 @@ def add_parser(sub) -> None:
     p.add_argument("--window", type=_window, default=None, metavar="T0:T1",
                    help="fit only the samples from T0 to T1 seconds after the record's start")
     p.add_argument("--command-unit", choices=("A", "V"), default="A",
-                   help="driven mode: the record's command is a coil current (A) or the driver's voltage (V); a "
-                        "voltage fit is labelled so in the preset, which the plant then refuses [A]")
+                   help="driven mode and evaluate: the record's command is a coil current (A) or the driver's "
+                        "voltage (V); a voltage fit is labelled so in the preset, which the plant then refuses [A]")
     p.add_argument("--strict", action="store_true",
                    help="refuse a record with clipped, stuck or jumping samples (default: warn, naming them)")
     p.set_defaults(func=run)
@@ -111,17 +121,33 @@ class _fitting:
         return False
 
 
+class _progress:
+    """A bar of model evaluations on stderr (tqdm; hidden when stderr is not a terminal): a fit's
+    length depends on the data, so it counts evaluations and their rate rather than a percentage."""
+
+    def __enter__(self):
+        from tqdm import tqdm
+
+        self.bar = tqdm(desc="mrseat identify: fitting", unit=" evaluations", leave=False,
+                        disable=not sys.stderr.isatty(), file=sys.stderr)
+        return self.bar.update
+
+    def __exit__(self, *exc):
+        self.bar.close()
+        return False
+
+
 def run(a) -> int:
     from .. import identify as idf
 
-    _note_uncompiled()
     _one_line_warnings()
+    _note_uncompiled()
     with _fitting():
-        return _run(a, idf)
+        return run_evaluate(a) if a.data[0] == "evaluate" else _run(a, idf)
 
 
 def _run(a, idf) -> int:
-
+    a.data = [Path(d) for d in a.data]
     try:  # before the fit, so an unwritable folder costs no fitting time
         a.out.mkdir(parents=True, exist_ok=True)
     except OSError as e:
@@ -132,7 +158,8 @@ def _run(a, idf) -> int:
     for path in a.data:
         tests += idf.read_csv(path, a.x_col, a.v_col, a.i_col, a.f_col, a.t_col, a.x_scale, a.v_scale,
                               a.i_scale, a.f_scale, fs=a.fs, window=a.window, strict=a.strict)
-    res = idf.identify(tests, mode=a.mode, A=a.A, name=a.name, settle=a.settle)
+    with _progress() as tick:
+        res = idf.identify(tests, mode=a.mode, A=a.A, name=a.name, settle=a.settle, progress=tick)
     written = idf.write_results(res, tests, a.out, ", ".join(str(p) for p in a.data))
     p = res.params
     print(f"Bouc-Wen ({res.mode}), n = 1, A = {p.A:g} (held):")
@@ -151,16 +178,17 @@ def _run(a, idf) -> int:
 def run_driven(a) -> int:
     from .. import identify as idf
 
-
     if len(a.data) != 1:
         raise idf.IdentifyError("driven mode takes one record")
     rec = idf.read_record(a.data[0], a.x_col, a.v_col, a.i_col, a.f_col, a.t_col, a.x_scale, a.v_scale, a.i_scale,
                           a.f_scale, fs=a.fs, stride=a.stride, window=a.window, strict=a.strict)
     fits = []
-    if a.model in ("both", "bouc-wen"):
-        fits.append(idf.fit_bouc_wen_driven(rec, A=a.A, settle=a.settle, check_fraction=a.check_fraction, name=a.name))
-    if a.model in ("both", "spencer"):
-        fits.append(idf.fit_spencer(rec, settle=a.settle, check_fraction=a.check_fraction))
+    with _progress() as tick:
+        if a.model in ("both", "bouc-wen"):
+            fits.append(idf.fit_bouc_wen_driven(rec, A=a.A, settle=a.settle, check_fraction=a.check_fraction,
+                                                name=a.name, progress=tick))
+        if a.model in ("both", "spencer"):
+            fits.append(idf.fit_spencer(rec, settle=a.settle, check_fraction=a.check_fraction, progress=tick))
     written = idf.write_driven(rec, fits, a.out, str(a.data[0]), a.command_unit)
     print(f"{rec.name}: {len(rec.x)} samples at {rec.fs:g} Hz; fit on the first {1 - a.check_fraction:.0%}, "
           f"checked on the rest")
@@ -190,4 +218,32 @@ def run_driven(a) -> int:
         print(f"better on the held-out part: {best.model}")
     for w in written:
         print(f"wrote {w}")
+    return 0
+
+
+def run_evaluate(a) -> int:
+    """``mrseat identify evaluate PRESET [PRESET ...] DATA.csv``: score presets on a record, no fit."""
+    from .. import identify as idf
+    from ..outputs import Staged
+
+    args = a.data[1:]
+    if len(args) < 2:
+        raise idf.IdentifyError("evaluate takes one or more presets and then one record: "
+                                "mrseat identify evaluate PRESET [PRESET ...] DATA.csv")
+    presets, data = args[:-1], Path(args[-1])
+    rec = idf.read_record(data, a.x_col, a.v_col, a.i_col, a.f_col, a.t_col, a.x_scale, a.v_scale, a.i_scale,
+                          a.f_scale, fs=a.fs, stride=a.stride, window=a.window, strict=a.strict)
+    evals = [idf.evaluate(rec, p, command_unit=a.command_unit, settle=a.settle) for p in presets]  # all checked first
+    with Staged(a.out) as st:
+        idf.write_evaluation(rec, evals, st.root, str(data))
+        written = st.commit()
+    print(f"{rec.name}: {len(rec.x)} samples at {rec.fs:g} Hz, command in {a.command_unit}; every sample after "
+          f"the settle time scored (NRMSE: rms error / rms of F)")
+    print(f"{'preset':28s} {'model':9s} {'NRMSE':>7s} {'R2':>7s} {'NRMSE/range':>11s} {'rms err [N]':>11s}")
+    for e in evals:
+        q = e.quality
+        print(f"{e.preset:28s} {e.model:9s} {q['nrmse']:7.4f} {q['r2']:7.4f} {q['nrmse_range']:11.4f} "
+              f"{q['rmse_N']:11.2f}")
+    for w in written:
+        print(f"wrote {a.out / w}")
     return 0
