@@ -32,7 +32,7 @@ LAYERS = {
         "mrseat.floor_record", "mrseat.sensors", "mrseat.plant", "mrseat.metrics"],
     2: ["mrseat.firmware", "mrseat.fxcontrol", "mrseat.controllers", "mrseat.actuation", "mrseat.anfis",
         "mrseat.damper_driver"],
-    3: ["mrseat.scenario", "mrseat.simulate", "mrseat.study", "mrseat.tune", "mrseat.design", "mrseat.identify",
+    3: ["mrseat.scenario", "mrseat.simulate", "mrseat.study", "mrseat.tune", "mrseat.design", "mrseat.seat_test", "mrseat.identify",
         "mrseat.anfis.loop", "mrseat.report"],
     4: ["mrseat.hil"],
     5: ["mrseat.tools", "mrseat.cli", "mrseat.__main__"],

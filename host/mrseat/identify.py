@@ -614,7 +614,7 @@ def write_evaluation(rec: Record, evals: list[Evaluation], out: Path, source: st
     head = ["t [s]", "x [mm]", "v [mm/s]", f"command [{evals[0].command_unit}]", "force measured [N]"]
     head += [f"force {e.name} [N]" for e in evals]
     np.savetxt(out / "evaluate.csv", cols, delimiter=",", fmt="%.6g", header=",".join(head), comments="")
-    import matplotlib
+    import matplotlib  # here, not at the top: a second to import, needed only when the plot is written
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

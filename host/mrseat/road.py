@@ -185,7 +185,7 @@ def iso5007(floor_class: int, duration: float, fs: float, seed: int = 0) -> Exci
 
 def sine_sweep(amplitude: float, f_start: float, f_end: float, duration: float, fs: float,
                method: str = "log") -> Excitation:
-    """Constant-displacement-amplitude sine sweep [m] from f_start to f_end [Hz]."""
+    """Constant-displacement-amplitude sine sweep [m] from f_start to f_end [Hz] (equal: a sine)."""
     _check_duration_fs(duration, fs)
     if f_start <= 0 or f_end <= 0:
         raise InputError("sweep frequencies must be positive")
@@ -195,6 +195,8 @@ def sine_sweep(amplitude: float, f_start: float, f_end: float, duration: float, 
     method_s = {"log": "logarithmic", "linear": "linear"}.get(method)
     if method_s is None:
         raise InputError("sweep method must be 'log' or 'linear'")
+    if f_start == f_end:  # a stationary sine (a stepped-sine test's step), faded in and out as a sweep
+        method_s = "linear"
     z = amplitude * chirp(t, f_start, duration, f_end, method=method_s, phi=-90)
     # fade in and out over one start period to avoid a velocity step
     ramp = np.clip(t * f_start, 0, 1) * np.clip((duration - t) * f_start, 0, 1)

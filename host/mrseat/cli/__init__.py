@@ -12,7 +12,7 @@ import argparse
 import sys
 
 from ..errors import Interrupted, MrseatError
-from . import anfis, demo, design, firmware, hil, identify, simulate, tune
+from . import anfis, demo, design, firmware, hil, identify, seat_test, simulate, tune
 
 
 class _Parser(argparse.ArgumentParser):
@@ -28,7 +28,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"mrseat {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
-    for mod in (simulate, tune, design, demo, firmware, anfis, hil, identify):
+    for mod in (simulate, tune, design, seat_test, demo, firmware, anfis, hil, identify):
         mod.add_parser(sub)
     return p
 

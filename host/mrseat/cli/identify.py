@@ -26,7 +26,6 @@ See :mod:`mrseat.identify` for the model and its assumptions.
 from __future__ import annotations
 
 import sys
-
 from pathlib import Path
 
 from .options import count, real
