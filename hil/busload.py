@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from mrseat import frames
 from mrseat.errors import InputError
 
 
@@ -56,7 +57,6 @@ def hil_schedule(control_rate_hz: float, status_rate_hz: float = 10.0,
                  monitor_rate_hz: float | None = None) -> list[Scheduled]:
     """The HIL's frames: SENSOR and CURRENT each period, FORCE every ``frames.monitor_every`` periods
     (the monitor rate, 100 Hz by default), STATUS at its own rate."""
-    from mrseat import frames
 
     every = frames.monitor_every(control_rate_hz, frames.MONITOR_RATE if monitor_rate_hz is None else monitor_rate_hz)
     return [Scheduled("SENSOR", 8, control_rate_hz), Scheduled("FORCE", 8, control_rate_hz / every),

@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import gzip
 import io
+import lzma
 import os
 import re
 import shlex
@@ -88,8 +89,6 @@ def module_order(kroot: Path, version: str, wanted=MODULES) -> list[Path]:
     def deps(p: Path) -> list[str]:
         data = p.read_bytes()
         if p.suffix == ".xz":
-            import lzma
-
             data = lzma.decompress(data)
         elif p.suffix == ".zst":
             raise GuestError(f"{p.name}: zstd-compressed modules are not supported")

@@ -16,8 +16,11 @@ interface and channel can be named.
 """
 from __future__ import annotations
 
+import gc
 import math
 import os
+import sys
+import threading
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -26,12 +29,15 @@ from pathlib import Path
 import can
 import numpy as np
 from mrseat import frames
-from mrseat.controllers.firmware import FirmwareController
+from mrseat.controllers import Command
+from mrseat.controllers.firmware import FW_NAMES, FirmwareController
 from mrseat.errors import BusError, InputError
 from mrseat.hil import busload
+from mrseat.hil.faults import FaultyBus
 from mrseat.hil.nodes import EcuNode, FrameLog, PlantNode
 from mrseat.plant import Plant
-from mrseat.simulate import Scenario
+from mrseat.simulate import Scenario, _history
+from threadpoolctl import threadpool_limits
 
 VCAN_HELP = ("set it up with: sudo modprobe vcan && sudo ip link add dev vcan0 type vcan && "
              "sudo ip link set up vcan0 (hil/setup-vcan.sh), or use -i virtual")
@@ -130,8 +136,6 @@ def tx_delay(bitrate: float, n_frames: int = 2) -> float:
 
 
 def _check_controller(controller: str):
-    from mrseat.controllers.firmware import FW_NAMES
-
     if controller not in FW_NAMES:
         raise InputError(f"the HIL ECU runs a firmware controller ({', '.join(FW_NAMES)}), got {controller!r}")
 
@@ -226,8 +230,6 @@ def run_plant(sc: Scenario, interface: str, channel: str, bitrate: float = 1e6, 
         bus.shutdown()
         for w in writers:
             w.stop()
-    from mrseat.controllers import Command
-    from mrseat.simulate import _history
 
     hist = _history(outs[:done], [Command(float("nan"))] * done, done)
     hist["plant_safe"] = plant_safe[:done]
@@ -311,8 +313,6 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     delay = tx_delay(bitrate)
     tx_plant, tx_ecu = b_plant, b_ecu
     if faults:
-        from mrseat.hil.faults import FaultyBus
-
         fp = [f for f in faults if set(f.frames) & {"SENSOR", "FORCE"}]
         fe = [f for f in faults if set(f.frames) & {"CURRENT", "STATUS"}]
         tx_plant = FaultyBus(b_plant, fp, fault_seed) if fp else b_plant
@@ -347,7 +347,6 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
         for w in writers:
             w.stop()
     wall = time.perf_counter() - t0
-    from mrseat.simulate import _history
 
     n = done
     hist = _history(outs[:n], cmds[:n], n)
@@ -383,8 +382,6 @@ def _realtime_process(enable: bool):
     if not enable:
         yield {}
         return
-    import gc
-    import sys
 
     old_si, was = sys.getswitchinterval(), gc.isenabled()
     gc.collect()
@@ -392,8 +389,6 @@ def _realtime_process(enable: bool):
     gc.disable()
     sys.setswitchinterval(REALTIME_SWITCH_INTERVAL)
     try:
-        from threadpoolctl import threadpool_limits
-
         limits = threadpool_limits(1)
     except ImportError:  # optional: the loop itself calls no BLAS
         limits = None
@@ -454,7 +449,6 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     pacing loop stops sleeping and spins (default :data:`SPIN_S`); ``ecu_spin``: the ECU thread polls
     the bus instead of blocking on it (measured no better here; kept for machines where it is).
     """
-    import threading
 
     if priority and (os.cpu_count() or 1) < 2:
         raise InputError("--priority needs at least two cores: on one, the SCHED_FIFO plant thread's pacing starves "
@@ -540,8 +534,6 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
         log_inner(m)
     for w in writers:
         w.stop()
-    from mrseat.controllers import Command
-    from mrseat.simulate import _history
 
     n = done
     hist = _history(outs[:n], [Command(float("nan"))] * n, n)

@@ -23,6 +23,7 @@ import hashlib
 from pathlib import Path
 
 import numpy as np
+from mrseat.anfis.inverse import LOOP_INPUTS, RHO_RANGE, U_RANGE
 from mrseat.coefdesign import CUR_FRAC, FORCE_FRAC, POS_FRAC, VEL_FRAC, coef, q
 from mrseat.tools.generated import sync
 
@@ -154,7 +155,6 @@ def lookup_table(model, i_max: float, n_u: int = LOOKUP_GRID[0], n_rho: int = LO
     """The lookup form of a loop-trained network on the envelope inputs (mrseat.anfis.loop): the grid's
     ranges in Q16, its scales (grid steps per unit, Q16) and s = I / I_max in Q0.16 at every node
     (row-major in rho)."""
-    from mrseat.anfis.inverse import LOOP_INPUTS, RHO_RANGE, U_RANGE
 
     if tuple(model.input_names) != LOOP_INPUTS:
         raise CompileError(f"the lookup form takes a model on {', '.join(LOOP_INPUTS)} (mrseat anfis train --loop); "

@@ -7,6 +7,8 @@ missing), so a CI run fails on a stale committed file.
 """
 from __future__ import annotations
 
+import argparse
+import sys
 from pathlib import Path
 
 
@@ -32,8 +34,6 @@ def generator_main(module: str, doc: str, render, default_dir: Path, argv=None) 
     ``default_dir``), with it nothing is written and a stale or missing file exits 1 with the
     regeneration command.
     """
-    import argparse
-    import sys
 
     ap = argparse.ArgumentParser(prog=f"python -m {module}", description=doc.splitlines()[0])
     ap.add_argument("--out", type=Path, default=None, help=f"output folder (default: {default_dir})")

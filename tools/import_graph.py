@@ -2,8 +2,9 @@
 
 Every module of ``mrseat`` (``host/mrseat``, ``hil/`` as ``mrseat.hil``, ``tools/`` as ``mrseat.tools``)
 gets a layer; an import of a module in a higher layer is an upward import. Prints the edges between
-layers (``--inner``: also the imports inside functions, with their count) and the upward ones; exits 1
-when there is one. The test ``tests/house/test_layers.py`` runs the same check.
+layers (``--inner``: also the imports inside functions, with their count), the upward ones, and the
+imports inside functions that do not say why they are not at the top (a comment on the line or above
+the block); exits 1 when there is either. The test ``tests/house/test_layers.py`` runs the same check.
 
 Layers, bottom to top (a module may import its own layer and those below):
 
@@ -106,6 +107,44 @@ def upward():
     return [(a, b, inner) for a, b, inner in edges() if layer_of(b) > layer_of(a)]
 
 
+def _explained(lines: list[str], k: int) -> bool:
+    """Whether the import on line ``k`` (0-based) says why it is inside a function: a comment on its
+    line, or on the nearest line above it that is not blank, or that line an import that says why (a
+    block of imports under one comment)."""
+    if "#" in lines[k]:
+        return True
+    j = k - 1
+    while j >= 0 and not lines[j].strip():
+        j -= 1
+    if j < 0:
+        return False
+    above = lines[j].strip()
+    if above.startswith("#"):
+        return True
+    if above.startswith(("import ", "from ")) or above.startswith(")"):  # the block goes on upward
+        while j > 0 and not lines[j].strip().startswith(("import ", "from ")):
+            j -= 1  # a parenthesised name list: back to its first line
+        return _explained(lines, j)
+    return False
+
+
+def unexplained_inner_imports() -> list[tuple[str, int, str]]:
+    """``(file, line, imported module)`` of every import inside a function (any module, not only
+    mrseat's) that does not say why it is not at the top of its module (:func:`_explained`)."""
+    out = []
+    for _, path in sorted(modules().items()):
+        text = path.read_text()
+        lines = text.splitlines()
+        for fn in ast.walk(ast.parse(text, str(path))):
+            if not isinstance(fn, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                continue
+            for n in ast.walk(fn):
+                if isinstance(n, (ast.Import, ast.ImportFrom)) and not _explained(lines, n.lineno - 1):
+                    name = n.names[0].name if isinstance(n, ast.Import) else "." * n.level + (n.module or "")
+                    out.append((str(path.relative_to(REPO)), n.lineno, name))
+    return sorted(set(out))
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--inner", action="store_true", help="count the imports inside functions too")
@@ -116,11 +155,15 @@ def main(argv=None) -> int:
     if a.inner:
         for m, t, _ in inner:
             print(f"  inner: {m} -> {t}")
+    bare = unexplained_inner_imports()
+    print(f"{len(bare)} import(s) inside functions without a comment saying why")
+    for f, ln, name in bare:
+        print(f"  {f}:{ln}: import of {name} inside a function, no reason given")
     up = upward()
     for m, t, i in up:
         print(f"UPWARD: {m} (layer {layer_of(m)}) -> {t} (layer {layer_of(t)}){' [inside a function]' if i else ''}")
     print(f"{len(up)} upward import(s)")
-    return 1 if up else 0
+    return 1 if up or bare else 0
 
 
 if __name__ == "__main__":

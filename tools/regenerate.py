@@ -25,6 +25,8 @@ import sys
 from importlib import resources
 from pathlib import Path
 
+from mrseat.anfis.model import load
+from mrseat.bouc_wen import BoucWenParams
 from mrseat.tools import anfis_codegen, config_codegen, dbc_codegen, gen_tables, vectors
 from mrseat.tools.generated import sync
 
@@ -33,17 +35,11 @@ GENERATED = REPO / "firmware" / "generated"
 
 
 def _anfis_rules():
-    from mrseat.anfis.model import load
-    from mrseat.bouc_wen import BoucWenParams
-
     path = resources.files("mrseat") / "data" / "anfis_paper.npz"
     return anfis_codegen.compile_model(load(path), BoucWenParams.preset("table2").z_sat, "anfis_paper.npz")
 
 
 def _anfis_lookup():
-    from mrseat.anfis.model import load
-    from mrseat.bouc_wen import BoucWenParams
-
     path = resources.files("mrseat") / "data" / "anfis_loop.npz"
     return anfis_codegen.compile_lookup(load(path), BoucWenParams.preset("table2").current_max, "anfis_loop.npz")
 

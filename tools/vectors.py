@@ -26,7 +26,23 @@ import random
 import sys
 from pathlib import Path
 
+import numpy as np
+from mrseat import coefdesign, frames, fxcontrol
 from mrseat import fixedpoint as fx
+from mrseat.anfis.data import white_noise_set
+from mrseat.anfis.inverse import end_current
+from mrseat.anfis.model import load
+from mrseat.bouc_wen import BoucWenParams
+from mrseat.coefdesign import Coef, ecu_config
+from mrseat.controllers.comfort import lqg_gains
+from mrseat.controllers.laws import ADRC_PRESETS, PID_PRESETS
+from mrseat.firmware import Ecu
+from mrseat.frames import frame_values
+from mrseat.plant import Plant
+from mrseat.scenario import Scenario
+from mrseat.seat import SeatParams
+from mrseat.tools.anfis_codegen import lookup_table
+from mrseat.tools.config_codegen import T_CONTROL, c_initialiser, default_config
 from mrseat.tools.generated import generator_main
 
 GENERATOR_VERSION = 2
@@ -215,8 +231,6 @@ def _banner(kind: str, extra: str) -> str:
 
 
 def _coef_lines(coeffs: dict) -> str:
-    from mrseat.coefdesign import Coef
-
     lines = []
     for k, v in coeffs.items():
         if isinstance(v, Coef):
@@ -227,9 +241,6 @@ def _coef_lines(coeffs: dict) -> str:
 
 
 def render_adrc(preset: str) -> str:
-    from mrseat import coefdesign, fxcontrol
-    from mrseat.controllers.laws import ADRC_PRESETS
-
     p = ADRC_PRESETS[preset]
     c = coefdesign.adrc_coeffs(p["b0"], p["w0"], p["wc"], T_VEC)
     rng = random.Random(SEED + hash_name(preset))
@@ -249,9 +260,6 @@ def render_adrc(preset: str) -> str:
 
 
 def render_pid() -> str:
-    from mrseat import coefdesign, fxcontrol
-    from mrseat.controllers.laws import PID_PRESETS
-
     p = PID_PRESETS["table3"]
     c = coefdesign.pid_coeffs(p["kp"], p["ki"], p["kd"], T_VEC)
     rng = random.Random(SEED + 7)
@@ -268,8 +276,6 @@ def render_pid() -> str:
 
 
 def render_absmotion() -> str:
-    from mrseat import coefdesign, fxcontrol
-
     c = coefdesign.absmotion_coeffs(0.2, T_VEC)
     rng = random.Random(SEED + 11)
     v = _walk(rng, N_SEQ, 12, 1 << 21)  # relative velocity, Q11.20: up to 2 m/s
@@ -286,10 +292,6 @@ def controller_vector_config(law: str) -> dict:
     """The configuration of ``controller_<law>.csv``: the law on the Table 2 damper at T_VEC with a 0.25 A
     slew limit; ``comfort``: the lqg gains of the shipped preset on the Table 4 seat, the 10 ms driver's
     lag inverse and a 0.06 mm deflection play."""
-    from mrseat import coefdesign
-    from mrseat.bouc_wen import BoucWenParams
-    from mrseat.controllers.comfort import lqg_gains
-    from mrseat.seat import SeatParams
 
     if law != "comfort":
         return coefdesign.controller_config(law, BoucWenParams.preset("table2"), T_VEC, slew=0.25)
@@ -303,7 +305,6 @@ def render_controller(law: str) -> str:
     """The whole mrs_controller_step: sensor walks with injected faults. The seat acceleration is part of
     every sample; the force of a row with monitor = 1 goes to mrs_controller_monitor before its step (every
     4th row, none for 120 rows from 3200: the monitor timeout)."""
-    from mrseat import fxcontrol
 
     cfg = controller_vector_config(law)
     rng = random.Random(SEED + hash_name("controller-" + law))
@@ -350,7 +351,6 @@ def render_controller(law: str) -> str:
 
 def _config_lines(cfg: dict) -> str:
     """The nested configuration as '#coef a.b.c M SH' and '#int a.b V' lines."""
-    from mrseat.coefdesign import Coef
 
     lines = []
 
@@ -376,11 +376,6 @@ def _config_lines(cfg: dict) -> str:
 def render_lookup() -> str:
     """The lookup-compiled loop inverse (mrs_anfis_lookup_default) on random motions and interior demands:
     the damper quadratic of the motion, the demand, the twin's current (exact: C must equal it)."""
-    from mrseat import coefdesign, fxcontrol
-    from mrseat.anfis.inverse import end_current
-    from mrseat.anfis.model import load
-    from mrseat.bouc_wen import BoucWenParams
-    from mrseat.tools.anfis_codegen import lookup_table
 
     p = BoucWenParams.preset("table2")
     dc = coefdesign.damper_coeffs(p)
@@ -407,10 +402,6 @@ def render_lookup() -> str:
 
 def render_anfis() -> str:
     """The compiled default ANFIS on the paper's checking set: inputs in Q formats, the Python model's current."""
-    import numpy as np
-    from mrseat.anfis.data import white_noise_set
-    from mrseat.anfis.model import load
-    from mrseat.bouc_wen import BoucWenParams
 
     p = BoucWenParams.preset("table2")
     m = load(Path(__file__).resolve().parents[1] / "host" / "mrseat" / "data" / "anfis_paper.npz")
@@ -426,8 +417,6 @@ def render_anfis() -> str:
 def render_fuzz_config() -> str:
     """C initialisers of mrs_controller_cfg_t (the image's, without the ANFIS pointer) and of the receivers'
     mrs_canio_cfg_t (the image's) for the fuzz target."""
-    from mrseat.coefdesign import ecu_config
-    from mrseat.tools.config_codegen import T_CONTROL, c_initialiser, default_config
 
     return ("/* fuzz_config.h: generated by mrseat.tools.vectors; do not edit.\n"
             " * Regenerate: python -m mrseat.tools.vectors\n"
@@ -478,13 +467,6 @@ def render_ecu(law: str | None = None) -> str:
     the C ECU of the host build through cffi (:class:`mrseat.firmware.Ecu`), fed in the HIL ECU node's
     order (hil/nodes.py: the FORCE frame, SENSOR, the period, STATUS every 200 periods).
     """
-    from mrseat import frames
-    from mrseat.coefdesign import ecu_config
-    from mrseat.firmware import Ecu
-    from mrseat.frames import frame_values
-    from mrseat.plant import Plant
-    from mrseat.scenario import Scenario
-    from mrseat.tools.config_codegen import T_CONTROL, default_config
 
     cfg = default_config() if law is None else default_config(law)
     ecfg = ecu_config(T_CONTROL)

@@ -41,6 +41,10 @@ class ActuationDelay:
         return self.periods == 0 and self.fraction == 0.0
 
     def advance(self, cmd: Command, pstep, dt: float):
+        """Step the plant over one period of ``dt`` [s] with ``cmd`` delayed: the previous command over the delay's
+        fraction of a period, then this one (``pstep`` is the plant's step); returns (the plant's sample, the
+        command that acted).
+        """
         if self.periods:
             self.pending.append(cmd)
             cmd = self.pending.popleft()

@@ -10,9 +10,9 @@ the coil current I [A]. The hysteresis saturates at z_sat = (A/(beta+gamma))^(1/
 (20.3 mm for Table 2), so with n = 1 the damper behaves like a current-controlled
 Coulomb friction plus a small viscous part.
 
-Integration of the hysteresis
------------------------------
-z depends on the path of x only (the equation is rate-independent), so it is
+Notes
+-----
+*Integration of the hysteresis.* z depends on the path of x only (the equation is rate-independent), so it is
 advanced over a displacement increment ``dx`` rather than over time:
 
     dz/dx = A - gamma sgn(dx) z |z|^(n-1) - beta |z|^n
@@ -34,6 +34,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 from pathlib import Path
+
+import numpy as np
 
 from . import presets
 from .errors import InputError
@@ -278,7 +280,6 @@ def simulate_force(p: BoucWenParams, x_mm, v_mm, current, z0: float = 0.0, subst
     -------
     force, z : ndarray
     """
-    import numpy as np
 
     x = np.asarray(x_mm, dtype=float)
     v = np.asarray(v_mm, dtype=float)
@@ -303,7 +304,6 @@ def peak_force_sine(p: BoucWenParams, freq_hz: float, amp_mm: float, current: fl
     The first ``cycles - 1`` cycles settle the hysteresis; the peak is taken
     over the last one.
     """
-    import numpy as np
 
     t = np.arange(int(round(cycles * fs / freq_hz)) + 1) / fs
     w = 2 * math.pi * freq_hz

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from types import SimpleNamespace
 
 from . import presets
 from .errors import InputError
@@ -44,9 +45,11 @@ class Coef:
 
     @property
     def value(self) -> float:
+        """The real value m / 2^sh."""
         return self.m / 2.0**self.sh
 
     def as_tuple(self) -> tuple[int, int]:
+        """(mantissa, shift), as the C structs hold them."""
         return (self.m, self.sh)
 
 
@@ -217,6 +220,7 @@ def headroom_report(peaks: dict[str, tuple[int, int]]) -> list[tuple[str, int, f
 
 
 def format_headroom(rows) -> str:
+    """The rows of :func:`headroom_report` as a text table (peak, fraction of full scale, headroom in bits)."""
     lines = [f"{'state':22s} {'peak [LSB]':>21s} {'of full scale':>14s} {'headroom [bit]':>15s}"]
     for k, v, frac, bits in rows:
         # outputs (out.*) are measured against their configured clamp: reaching it is by design
@@ -352,6 +356,10 @@ SUPERVISOR_DEFAULTS = {
 
 
 def supervisor_cfg(i_max: float, T: float, **overrides) -> dict:
+    """The supervisor's configuration in the firmware's Q formats from ``i_max`` [A], the period ``T`` [s] and
+    the settings of :data:`SUPERVISOR_DEFAULTS` (SI units) changed by ``overrides``; one-line
+    :class:`DesignError` on a value out of range.
+    """
     s = {**SUPERVISOR_DEFAULTS, **overrides}
     unknown = set(overrides) - set(SUPERVISOR_DEFAULTS)
     if unknown:
@@ -429,14 +437,21 @@ def controller_config(law: str, damper, T: float, adrc: dict | None = None, pid:
     Parameters
     ----------
     law : {"passive", "adrc", "pid", "comfort"}
-    damper : BoucWenParams  the damper model (limiter, inverse, hysteresis observer; its tau for the driver)
+    damper : BoucWenParams
+        the damper model (limiter, inverse, hysteresis observer; its tau for the driver)
     T : float  control period [s]
-    adrc : dict  b0, w0, wc (default: the tuned preset), or b0, w0, c_ref, gamma (the comfort target)
-    pid : dict  kp, ki, kd (default: Table 3)
-    comfort : dict  the comfort law's gains (``g_x`` ... ``g_a0``, :mod:`mrseat.controllers.comfort`)
-    seat : SeatParams  the nominal seat the comfort law rebuilds its state with (default: Table 4)
-    lag_comp : bool  invert the driver lag (damper.tau) in the firmware (driver.h)
-    play : float  the hysteresis observer's deflection play [m]
+    adrc : dict
+        b0, w0, wc (default: the tuned preset), or b0, w0, c_ref, gamma (the comfort target)
+    pid : dict
+        kp, ki, kd (default: Table 3)
+    comfort : dict
+        the comfort law's gains (``g_x`` ... ``g_a0``, :mod:`mrseat.controllers.comfort`)
+    seat : SeatParams
+        the nominal seat the comfort law rebuilds its state with (default: Table 4)
+    lag_comp : bool
+        invert the driver lag (damper.tau) in the firmware (driver.h)
+    play : float
+        the hysteresis observer's deflection play [m]
     supervisor : overrides of SUPERVISOR_DEFAULTS
     """
     if law not in LAWS:
@@ -470,7 +485,6 @@ def controller_config(law: str, damper, T: float, adrc: dict | None = None, pid:
 def _nominal_seat():
     """Table 4's seat from its data file (``seat_table4.json``): ms, ks, m1, k1, c1 in SI units, what the
     comfort coefficients need (read here, not through :mod:`mrseat.seat`, which sits a layer above)."""
-    from types import SimpleNamespace
 
     p = presets.load("seat", "table4", "mrseat-seat/1")["parameters"]
     return SimpleNamespace(**{k: float(presets.value(p, k, "seat_table4.json")) for k in ("m1", "ms", "c1", "k1", "ks")})

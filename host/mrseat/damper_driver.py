@@ -14,6 +14,8 @@ bit for bit.
 from __future__ import annotations
 
 from . import e2e, frames
+from .coefdesign import E2E_DEFAULTS
+from .firmware import E2EReceiver
 
 SAFE_CURRENT = 0.3  # A: what the damper driver applies without a valid command
 
@@ -22,9 +24,6 @@ class DamperDriver:
     """The driver's reception of CURRENT (module docstring); ``outcomes`` counts each outcome by name."""
 
     def __init__(self, safe_current: float = SAFE_CURRENT, timeout_periods: int = 2, e2e_cfg: dict | None = None):
-        from .coefdesign import E2E_DEFAULTS
-        from .firmware import E2EReceiver
-
         self.cid = frames.message("CURRENT").frame_id
         self.rx = E2EReceiver(self.cid, e2e_cfg or E2E_DEFAULTS)
         self.safe_current = float(safe_current)

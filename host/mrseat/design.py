@@ -65,15 +65,20 @@ class Design:
 
     @property
     def name(self) -> str:
+        """The design's name, e.g. ``off0.25-range1-spring0.7``."""
         return f"off{self.off:g}-range{self.spread:g}-spring{self.spring:g}"
 
     def damper(self, base: BoucWenParams) -> BoucWenParams:
+        """The damper of this design: ``base`` with its off-state terms scaled by ``off`` and its current terms by
+        ``spread``.
+        """
         c0, al = base.c0_poly, base.alpha_poly
         return base.with_(c0_poly=(c0[0] * self.off, c0[1] * self.spread, c0[2] * self.spread),
                           alpha_poly=(al[0] * self.off, al[1] * self.spread, al[2] * self.spread),
                           name=f"{base.name}-{self.name}")
 
     def seat(self, base: SeatParams) -> SeatParams:
+        """The seat of this design: ``base`` with its spring rate scaled by ``spring``."""
         return base.with_(ks=base.ks * self.spring, name=f"{base.name}-spring{self.spring:g}")
 
 
@@ -181,9 +186,11 @@ def _write(out: Path, rows, summary, law) -> None:
 
 
 def _plot(path: Path, rows, summary, law) -> None:
+    # matplotlib only when a figure is drawn (about 0.5 s to import)
     import matplotlib
 
     matplotlib.use("Agg")
+    # matplotlib only when a figure is drawn (about 0.5 s to import)
     import matplotlib.pyplot as plt
 
     cases = summary["cases"]

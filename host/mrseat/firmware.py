@@ -125,12 +125,15 @@ class ADRC:
         lib.mrs_adrc_reset(self._s)
 
     def reset(self):
+        """``mrs_adrc_reset``."""
         lib.mrs_adrc_reset(self._s)
 
     def update(self, y: int, r: int = 0) -> int:
+        """``mrs_adrc_update``: y (Q0.31 m), r (Q0.31 m) -> force demand (Q15.16 N)."""
         return lib.mrs_adrc_update(self._s, self._c, y, r)
 
     def predict(self, f_applied: int) -> None:
+        """``mrs_adrc_predict`` with the applied force (Q15.16 N)."""
         lib.mrs_adrc_predict(self._s, self._c, f_applied)
 
     @property
@@ -159,15 +162,21 @@ class PID:
         lib.mrs_pid_reset(self._s)
 
     def reset(self):
+        """``mrs_pid_reset``."""
         lib.mrs_pid_reset(self._s)
 
     def update(self, y: int) -> int:
+        """``mrs_pid_update``: y (Q0.31 m) -> force demand (Q15.16 N)."""
         return lib.mrs_pid_update(self._s, self._c, y)
 
     def commit(self, f_applied: int) -> None:
+        """``mrs_pid_commit`` with the applied force (Q15.16 N)."""
         lib.mrs_pid_commit(self._s, self._c, f_applied)
 
     def run(self, y, f_applied=None):
+        """Batch in one C call: returns (F [n] int32 Q15.16 N, [n, 2] int32: the integrator f_i and the filtered
+        derivative dq after each commit).
+        """
         y = _i32(y, "y")
         n = len(y)
         fa = None if f_applied is None else _i32(f_applied, "f_applied", n)
@@ -186,6 +195,7 @@ class AbsMotion:
         lib.mrs_absmotion_reset(self._s)
 
     def reset(self):
+        """``mrs_absmotion_reset``."""
         lib.mrs_absmotion_reset(self._s)
 
     def update(self, v_rel: int, a_floor: int) -> tuple[int, int]:
@@ -194,6 +204,7 @@ class AbsMotion:
         return self._s.zs, self._s.vs
 
     def run(self, v_rel, a_floor):
+        """Batch in one C call: the states [n, 3] int32 (v0, vs Q4.27 m/s, zs Q0.31 m) after each sample."""
         v = _i32(v_rel, "v_rel")
         a = _i32(a_floor, "a_floor", len(v))
         st = np.empty((len(v), 3), np.int32)
@@ -222,6 +233,7 @@ class Controller:
         self._out = ffi.new("mrs_output_t *")
 
     def reset(self):
+        """``mrs_controller_reset``: every module's state cleared."""
         _check(lib.mrs_controller_reset(self._c))
 
     def monitor(self, force: int) -> None:
@@ -238,6 +250,9 @@ class Controller:
 
     def step(self, x_rel: int, v_rel: int, a_seat: int, a_floor: int, force: int,
              sample_age: int = 0, cmd_age: int = 0, enable: bool = True, monitor: bool = True):
+        """One sample in the Q formats of ``formats.h`` (the force first to the monitor unless ``monitor`` is
+        False); returns ``(current Q15.16 A, f_demand, f_desired Q15.16 N, faults, state)``.
+        """
         i = self._in
         try:
             i.x_rel, i.v_rel, i.a_floor, i.a_seat = x_rel, v_rel, a_floor, a_seat
@@ -252,6 +267,7 @@ class Controller:
 
     @property
     def supervisor(self):
+        """The C supervisor's state (``mrs_supervisor_t``: state, faults, counters), read-only."""
         return self._c.sup
 
     def step_struct(self, sensors):
@@ -382,6 +398,7 @@ class E2EReceiver:
 
     @property
     def lost(self) -> int:
+        """Frames counted as lost so far (counter jumps within the allowed delta), saturating at 65 535."""
         return int(self._r.lost)
 
     @property

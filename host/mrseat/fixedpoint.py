@@ -32,14 +32,17 @@ def sat_s16(x: int) -> int:
 
 
 def add_sat_s32(a: int, b: int) -> int:
+    """a + b saturated to int32 (``mrs_add_sat_s32``; QADD on the M4)."""
     return sat_s32(a + b)
 
 
 def sub_sat_s32(a: int, b: int) -> int:
+    """a - b saturated to int32 (``mrs_sub_sat_s32``; QSUB on the M4)."""
     return sat_s32(a - b)
 
 
 def neg_sat_s32(a: int) -> int:
+    """-a saturated to int32 (INT32_MIN -> INT32_MAX)."""
     return sat_s32(-a)
 
 
@@ -56,22 +59,27 @@ def mul_shift_s32(a: int, b: int, shift: int) -> int:
 
 
 def mul_q31(a: int, b: int) -> int:
+    """Q31 x Q31 -> Q31: round(a b / 2^31), saturated."""
     return mul_shift_s32(a, b, 31)
 
 
 def mul_q15(a: int, b: int) -> int:
+    """Q15 x Q15 -> Q15 in int32 arithmetic: round(a b / 2^15), saturated."""
     return sat_s16(sat_s32(rshift_round_s64(a * b, 15)))
 
 
 def shl_sat_s32(a: int, shift: int) -> int:
+    """a * 2^shift saturated to int32."""
     return sat_s32(a << shift)
 
 
 def shr_round_s32(a: int, shift: int) -> int:
+    """a / 2^shift rounded to nearest (ties toward +inf); ``shift`` 0..31."""
     return sat_s32(rshift_round_s64(a, shift))
 
 
 def clamp_s32(x: int, lo: int, hi: int) -> int:
+    """x clamped to [lo, hi]."""
     return lo if x < lo else hi if x > hi else x
 
 
@@ -101,14 +109,17 @@ INT64_MAX = 2**63 - 1
 
 
 def sat_s64(x: int) -> int:
+    """Saturate an integer to [INT64_MIN, INT64_MAX]."""
     return INT64_MAX if x > INT64_MAX else INT64_MIN if x < INT64_MIN else x
 
 
 def add_sat_s64(a: int, b: int) -> int:
+    """a + b saturated to int64."""
     return sat_s64(a + b)
 
 
 def sub_sat_s64(a: int, b: int) -> int:
+    """a - b saturated to int64."""
     return sat_s64(a - b)
 
 

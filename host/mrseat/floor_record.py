@@ -131,6 +131,7 @@ def _resample(x: np.ndarray, rate_in: float, rate_out: float) -> np.ndarray:
     (zero at both ends) zero-padded to a whole number of output samples and resampled in the frequency domain
     (an ideal anti-aliasing and anti-imaging filter: no images for the plant's second differences to
     amplify), the line added back."""
+    # scipy on first use: about 0.3 s to import, which most callers of this module never need
     from scipy.signal import resample
 
     if abs(rate_out / rate_in - 1.0) < 1e-12:
@@ -194,6 +195,7 @@ def load(path: str | Path, fs: float, duration: float | None = None) -> tuple[Ex
         if "a" in cols:
             a_in = data[:, cols["a"]]
             a_z = np.gradient(np.gradient(z_in, step), step)
+            # scipy on first use: about 0.3 s to import, which most callers of this module never need
             from scipy.signal import butter, sosfiltfilt
 
             sos = butter(4, [0.5, min(20.0, 0.45 * rate)], btype="bandpass", fs=rate, output="sos")

@@ -67,6 +67,7 @@ def database():
 
 
 def message(name: str):
+    """The DBC's message ``name`` (a cantools message); one-line :class:`InputError` if there is none."""
     try:
         return database().get_message_by_name(name)
     except KeyError:

@@ -13,6 +13,8 @@ Coefficients are dicts from :mod:`mrseat.coefdesign` (``Coef`` values).
 """
 from __future__ import annotations
 
+import math
+
 from . import fixedpoint as fx
 from . import fxtables
 from .coefdesign import V0_FRAC, VEL_FRAC, Coef
@@ -20,6 +22,7 @@ from .errors import InputError
 
 
 def mul_coef(x: int, c: Coef) -> int:
+    """``mrs_mul_coef``: x times the coefficient ``c`` (mantissa m, shift sh), rounded once, saturated to int32."""
     return fx.mul_shift_s32(x, c.m, c.sh)
 
 
@@ -38,10 +41,14 @@ class FxADRC:
         self.reset()
 
     def reset(self):
+        """``mrs_adrc_reset``: clear the states; the next update starts bumplessly at its measurement."""
         self.xi1 = self.xi2 = self.xi3 = 0
         self.started = False
 
     def update(self, y: int, r: int = 0) -> int:
+        """``mrs_adrc_update``: the observer's correction with y (Q0.31 m) and the law for reference r; returns the
+        force demand, Q15.16 N, clamped to +-f_max.
+        """
         c = self.c
         if not self.started:
             self.xi1, self.xi2, self.xi3 = y, 0, 0
@@ -57,6 +64,7 @@ class FxADRC:
         return fx.clamp_s32(f, -c["f_max"], c["f_max"])
 
     def predict(self, f_applied: int) -> None:
+        """``mrs_adrc_predict``: the observer's prediction to the next sample with the force applied (Q15.16 N)."""
         c = self.c
         w = fx.add_sat_s32(self.xi3, mul_coef(f_applied, c["force_to_u"]))
         d = c["xi3_sh"] - c["xi2_sh"]
@@ -66,14 +74,20 @@ class FxADRC:
 
 
 class FxAbsMotion:
+    """Twin of ``absmotion.c``: the seat's absolute motion from the floor accelerometer and the deflection rate
+    (v0 and vs Q4.27 m/s, zs Q0.31 m; one-pole leaky integrators of corner ``f_corner``).
+    """
+
     def __init__(self, c: dict):
         self.c = c
         self.reset()
 
     def reset(self):
+        """``mrs_absmotion_reset``: all estimates to 0."""
         self.v0 = self.vs = self.zs = 0
 
     def update(self, v_rel: int, a_floor: int) -> None:
+        """``mrs_absmotion_update``: one sample of v_rel (Q11.20 m/s) and a_floor (Q15.16 m/s^2)."""
         c = self.c
         self.v0 = mul2_coef(self.v0, c["e"], a_floor, c["g_a"])
         self.zs = mul2_coef(self.zs, c["e"], self.vs, c["g_v"])
@@ -81,15 +95,21 @@ class FxAbsMotion:
 
 
 class FxPID:
+    """Twin of ``pid.c``: PID on y (Q0.31 m) with a filtered derivative and back-calculation anti-windup;
+    forces in Q15.16 N.
+    """
+
     def __init__(self, c: dict):
         self.c = c
         self.reset()
 
     def reset(self):
+        """``mrs_pid_reset``: clear the integrator, the derivative filter and the previous sample."""
         self.f_i = self.dq = self.y_prev = self.f_cmd = self.y = 0
         self.started = False
 
     def update(self, y: int) -> int:
+        """``mrs_pid_update``: the force demand (Q15.16 N, clamped to +-f_max) for the sample y (Q0.31 m)."""
         c = self.c
         if not self.started:
             self.y_prev = y
@@ -105,6 +125,7 @@ class FxPID:
         return f
 
     def commit(self, f_applied: int) -> None:
+        """``mrs_pid_commit``: integrate with the force actually applied (Q15.16 N), back-calculating the windup."""
         c = self.c
         aw = mul_coef(fx.sub_sat_s32(f_applied, self.f_cmd), c["c_aw"])
         self.f_i = fx.add_sat_s32(self.f_i, fx.add_sat_s32(mul_coef(self.y, c["c_i"]), aw))
@@ -131,6 +152,7 @@ def _interp(tab, i: int, w: int, wbits: int) -> int:
 
 
 def exp_neg_q30(x: int) -> int:
+    """``mrs_exp_neg_q30``: exp(-x) for x in Q7.24 (x <= 0 gives 1), result Q2.30, from the generated tables."""
     if x <= 0:
         return _tab("mrs_tab_exp_int_q30")[0]
     n = x >> 24
@@ -142,6 +164,7 @@ def exp_neg_q30(x: int) -> int:
 
 
 def log1p_q30(t: int) -> int:
+    """``mrs_log1p_q30``: ln(1 + t) for t in Q2.30 clamped to [0, 1], result Q2.30, from the generated table."""
     one = 1 << 30
     if t <= 0:
         return 0
@@ -166,16 +189,23 @@ def _relax(z: int, target: int, e: int) -> int:
 
 
 class FxHyst:
+    """Twin of ``hysteresis.c``: the Bouc-Wen (n = 1) hysteresis observer on the measured deflection (Q7.24 m),
+    the state zeta = z / z_sat in Q2.30, exact per branch (an exponential relaxation, a logarithm at a
+    zero crossing), after the deflection's play.
+    """
+
     def __init__(self, c: dict):
         self.c = c
         self.reset()
 
     def reset(self):
+        """``mrs_hyst_reset``: zeta 0; the next sample only sets the previous deflection."""
         self.zeta = 0
         self.x_prev = 0
         self.started = False
 
     def update(self, x: int) -> int:
+        """``mrs_hyst_update``: advance over the deflection's change to x (Q7.24 m); returns zeta (Q2.30)."""
         c = self.c
         if not self.started:
             self.x_prev = x
@@ -215,9 +245,14 @@ class FxComfort:
         self.reset()
 
     def reset(self):
+        """``mrs_comfort_reset``: the Wk filter state q to 0."""
         self.q = 0
 
     def update(self, x: int, v: int, a_seat: int, a_floor: int, v0: int, f_model: int) -> int:
+        """``mrs_comfort_update``: the comfort law's force demand (Q15.16 N, clamped to +-f_max) from the
+        deflection x (Q7.24 m), its rate v (Q11.20 m/s), the seat and floor accelerations (Q15.16 m/s^2), the
+        absolute floor velocity v0 (Q4.27 m/s) and the modelled damper force f_model (Q15.16 N).
+        """
         c = self.c
         pq = self.q * c["q_q"] + a_seat * c["q_as"] + x * c["q_x"] + f_model * c["q_fm"]
         self.q = fx.sat_s32(fx.rshift_round_s64(pq, c["q_sh"]))
@@ -228,12 +263,16 @@ class FxComfort:
 
 # -- the driver model (driver.c) --------------------------------------------------------
 def driver_command(c: dict, i_model: int, i_des: int, i_max: int) -> int:
+    """``mrs_driver_command``: the current to command (Q15.16 A, in [0, i_max]) so that the driver's first-order
+    lag reaches the law's ``i_des`` from the modelled fluid current ``i_model`` (``c['on']`` False: i_des).
+    """
     if not c["on"]:
         return i_des
     return fx.clamp_s32(mul2_coef(i_des, c["g"], i_model, c["neg_ge"]), 0, i_max)
 
 
 def driver_model(c: dict, i_model: int, i_out: int) -> int:
+    """``mrs_driver_model``: the modelled fluid current (Q15.16 A) after a period with ``i_out`` commanded."""
     if not c["on"]:
         return i_out
     return mul2_coef(i_model, c["e"], i_out, c["one_e"])
@@ -293,6 +332,9 @@ QUAD_LIM = 1 << 30
 
 
 def damper_motion(c: dict, x: int, v: int, zeta: int) -> tuple[int, int, int]:
+    """``mrs_damper_motion``: the damper force's quadratic in the current, F(I) = a I^2 + b I + c (Q15.16 N per
+    power of Q15.16 A), at deflection x (Q7.24 m), rate v (Q11.20 m/s) and hysteresis state zeta (Q2.30).
+    """
     def pair(k: int) -> int:
         return mul2_coef(v, c["c0_v"][k], zeta, c["alpha_z"][k])
 
@@ -303,6 +345,7 @@ def damper_motion(c: dict, x: int, v: int, zeta: int) -> tuple[int, int, int]:
 
 
 def damper_force(q, current: int) -> int:
+    """``mrs_damper_force``: F(I) in Q15.16 N of the quadratic ``q`` at ``current`` (Q15.16 A)."""
     a, b, k = q
     t = fx.add_sat_s32(fx.mul_shift_s32(a, current, 16), b)
     return fx.add_sat_s32(fx.mul_shift_s32(t, current, 16), k)
@@ -338,15 +381,20 @@ def damper_range(c: dict, q) -> tuple[int, int, int, int, int]:
 
 
 def damper_envelope(c: dict, q) -> tuple[int, int]:
+    """``mrs_damper_envelope``: the smallest and largest force over I in [0, i_max], Q15.16 N."""
     return damper_range(c, q)[:2]
 
 
 def damper_clip(rg, v: int, f_demand: int) -> int:
+    """``mrs_damper_clip``: the semi-active limiter on a range: a dissipative demand (F v > 0, else 0) clamped
+    to the range's [lo, hi], Q15.16 N.
+    """
     f = f_demand if (f_demand > 0 and v > 0) or (f_demand < 0 and v < 0) else 0
     return fx.clamp_s32(f, rg[0], rg[1])
 
 
 def damper_limit(c: dict, q, v: int, f_demand: int) -> int:
+    """``mrs_damper_limit``: the achievable, dissipative force nearest to ``f_demand`` (Q15.16 N)."""
     return damper_clip(damper_range(c, q), v, f_demand)
 
 
@@ -366,7 +414,6 @@ def _div_q16(n: int, d: int) -> int:
 def damper_inverse_in(c: dict, q, rg, f_desired: int) -> int:
     """mrs_damper_inverse_in: a force at or beyond an end of the range gets that end's current; one inside
     is solved on the monotone stretch between the two ends' currents (the root whose slope has its sign)."""
-    import math
 
     lo, hi, i_lo, i_hi = rg[:4]
     if f_desired <= lo:
@@ -407,11 +454,16 @@ STATE_INIT, STATE_RUN, STATE_FAILSAFE = 0, 1, 2
 
 
 class FxSupervisor:
+    """Twin of ``supervisor.c``: range, rate, staleness and monitor checks on every sample, the fault latch and
+    recovery count, and the output current (fail-safe when faulted, clamped, slew-limited; Q15.16 A).
+    """
+
     def __init__(self, cfg: dict):
         self.cfg = cfg
         self.reset()
 
     def reset(self):
+        """``mrs_supervisor_reset``: state INIT, no faults, the output at the fail-safe current."""
         cfg = self.cfg
         self.faults = 0
         self.good = 0
@@ -432,6 +484,9 @@ class FxSupervisor:
         self.mon_left = cfg["monitor_limit"] + 1
 
     def check(self, x, v, a_floor, a_seat, sample_age, cmd_age, enable):
+        """``mrs_supervisor_check``: check one sample (the ``mrs_sensors_t`` fields, their Q formats); returns the
+        fault bits raised by it and updates the state machine.
+        """
         cfg = self.cfg
         out = lambda w, lim: w > lim or w < -lim  # noqa: E731
         f = 0
@@ -477,6 +532,7 @@ class FxSupervisor:
         return f, restart
 
     def output(self, i_request: int) -> int:
+        """``mrs_supervisor_output``: the current to put out (Q15.16 A) for the requested one."""
         cfg = self.cfg
         target = i_request if self.state == STATE_RUN else cfg["i_failsafe"]
         t = fx.clamp_s32(target, 0, cfg["i_max"])
@@ -504,6 +560,7 @@ class FxController:
         self.reset()
 
     def reset(self):
+        """``mrs_controller_reset``: every module's state cleared, the driver model at the supervisor's output."""
         for b in (self.adrc, self.pid, self.comfort, self.est, self.hyst, self.sup):
             b.reset()
         self.f_desired = 0
@@ -515,6 +572,9 @@ class FxController:
         self.sup.monitor(force)
 
     def sample(self, x, v, a_floor, a_seat=0, sample_age=0, cmd_age=0, enable=True):
+        """``mrs_controller_sample``: the sample's work (supervisor, estimators, law, limiter, inverse, driver lag);
+        returns ``(current, f_demand, f_desired, faults, state)`` as the C fills ``mrs_output_t``.
+        """
         cfg = self.cfg
         raised, restart = self.sup.check(x, v, a_floor, a_seat, sample_age, cmd_age, enable)
         f_dem = f_des = 0
@@ -549,6 +609,8 @@ class FxController:
         return current, f_dem, f_des, self.sup.faults, self.sup.state
 
     def background(self):
+        """``mrs_controller_background``: the work after the current is out (the ADRC's prediction, the PID's
+        commit)."""
         if self.pending:
             if self.cfg["law"] == LAW_ADRC:
                 self.adrc.predict(self.f_desired)

@@ -28,12 +28,16 @@ from __future__ import annotations
 
 import json
 import os
+import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from . import bouc_wen, presets, spencer
 from .bouc_wen import BoucWenParams, simulate_force
+from .damper_kernels import bouc_wen_force, bouc_wen_states
 from .records import MIN_SAMPLES, RecordError, read_columns
 
 # Table 1: parameter ranges (the identification's default bounds); units mm, N, s.
@@ -165,6 +169,7 @@ def fit_level(t: Test, A: float = 55.237, bounds: dict | None = None, start: dic
               settle: float | None = None, progress=None) -> LevelFit:
     """Bounded least-squares fit of c0, k0, x0, alpha, beta, gamma to one constant-current test;
     ``progress(1)`` is called after each model evaluation."""
+    # scipy on first use: about 0.3 s to import, which most callers of this module never need
     from scipy.optimize import least_squares
 
     b = dict(TABLE1_BOUNDS, **(bounds or {}))
@@ -204,6 +209,7 @@ def _params_from(levels: list[LevelFit], A: float, name: str, current_max: float
 
 
 def _joint(tests: list[Test], p: BoucWenParams, settle: float | None, progress=None) -> BoucWenParams:
+    # scipy on first use: about 0.3 s to import, which most callers of this module never need
     from scipy.optimize import least_squares
 
     # the ten parameters: c0 polynomial (3), alpha polynomial (3), k0, x0, beta, gamma
@@ -266,9 +272,11 @@ def write_results(res: Identification, tests: list[Test], out: Path, source: str
                           "r2": lf.r2, "nfev": lf.nfev} for lf in res.levels],
               "final": res.quality}
     written[1].write_text(json.dumps(report, indent=2) + "\n")
+    # matplotlib only when a figure is drawn (about 0.5 s to import)
     import matplotlib
 
     matplotlib.use("Agg")
+    # matplotlib only when a figure is drawn (about 0.5 s to import)
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.5))
@@ -324,8 +332,6 @@ def _q(fm, f, part: slice) -> dict:
 
 
 def _bw_design(rec: Record, beta: float, gamma: float, eta: float, A: float) -> np.ndarray:
-    from .damper_kernels import bouc_wen_states
-
     u, z = bouc_wen_states(np.ascontiguousarray(rec.x), np.ascontiguousarray(rec.cmd), 1.0 / rec.fs, eta, beta,
                            gamma, A)
     v = rec.v
@@ -341,8 +347,8 @@ def fit_bouc_wen_driven(rec: Record, A: float = 55.237, settle: float | None = N
     residual (variable projection; k0 is left free, so a negative value says what the data say) and ``least_squares`` searches only beta, gamma, eta, from a few
     starts; the best is kept.
     """
-    import time
 
+    # scipy on first use: about 0.3 s to import, which most callers of this module never need
     from scipy.optimize import least_squares
 
     if not (0.0 < A <= TABLE1_BOUNDS["A"][1]):
@@ -384,7 +390,6 @@ def fit_bouc_wen_driven(rec: Record, A: float = 55.237, settle: float | None = N
 
 def simulate_driven(p: BoucWenParams, rec: Record) -> np.ndarray:
     """The paper model's force along a record, the command lagged by tau (compiled recursion)."""
-    from .damper_kernels import bouc_wen_force
 
     eta = 1.0 / p.tau if p.tau > 0 else 0.0
     return bouc_wen_force(np.ascontiguousarray(rec.x), np.ascontiguousarray(rec.v), np.ascontiguousarray(rec.cmd),
@@ -402,11 +407,9 @@ def fit_spencer(rec: Record, start=None, settle: float | None = None, check_frac
 
     The fit integrates with RK4 sub-steps of at most ``max_step`` (z-rate x step, 1.0: within 0.4 % of
     the force range of 0.5 on the Dyke record) for speed; the reported quality uses 0.5."""
-    import time
 
+    # scipy on first use: about 0.3 s to import, which most callers of this module never need
     from scipy.optimize import least_squares
-
-    from . import spencer
 
     t0 = time.perf_counter()
     p0 = start or spencer.SPENCER_1997
@@ -442,7 +445,6 @@ def fit_spencer(rec: Record, start=None, settle: float | None = None, check_frac
     def jac(v):
         """Forward differences (scipy's 2-point step, kept inside the bounds), the columns on threads:
         the compiled recursion releases the GIL, so each core runs one simulation at a time."""
-        from concurrent.futures import ThreadPoolExecutor
 
         h = np.sqrt(np.finfo(float).eps) * np.maximum(1.0, np.abs(v))
         h = np.where(v + h > hi, -h, h)
@@ -499,9 +501,11 @@ def write_driven(rec: Record, fits: list[DrivenFit], out: Path, source: str, com
         report["better_on_check"] = better.model
     (out / "fit.json").write_text(json.dumps(report, indent=2) + "\n")
     written.append(out / "fit.json")
+    # matplotlib only when a figure is drawn (about 0.5 s to import)
     import matplotlib
 
     matplotlib.use("Agg")
+    # matplotlib only when a figure is drawn (about 0.5 s to import)
     import matplotlib.pyplot as plt
 
     n = len(rec.x)
@@ -549,7 +553,6 @@ def load_model(name_or_path) -> tuple[str, object, str, str]:
     A path is read by its ``format`` tag (``mrseat-damper/1``: the paper's Bouc-Wen; ``mrseat-spencer/1``:
     Spencer et al. 1997); a name is a shipped preset: ``spencer-NAME`` for ``spencer_NAME.json``
     (``spencer-1997``, the published values), any other name a Bouc-Wen damper (``table2``)."""
-    from . import bouc_wen, presets, spencer
 
     path = Path(name_or_path)
     text = str(name_or_path)
@@ -580,7 +583,6 @@ def evaluate(rec: Record, preset, command_unit: str = "A", settle: float | None 
 
     The preset must take the record's command (``command_unit``, A or V): a model identified against
     the driver's voltage, scored on a current, would mean nothing and is refused."""
-    from . import spencer
 
     if command_unit not in ("A", "V"):
         raise IdentifyError(f"the command unit is A or V, got {command_unit!r}")
@@ -617,6 +619,7 @@ def write_evaluation(rec: Record, evals: list[Evaluation], out: Path, source: st
     import matplotlib  # here, not at the top: a second to import, needed only when the plot is written
 
     matplotlib.use("Agg")
+    # matplotlib only when a figure is drawn (about 0.5 s to import)
     import matplotlib.pyplot as plt
 
     n = len(rec.x)

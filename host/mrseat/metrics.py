@@ -106,6 +106,7 @@ def wk_filter(a, fs: float) -> np.ndarray:
 
 
 def rms(x) -> float:
+    """Root mean square of ``x`` (in its unit); nan for an empty array."""
     x = np.asarray(x, dtype=float)
     return float(np.sqrt(np.mean(x * x))) if x.size else float("nan")
 

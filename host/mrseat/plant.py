@@ -12,9 +12,9 @@ instead applies the force ``F`` [N] exactly (the ideal active actuator);
 ``current`` is then only recorded. ``step(current, dt, direct=True)`` bypasses
 the driver lag (the exact inverse's ideal driver).
 
-Integration
------------
-Each step is split into sub-steps of at most ``max_substep`` [s] (default
+Notes
+-----
+*Integration.* Each step is split into sub-steps of at most ``max_substep`` [s] (default
 0.25 ms, two per 2 kHz control period). On a sub-step the seat is advanced with
 its exact discrete model (:meth:`SeatParams.discretize`: force held, base
 displacement linear). The damper force is treated by Heun's method: evaluated
@@ -56,26 +56,41 @@ class PlantOutput:
 
     Attributes
     ----------
-    t : float  time [s]
-    x_rel : float  suspension deflection zs - z0 [m] (linkage potentiometer)
-    v_rel : float  relative velocity zs' - z0' [m/s]
-    a_seat : float  seat (cushion) acceleration zs'' [m/s^2] (accelerometer)
-    a_floor : float  cab-floor acceleration z0'' [m/s^2], backward difference of the base velocity
+    t : float
+        time [s]
+    x_rel : float
+        suspension deflection zs - z0 [m] (linkage potentiometer)
+    v_rel : float
+        relative velocity zs' - z0' [m/s]
+    a_seat : float
+        seat (cushion) acceleration zs'' [m/s^2] (accelerometer)
+    a_floor : float
+        cab-floor acceleration z0'' [m/s^2], backward difference of the base velocity
         since the last sensor sample
-    force : float  damper force [N], positive opposing positive v_rel (load cell)
-    current : float  coil current at the fluid [A]
+    force : float
+        damper force [N], positive opposing positive v_rel (load cell)
+    current : float
+        coil current at the fluid [A]
 
     Simulation truth (not available to a real controller):
 
-    z1, zs : float  operator and seat absolute displacement [m]
-    v1, vs : float  their velocities [m/s]
-    a1 : float  operator (body mass) acceleration [m/s^2]
-    z0, v0 : float  base displacement [m] and velocity [m/s]
-    hyst_z : float  Bouc-Wen hysteresis state [mm]
-    stop_hits : int  end-stop entries so far
-    e_damper : float  net work the damper has taken from the seat since t = 0 [J]
+    z1, zs : float
+        operator and seat absolute displacement [m]
+    v1, vs : float
+        their velocities [m/s]
+    a1 : float
+        operator (body mass) acceleration [m/s^2]
+    z0, v0 : float
+        base displacement [m] and velocity [m/s]
+    hyst_z : float
+        Bouc-Wen hysteresis state [mm]
+    stop_hits : int
+        end-stop entries so far
+    e_damper : float
+        net work the damper has taken from the seat since t = 0 [J]
         (the integral of F v_rel dt; positive: dissipated)
-    e_in : float  work the damper has put into the seat since t = 0 [J] (the integral of
+    e_in : float
+        work the damper has put into the seat since t = 0 [J] (the integral of
         max(0, -F v_rel) dt, per integration sub-step; a real damper returns only what its
         accumulator spring and hysteresis stored)
     """
@@ -105,10 +120,12 @@ class Plant:
 
     Parameters
     ----------
-    excitation : Excitation  base displacement input; the plant stops at its end
+    excitation : Excitation
+        base displacement input; the plant stops at its end
     seat : SeatParams
     damper : BoucWenParams
-    max_substep : float  largest internal integration step [s]
+    max_substep : float
+        largest internal integration step [s]
     """
 
     def __init__(self, excitation: Excitation, seat: SeatParams | None = None,
@@ -145,6 +162,7 @@ class Plant:
 
     @property
     def t_end(self) -> float:
+        """The excitation's duration [s]."""
         return self.exc.duration
 
     def _disc(self, h: float):
@@ -409,6 +427,7 @@ def integrate_reference(base, seat: SeatParams, damper: BoucWenParams, current: 
     scipy's ``solve_ivp`` at tight tolerances at a constant current. Returns
     ``(X, z)`` at ``t_eval``.
     """
+    # scipy on first use: about 0.3 s to import, which most callers of this module never need
     from scipy.integrate import solve_ivp
 
     A, B = seat.state_space()

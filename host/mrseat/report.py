@@ -19,6 +19,8 @@ from __future__ import annotations
 import csv
 import json
 import math
+import math as _m
+from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
@@ -186,6 +188,7 @@ THIRD_OCTAVES = (0.5, 0.63, 0.8, 1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 
 def band_powers(x, fs: float, bands=THIRD_OCTAVES) -> np.ndarray:
     """Mean-square of ``x`` per 1/3-octave band (Welch PSD, 8 s segments, summed over each band's bins
     times the bin width) [unit^2]; the square root is the band's rms."""
+    # scipy on first use: about 0.3 s to import, which most callers of this module never need
     from scipy import signal
 
     nper = int(min(len(x), 8 * fs))
@@ -220,8 +223,8 @@ SHARED = {"t": "s", "z0": "m", "a_floor": "m/s^2"}
 
 def _resampled(histories: dict, fs: float, rate: float | None):
     """(rate written, {column: (controller or None, channel, unit, values)}) for the exports."""
-    from fractions import Fraction
 
+    # scipy on first use: about 0.3 s to import, which most callers of this module never need
     from scipy.signal import resample_poly
 
     names = list(histories)
@@ -272,6 +275,7 @@ def write_mat(path: Path, histories: dict, fs: float, rate: float | None, info: 
     """The same time histories as :func:`write_csv` for MATLAB (``scipy.io.savemat``, v5): ``t``, ``z0``,
     ``a_floor`` at the top, a struct per controller (``fw_lqg.a1``, ...; the original names in
     ``controllers``), ``units`` (channel -> unit) and ``fs`` [Hz]; ``info`` (optional) as ``info``."""
+    # scipy on first use: about 0.3 s to import, which most callers of this module never need
     from scipy.io import savemat
 
     if not histories:
@@ -298,6 +302,7 @@ _REFERENCE_STYLE = {"passive": ("0.55", "-"), "passive-best": ("0.35", "--"), "b
 def styles(names) -> dict:
     """A distinct (colour, line style) per controller: the references in greys, the laws through the ten
     tab10 colours, then again with dashed, dotted and dash-dot lines (40 before a style repeats)."""
+    # matplotlib only when a figure is drawn (about 0.5 s to import)
     import matplotlib
 
     cmap = matplotlib.colormaps["tab10"]
@@ -312,8 +317,6 @@ def styles(names) -> dict:
 
 
 def _grid(n: int, ncols: int = 4):
-    import math as _m
-
     cols = max(1, min(ncols, n))
     return _m.ceil(n / cols), cols
 
@@ -326,9 +329,11 @@ def write_plots(folder: Path, histories: dict, fs: float, window: tuple[float, f
     acceleration per 1/3-octave band against the floor's, force-velocity and force-displacement loops,
     demanded against achieved force (panels on a grid), and with ``results`` the Pareto plot of a_w
     against travel (coil power as colour)."""
+    # matplotlib only when a figure is drawn (about 0.5 s to import)
     import matplotlib
 
     matplotlib.use("Agg")
+    # scipy on first use: about 0.3 s to import, which most callers of this module never need
     import matplotlib.pyplot as plt
     from scipy import signal
 

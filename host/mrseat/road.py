@@ -48,10 +48,14 @@ class Excitation:
 
     Attributes
     ----------
-    z0 : ndarray  base displacement [m], sample k at time k/fs
-    fs : float  sample rate [Hz]
-    name : str  short description for reports
-    meta : dict  generator parameters
+    z0 : ndarray
+        base displacement [m], sample k at time k/fs
+    fs : float
+        sample rate [Hz]
+    name : str
+        short description for reports
+    meta : dict
+        generator parameters
     """
 
     z0: np.ndarray
@@ -110,12 +114,18 @@ def iso8608(road_class: str, speed: float, duration: float, fs: float, seed: int
     Parameters
     ----------
     road_class : {'A', ..., 'H'}
-    speed : float  vehicle speed [m/s], > 0
-    duration : float  [s]
-    fs : float  sample rate [Hz]
-    seed : int  seed of numpy's default generator
-    f0 : float  low cut-off [Hz] (paper: 0.01 Hz)
-    n0 : float  reference spatial frequency [cycle/m]
+    speed : float
+        vehicle speed [m/s], > 0
+    duration : float
+        [s]
+    fs : float
+        sample rate [Hz]
+    seed : int
+        seed of numpy's default generator
+    f0 : float
+        low cut-off [Hz] (paper: 0.01 Hz)
+    n0 : float
+        reference spatial frequency [cycle/m]
     """
     key = _road_class(road_class)
     if not (speed > 0 and math.isfinite(speed)):
@@ -189,6 +199,7 @@ def sine_sweep(amplitude: float, f_start: float, f_end: float, duration: float, 
     _check_duration_fs(duration, fs)
     if f_start <= 0 or f_end <= 0:
         raise InputError("sweep frequencies must be positive")
+    # scipy on first use: about 0.3 s to import, which most callers of this module never need
     from scipy.signal import chirp
 
     t = np.arange(int(round(duration * fs)) + 1) / fs

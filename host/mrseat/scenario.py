@@ -79,34 +79,57 @@ class Scenario:
 
     Attributes
     ----------
-    preset : str  the preset this scenario started from (for the report)
-    input : {"tractor", "iso8608", "iso5007", "csv", "sweep", "bump"}  base excitation kind:
+    preset : str
+        the preset this scenario started from (for the report)
+    input : {"tractor", "iso8608", "iso5007", "csv", "sweep", "bump"}
+        base excitation kind:
         a road through a tractor model, a road straight to the seat base (the paper's),
         an ISO 5007 floor, a measured floor record, a sine sweep, a bump
-    road : str  ISO 8608 class A-H (tractor and iso8608)
-    speed : float  vehicle speed [m/s] (tractor and iso8608)
-    tractor : str  tractor preset name or file (``light``, ``medium``, ``heavy``)
-    floor_class : int  ISO 5007 class 1-3
-    floor_file : str or None  measured floor record (input ``csv``, see :mod:`mrseat.floor_record`)
-    duration : float or None  [s]; None only with a floor record: its whole length
-    fs : float  control and sample rate [Hz]
-    road_fs : float or None  rate at which a synthetic input is generated [Hz] (None: fs)
-    mass : float  operator mass [kg]
-    seeds : int  number of seeds (0 .. seeds-1 added to ``seed``)
-    seed : int  first seed
-    delay : float  actuation delay [s]: the command computed at t_k acts from t_k + delay
+    road : str
+        ISO 8608 class A-H (tractor and iso8608)
+    speed : float
+        vehicle speed [m/s] (tractor and iso8608)
+    tractor : str
+        tractor preset name or file (``light``, ``medium``, ``heavy``)
+    floor_class : int
+        ISO 5007 class 1-3
+    floor_file : str or None
+        measured floor record (input ``csv``, see :mod:`mrseat.floor_record`)
+    duration : float or None
+        [s]; None only with a floor record: its whole length
+    fs : float
+        control and sample rate [Hz]
+    road_fs : float or None
+        rate at which a synthetic input is generated [Hz] (None: fs)
+    mass : float
+        operator mass [kg]
+    seeds : int
+        number of seeds (0 .. seeds-1 added to ``seed``)
+    seed : int
+        first seed
+    delay : float
+        actuation delay [s]: the command computed at t_k acts from t_k + delay
         (whole periods and a fraction; the HIL's frame transmission time)
-    sensing : {"measured", "ideal"}  what the controllers estimate the absolute motion from
+    sensing : {"measured", "ideal"}
+        what the controllers estimate the absolute motion from
         (estimators.py); independent of the sensors' errors
-    damper : str  damper preset name or file
-    seat : str  seat preset name or file
-    tau : float or None  current-driver time constant [s] (None: the damper preset's)
-    end_stops : bool  the seat's bump stops act
-    sensors : dict  sensor parameters changed from the realistic defaults (:class:`SensorParams`)
-    ideal : tuple of str  what is made ideal: ``accel``, ``deflection``, ``velocity``,
+    damper : str
+        damper preset name or file
+    seat : str
+        seat preset name or file
+    tau : float or None
+        current-driver time constant [s] (None: the damper preset's)
+    end_stops : bool
+        the seat's bump stops act
+    sensors : dict
+        sensor parameters changed from the realistic defaults (:class:`SensorParams`)
+    ideal : tuple of str
+        what is made ideal: ``accel``, ``deflection``, ``velocity``,
         ``sensors`` (all three), ``lag`` (tau = 0), ``stops`` (no end stops), ``all``
-    frames : bool  quantise the firmware controllers' sensors and commands as the HIL's CAN frames do
-    settle : float or None  start-up time left out of the metrics [s]
+    frames : bool
+        quantise the firmware controllers' sensors and commands as the HIL's CAN frames do
+    settle : float or None
+        start-up time left out of the metrics [s]
         (None: min(1 s, duration / 4))
     """
 
@@ -154,6 +177,7 @@ class Scenario:
         return cls.from_preset("paper", **overrides)
 
     def replace(self, **changes) -> "Scenario":
+        """A copy with some fields changed (not yet validated)."""
         return replace(self, **changes)
 
     def validate(self) -> "Scenario":
@@ -254,6 +278,7 @@ class Scenario:
         return part in s
 
     def seed_list(self) -> list[int]:
+        """The seeds of the reported runs: ``seed`` .. ``seed + seeds - 1``."""
         return [self.seed + k for k in range(self.seeds)]
 
     def tuning_seeds(self, count: int = 2) -> list[int]:
@@ -276,6 +301,9 @@ class Scenario:
         return out
 
     def to_dict(self) -> dict:
+        """Every field, plus the derived values a report states (the effective rates, delay, settle time, driver
+        lag, sensor parameters), JSON-serialisable.
+        """
         d = asdict(self)
         d["ideal"] = list(self.ideal)
         d["road_fs_effective"] = self.road_fs or self.fs
@@ -298,12 +326,14 @@ class Scenario:
 
     # -- building blocks -------------------------------------------------------------
     def damper_params(self) -> BoucWenParams:
+        """The damper preset with the scenario's driver lag (0 when the lag is made ideal)."""
         p = BoucWenParams.preset(self.damper)
         if self.is_ideal("lag"):
             return p.with_(tau=0.0)
         return p if self.tau is None else p.with_(tau=self.tau)
 
     def seat_params(self) -> SeatParams:
+        """The seat preset at the operator's mass [kg], with or without its end stops."""
         s = SeatParams.preset(self.seat)
         if self.mass != s.m1:
             s = s.with_operator_mass(self.mass)
@@ -313,6 +343,7 @@ class Scenario:
         return s
 
     def sensor_params(self) -> SensorParams:
+        """The realistic sensor defaults with the scenario's changes, the ideal parts made ideal."""
         p = SensorParams.from_dict(dict(self.sensors))
         for part in IDEAL_PARTS:
             if self.is_ideal(part):
@@ -324,6 +355,7 @@ class Scenario:
         return SensorChain(self.sensor_params(), self.fs, seed)
 
     def excitation(self, seed: int) -> road.Excitation:
+        """The base (cab-floor) input of run ``seed``: displacement [m] at the input rate (:mod:`mrseat.road`)."""
         rfs = self.road_fs or self.fs
         dur = self.run_duration
         if self.input == "tractor":
@@ -358,6 +390,7 @@ class Scenario:
                 f"{'on' if self.seat_params().end_stops else 'off'}, sensing {self.sensing}")
 
     def context(self) -> ControlContext:
+        """What a controller is told at reset: the period [s], the damper and seat models, the frames switch."""
         return ControlContext(1.0 / self.fs, self.damper_params(), self.seat_params(), self.frames)
 
 

@@ -72,14 +72,22 @@ class SeatParams:
 
     Attributes
     ----------
-    m1 : float  operator body mass [kg]
-    ms : float  seat mass [kg]
-    c1 : float  body damping [N s/m]
-    k1 : float  body stiffness [N/m]
-    ks : float  suspension spring stiffness [N/m]
-    end_stops : bool  whether the bump stops act
-    travel_limit : float  free travel each side of mid position [m]
-    stop_stiffness : float  bump-stop stiffness beyond the limit [N/m]
+    m1 : float
+        operator body mass [kg]
+    ms : float
+        seat mass [kg]
+    c1 : float
+        body damping [N s/m]
+    k1 : float
+        body stiffness [N/m]
+    ks : float
+        suspension spring stiffness [N/m]
+    end_stops : bool
+        whether the bump stops act
+    travel_limit : float
+        free travel each side of mid position [m]
+    stop_stiffness : float
+        bump-stop stiffness beyond the limit [N/m]
     name : str
     """
 
@@ -104,6 +112,7 @@ class SeatParams:
 
     @classmethod
     def preset(cls, name_or_path: str | Path = "table4") -> "SeatParams":
+        """A shipped seat preset (``table4``) or a preset file."""
         data = presets.load("seat", name_or_path, SEAT_FORMAT)
         origin = str(name_or_path)
         p = data.get("parameters", {})
@@ -125,6 +134,7 @@ class SeatParams:
         return replace(self, m1=m1, k1=self.k1 * r, c1=self.c1 * r, name=f"{self.name}-{m1:g}kg")
 
     def with_(self, **changes) -> "SeatParams":
+        """A copy with some fields changed."""
         return replace(self, **changes)
 
     # -- linear model ------------------------------------------------------------

@@ -227,7 +227,7 @@ def write_report(res: SeatTestResult, out: Path, command: list[str] | None = Non
          f"frequencies {min(spec.freqs):g}-{max(spec.freqs):g} Hz |", "",
          "## 1. Simulated input vibration: SEAT factor", "",
          "SEAT = a_w,seat / a_w,floor (ISO 2631-1 Wk), mean ± sd over the runs; a_w and VDV of the operator; "
-         f"acceptance: {'SEAT ≤ ' + format(spec.seat_limit, 'g') if spec.seat_limit else 'no limit given (--seat-limit)'}.",
+         "acceptance: " + (f"SEAT ≤ {spec.seat_limit:g}." if spec.seat_limit else "no limit given (--seat-limit)."),
          "",
          "| class | person | seat | SEAT | a_w floor [m/s²] | a_w seat [m/s²] | a_w operator [m/s²] | "
          "VDV operator [m/s^1.75] | travel rms [mm] | end-stop hits | verdict |",
@@ -267,6 +267,7 @@ def _plots(res: SeatTestResult, out: Path) -> None:
     import matplotlib  # here, not at the top: a second to import, needed only when a report is written
 
     matplotlib.use("Agg")
+    # matplotlib only when a figure is drawn (about 0.5 s to import)
     import matplotlib.pyplot as plt
 
     rows = list(res.damping)

@@ -53,14 +53,22 @@ class SensorParams:
 
     Attributes
     ----------
-    accel_bandwidth : float  accelerometer -3 dB bandwidth [Hz] (0: flat)
-    accel_noise : float  accelerometer noise density [(m/s^2)/sqrt(Hz)]
-    accel_bias : float  standard deviation of the per-run bias [m/s^2]
-    accel_drift : float  standard deviation of the bias drift [m/s^2]
-    accel_drift_time : float  correlation time of the drift [s]
-    deflection_noise : float  deflection sensor noise [m] rms
-    deflection_lsb : float  deflection quantisation step [m] (0: none)
-    velocity_cutoff : float  corner of the relative-velocity low-pass [Hz]
+    accel_bandwidth : float
+        accelerometer -3 dB bandwidth [Hz] (0: flat)
+    accel_noise : float
+        accelerometer noise density [(m/s^2)/sqrt(Hz)]
+    accel_bias : float
+        standard deviation of the per-run bias [m/s^2]
+    accel_drift : float
+        standard deviation of the bias drift [m/s^2]
+    accel_drift_time : float
+        correlation time of the drift [s]
+    deflection_noise : float
+        deflection sensor noise [m] rms
+    deflection_lsb : float
+        deflection quantisation step [m] (0: none)
+    velocity_cutoff : float
+        corner of the relative-velocity low-pass [Hz]
         (0: the plant's exact relative velocity)
     """
 
@@ -99,9 +107,11 @@ class SensorParams:
 
     @property
     def is_ideal(self) -> bool:
+        """Whether every sensor is ideal (no noise, bias, lag or quantisation)."""
         return self == SensorParams.ideal()
 
     def to_dict(self) -> dict:
+        """The parameters as a dict (the form :meth:`from_dict` reads)."""
         return asdict(self)
 
     @classmethod
@@ -155,8 +165,10 @@ class SensorChain:
     Parameters
     ----------
     params : SensorParams
-    fs : float  sample rate of the readings [Hz]
-    seed : int  the run's seed
+    fs : float
+        sample rate of the readings [Hz]
+    seed : int
+        the run's seed
     """
 
     BLOCK = 4096

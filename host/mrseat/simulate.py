@@ -20,12 +20,15 @@ from __future__ import annotations
 
 import gc
 import math
+import multiprocessing as mp
+import signal
 
 import numpy as np
+from tqdm import tqdm
 
 from . import metrics
 from .actuation import ActuationDelay
-from .controllers import Command, Controller, ControllerSpec, build
+from .controllers import Controller, ControllerSpec, build
 from .controllers.optimal import floor_model
 from .plant import Plant
 from .scenario import Scenario, ScenarioError  # noqa: F401  (ScenarioError: re-exported for callers)
@@ -140,7 +143,6 @@ def _task(args):
 
 def _ignore_sigint():
     """Pool workers leave Ctrl-C to the parent, which ends them (no traceback from each worker)."""
-    import signal
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
@@ -157,8 +159,6 @@ class _Runner:
 
     def __enter__(self):
         if self.jobs > 1:
-            import multiprocessing as mp
-
             self.pool = mp.get_context("fork").Pool(self.jobs, initializer=_ignore_sigint)
         return self
 
@@ -272,7 +272,6 @@ def compare(sc: Scenario, names: list[str], jobs: int = 1, progress: bool = True
     ``keep_history_seed`` (default: the first seed); ``info[name]`` the
     controller's parameters (and its tuning).
     """
-    from tqdm import tqdm
 
     sc.validate()
     specs = dict(specs or {})

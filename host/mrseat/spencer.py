@@ -26,6 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from . import presets
+from .damper_kernels import spencer_force
 
 NAMES = ("alpha_a", "alpha_b", "c0a", "c0b", "c1a", "c1b", "k0", "k1", "x0", "gamma", "beta", "A", "n", "eta")
 UNITS = ("N/mm", "N/(mm V)", "N s/mm", "N s/(mm V)", "N s/mm", "N s/(mm V)", "N/mm", "N/mm", "mm", "1/mm^n",
@@ -53,10 +54,12 @@ class SpencerParams:
     eta: float
 
     def vector(self) -> np.ndarray:
+        """The parameters as an array in the order of :data:`NAMES`."""
         return np.array([getattr(self, k) for k in NAMES], dtype=float)
 
     @classmethod
     def from_vector(cls, v) -> "SpencerParams":
+        """Parameters from an array in the order of :data:`NAMES`."""
         return cls(*(float(x) for x in v))
 
     def to_dict(self, command_unit: str = "V") -> dict:
@@ -101,7 +104,6 @@ SPENCER_1997, _ = load("1997")
 
 def simulate(p: SpencerParams, x_mm, v_mm, cmd, fs: float, max_step: float = 0.5) -> np.ndarray:
     """Force [N] along a record: displacement [mm], velocity [mm/s], command [V] sampled at fs [Hz]."""
-    from .damper_kernels import spencer_force
 
     x = np.ascontiguousarray(x_mm, dtype=float)
     v = np.ascontiguousarray(v_mm, dtype=float)

@@ -42,6 +42,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields
+from importlib import resources
 from pathlib import Path
 
 try:
@@ -79,9 +80,12 @@ class Study:
     ----------
     name : str
     cases : list of Case
-    controllers : list of str  the rows, in order
-    specs : dict  name -> ControllerSpec for the named controllers
-    source : dict  the study as given (the TOML's content, or the options), for results.json
+    controllers : list of str
+        the rows, in order
+    specs : dict
+        name -> ControllerSpec for the named controllers
+    source : dict
+        the study as given (the TOML's content, or the options), for results.json
     """
 
     name: str
@@ -174,7 +178,6 @@ def apply_params(specs: dict[str, ControllerSpec], params: list[str]) -> dict[st
 
 def shipped() -> list[str]:
     """The names of the study files shipped in ``mrseat/data/studies/``."""
-    from importlib import resources
 
     d = resources.files("mrseat") / "data" / "studies"
     return sorted(e.name[:-5] for e in d.iterdir() if e.name.endswith(".toml"))
@@ -184,8 +187,6 @@ def load(path: str | Path) -> dict:
     """The TOML study file's content: a path, or the name of a shipped study (:func:`shipped`)."""
     path = Path(path)
     if path.suffix != ".toml" and not path.exists() and str(path) in shipped():
-        from importlib import resources
-
         return load_text((resources.files("mrseat") / "data" / "studies" / f"{path}.toml").read_text(), str(path))
     try:
         text = path.read_text()

@@ -71,14 +71,22 @@ class TractorParams:
 
     Attributes
     ----------
-    mass : float  chassis mass on the tyres [kg]
-    dynamic_index : float  pitch inertia / (mass a b) [-]; 1 decouples the axles
-    wheelbase : float  front to rear axle [m]
-    front_share : float  static front-axle load share w_f [-] (0..1)
-    k_front, k_rear : float  radial stiffness of each axle's two tyres [N/m]
-    zeta_tyre : float  tyre damping ratio on each axle's static load [-]
-    contact_front, contact_rear : float  tyre contact length [m] (enveloping)
-    seat_ahead_of_rear : float  seat (floor point) ahead of the rear axle [m]
+    mass : float
+        chassis mass on the tyres [kg]
+    dynamic_index : float
+        pitch inertia / (mass a b) [-]; 1 decouples the axles
+    wheelbase : float
+        front to rear axle [m]
+    front_share : float
+        static front-axle load share w_f [-] (0..1)
+    k_front, k_rear : float
+        radial stiffness of each axle's two tyres [N/m]
+    zeta_tyre : float
+        tyre damping ratio on each axle's static load [-]
+    contact_front, contact_rear : float
+        tyre contact length [m] (enveloping)
+    seat_ahead_of_rear : float
+        seat (floor point) ahead of the rear axle [m]
     name : str
     """
 
@@ -123,6 +131,7 @@ class TractorParams:
             raise presets.PresetError(f"{origin}: {exc}") from None
 
     def with_(self, **changes) -> "TractorParams":
+        """A copy with some fields changed."""
         return replace(self, **changes)
 
     # -- derived ---------------------------------------------------------------

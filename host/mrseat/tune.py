@@ -37,6 +37,7 @@ import hashlib
 import json
 import math
 import os
+import signal
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -45,6 +46,7 @@ from . import __version__
 from .controllers import LAW_FORMAT, ControllerSpec, build
 from .errors import InputError
 from .scenario import Scenario
+from .simulate import evaluate_run, run_closed_loop
 from .study import Study
 
 OBJECTIVES = ("aw", "vdv")
@@ -75,7 +77,6 @@ class TuneError(InputError):
 def evaluate(case: dict, law: str, params: dict, seed: int) -> dict:
     """One run: ``law`` with ``params`` on the scenario ``case`` (a Scenario dict) and ``seed``; the metrics
     the tune scores. A Dask task: a plain function of plain data."""
-    from .simulate import evaluate_run, run_closed_loop
 
     sc = Scenario.from_dict(case)
     ctrl = build(ControllerSpec(law, law, dict(params)), sensing=sc.sensing,
@@ -156,6 +157,7 @@ def _client(workers: int, scheduler: str | None):
     processes (BLAS threads pinned through the environment the workers inherit)."""
     for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
         os.environ[var] = "1"
+    # optuna and Dask only when tuning: seconds to import
     import dask
     from distributed import Client, LocalCluster
 
@@ -165,7 +167,6 @@ def _client(workers: int, scheduler: str | None):
             return Client(scheduler, timeout=10), None
         except (OSError, TimeoutError) as exc:
             raise TuneError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
-    import signal
 
     # the workers ignore Ctrl-C (an ignored signal stays ignored in the processes they start): the tune
     # itself stops them and keeps its journal, without a traceback from every worker
@@ -190,6 +191,7 @@ def tune(study: Study, law: str, trials: int, out: Path, workers: int = 2, sched
          max_travel: float | None = None, max_power: float | None = None, sampler_seed: int = 0,
          progress=None) -> dict:
     """Run (or resume) the tune; returns the summary written to ``tune.json``. See the module docstring."""
+    # optuna and Dask only when tuning: seconds to import
     import optuna
     from distributed import as_completed
     from optuna.storages import JournalStorage
@@ -293,6 +295,7 @@ def _front(rows):
 
 def write_outputs(st, setup: TuneSetup, refs: dict, out: Path, run_info: dict) -> dict:
     """trials.csv, front.csv, front.png, <law>.json and tune.json from the study's trials."""
+    # optuna and Dask only when tuning: seconds to import
     import optuna
 
     complete = st.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,))
@@ -347,9 +350,11 @@ def write_outputs(st, setup: TuneSetup, refs: dict, out: Path, run_info: dict) -
 
 
 def _plot_front(path: Path, rows, front, setup: TuneSetup) -> None:
+    # matplotlib only when a figure is drawn (about 0.5 s to import)
     import matplotlib
 
     matplotlib.use("Agg")
+    # matplotlib only when a figure is drawn (about 0.5 s to import)
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(7, 5))

@@ -30,3 +30,18 @@ def test_the_check_catches_an_upward_import(tmp_path, monkeypatch):
 
     monkeypatch.setattr(import_graph, "imports", fake)
     assert ("mrseat.errors", "mrseat.simulate", True) in import_graph.upward()
+
+
+def test_every_import_inside_a_function_says_why():
+    """Imports sit at the top of their module unless a comment says why (a cycle, a heavy library on
+    first use, the CLI's fast start)."""
+    bare = import_graph.unexplained_inner_imports()
+    assert not bare, "\n".join(f"{f}:{ln}: {name}" for f, ln, name in bare)
+
+
+def test_the_reason_check_is_not_vacuous():
+    lines = ["def f():", "    import os", "", "def g():", "    # numpy on first use", "    import numpy",
+             "    from math import pi", "    x = 1", "    import sys  # a cycle"]
+    assert not import_graph._explained(lines, 1)
+    assert import_graph._explained(lines, 5) and import_graph._explained(lines, 6)
+    assert import_graph._explained(lines, 8)

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..bouc_wen import BoucWenParams, simulate_force
+from ..records import read_columns
 
 INPUT_NAMES = ("x [m]", "v [m/s]", "v(k-1) [m/s]", "f [N]", "f(k-1) [N]")
 INPUT_NAMES_Z = ("x [m]", "v [m/s]", "z [mm]", "f [N]", "f(k-1) [N]")
@@ -40,17 +41,20 @@ class DataSet:
     names: tuple
 
     def split(self, frac: float = 0.5):
+        """Two data sets: the first ``frac`` of the samples and the rest (training, checking)."""
         k = int(len(self.y) * frac)
         sl = [slice(None, k), slice(k, None)]
         return [DataSet(self.U[s], self.y[s], self.x[s], self.v[s], self.z[s], self.f[s], self.fs, self.names)
                 for s in sl]
 
     def save(self, path):
+        """Write the set to an ``.npz`` file (:func:`load_dataset` reads it back)."""
         np.savez(path, U=self.U, y=self.y, x=self.x, v=self.v, z=self.z, f=self.f, fs=self.fs,
                  names=np.array(self.names))
 
 
 def load_dataset(path) -> DataSet:
+    """A data set from an ``.npz`` file of :meth:`DataSet.save`."""
     z = np.load(path, allow_pickle=False)
     return DataSet(z["U"], z["y"], z["x"], z["v"], z["z"], z["f"], float(z["fs"]), tuple(z["names"].tolist()))
 
@@ -156,7 +160,6 @@ def from_csv(path, x_col: str = "D", v_col: str = "V", f_col: str = "F", u_col: 
     velocity V in cm (scaled to m), force F in N, the driver voltage Y as the command.
     The hysteresis state is not measured: ``z`` is zero (train with the paper's inputs).
     """
-    from ..records import read_columns
 
     c, fs = read_columns(path, [x_col, v_col, f_col, u_col], t_col=None, min_samples=100)
     arr = np.column_stack([c[x_col], c[v_col], c[f_col], c[u_col]])[::stride]

@@ -104,6 +104,7 @@ class LoopInverse:
         self.recorder = recorder
 
     def command(self, f_desired: float, s, z_hat: float):
+        """The current [A] for ``f_desired`` [N] at sample ``s``: exact at the envelope's ends, the network inside."""
         i = end_current(self.p, s.x_rel, s.v_rel, z_hat, f_desired)
         if i is None:
             u = loop_inputs(self.p, s.x_rel, s.v_rel, z_hat / self.p.z_sat, f_desired, self.kind)

@@ -22,10 +22,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..bouc_wen import BoucWenParams
+from ..controllers import make
+from ..controllers.base import Command
 from ..errors import InputError
 from ..plant import current_for_force
+from ..simulate import run_closed_loop
 from .inverse import INPUT_KINDS, LOOP_INPUTS, STATE_INPUTS, LoopInverse, end_current, loop_inputs
 from .model import ANFIS
+from .train import train
 
 #: the share of a run's samples the data keeps at most (every k-th interior sample)
 MAX_SAMPLES_PER_RUN = 40000
@@ -49,9 +53,11 @@ class LoopData:
                         {**self.meta, **other.meta})
 
     def take(self, idx) -> "LoopData":
+        """The samples at ``idx`` (an index array, mask or slice)."""
         return LoopData(self.U[idx], self.Ut[idx], self.T[idx], self.y[idx], self.round[idx], self.meta)
 
     def save(self, path) -> None:
+        """Write the data to an ``.npz`` file."""
         np.savez(path, U=self.U, Ut=self.Ut, T=self.T, y=self.y, round=self.round)
 
 
@@ -85,8 +91,6 @@ class _AnalyticRecorded:
         self.p, self.recorder, self.kind = damper, recorder, kind
 
     def command(self, f_desired, s, z_hat):
-        from ..controllers.base import Command
-
         i = current_for_force(self.p, f_desired, 1000.0 * s.x_rel, 1000.0 * s.v_rel, z_hat)
         if end_current(self.p, s.x_rel, s.v_rel, z_hat, f_desired) is None:
             self.recorder(loop_inputs(self.p, s.x_rel, s.v_rel, z_hat / self.p.z_sat, f_desired, self.kind),
@@ -98,8 +102,6 @@ def collect(cases, law: str, model: ANFIS | None, seeds, round_no: int = 0, ever
             kind: str = "envelope") -> LoopData:
     """Run ``law``'s chain on every case and seed with the analytic inverse (``model`` None) or the network,
     and return the interior samples it visited (inputs of ``kind``) with the teacher's labels."""
-    from ..controllers import make
-    from ..simulate import run_closed_loop
 
     Us, Uts, Ts, ys = [], [], [], []
     for sc in cases:
@@ -152,7 +154,6 @@ def dagger(cases, law: str = "lqg", rounds: int = 3, n_mfs=(5, 4), epochs: int =
     """Train the loop inverse by DAgger rounds (module docstring). Returns the last round's model, the
     aggregated data and a report per round (samples, coverage of that round's visits, checking force
     error)."""
-    from .train import train
 
     t0 = time.perf_counter()
     rng = np.random.default_rng(seed)

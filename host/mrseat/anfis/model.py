@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -42,15 +43,23 @@ class ANFIS:
 
     Attributes
     ----------
-    centers : list of ndarray  per input j, the MF centres (normalised units)
-    sigmas : list of ndarray   per input j, the MF widths (normalised units)
-    mf_index : ndarray (R, n) of int  MF of input j used by rule r
-    theta : ndarray (R, n + 1)  consequents [bias, coefficient of x_1, ..., x_n]
-    mean, scale : ndarray (n,)  input normalisation x = (u - mean) / scale
-    lo, hi : ndarray (n,)  training range of the raw inputs (evaluation clips to it)
-    y_max : float  output clip [0, y_max]
+    centers : list of ndarray
+        per input j, the MF centres (normalised units)
+    sigmas : list of ndarray
+        per input j, the MF widths (normalised units)
+    mf_index : ndarray (R, n) of int
+        MF of input j used by rule r
+    theta : ndarray (R, n + 1)
+        consequents [bias, coefficient of x_1, ..., x_n]
+    mean, scale : ndarray (n,)
+        input normalisation x = (u - mean) / scale
+    lo, hi : ndarray (n,)
+        training range of the raw inputs (evaluation clips to it)
+    y_max : float
+        output clip [0, y_max]
     input_names : list of str
-    meta : dict  training settings and figures
+    meta : dict
+        training settings and figures
     """
 
     centers: list
@@ -67,10 +76,12 @@ class ANFIS:
 
     @property
     def n_inputs(self) -> int:
+        """Number of inputs."""
         return len(self.mean)
 
     @property
     def n_rules(self) -> int:
+        """Number of rules."""
         return len(self.mf_index)
 
     # -- construction ----------------------------------------------------------------
@@ -129,6 +140,7 @@ class ANFIS:
 
     # -- evaluation -------------------------------------------------------------------
     def normalise(self, U) -> np.ndarray:
+        """Raw inputs U (N, n) clipped to the training range and scaled to zero mean, unit scale."""
         U = np.clip(np.asarray(U, float), self.lo, self.hi)
         return (U - self.mean) / self.scale
 
@@ -148,6 +160,7 @@ class ANFIS:
         return self.theta[:, 0][None] + X @ self.theta[:, 1:].T
 
     def predict_normalised(self, X: np.ndarray, clip: bool = True) -> np.ndarray:
+        """Output for normalised inputs X (N, n); clipped to [0, y_max] unless ``clip`` is False."""
         y = np.sum(self.firing(X) * self.rule_outputs(X), axis=1)
         return np.clip(y, 0.0, self.y_max) if clip else y
 
@@ -187,7 +200,6 @@ def is_model_file(path: str | Path) -> bool:
 def load(path: str | Path) -> ANFIS:
     """Read a model file written by :func:`save`; any other file (empty, truncated, not a zip, another
     format or version) is a :class:`ModelFileError` naming the file."""
-    import zipfile
 
     path = Path(path)
     if not path.is_file():

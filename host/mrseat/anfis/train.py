@@ -25,6 +25,7 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
+from tqdm import tqdm
 
 from ..errors import InputError
 from .model import ANFIS
@@ -120,6 +121,7 @@ def _premise_gradient(model: ANFIS, X: np.ndarray, y: np.ndarray):
 
 
 def rmse(model: ANFIS, X: np.ndarray, y: np.ndarray) -> float:
+    """RMS error of the network's unclipped output on normalised inputs X against targets y (the output's unit)."""
     return float(np.sqrt(np.mean((model.predict_normalised(X, clip=False) - y) ** 2)))
 
 
@@ -130,17 +132,23 @@ def train(model: ANFIS, U: np.ndarray, y: np.ndarray, epochs: int = 30, U_check=
 
     Parameters
     ----------
-    model : ANFIS  initial structure (``ANFIS.grid`` or ``ANFIS.clusters``); trained in place
+    model : ANFIS
+        initial structure (``ANFIS.grid`` or ``ANFIS.clusters``); trained in place
     U, y : training inputs (N, n) [raw units] and targets (N,)
-    epochs : int  epoch limit
+    epochs : int
+        epoch limit
     U_check, y_check : checking data (optional)
-    ridge : float  relative ridge strength for the consequents (0: plain least squares)
-    step : float  initial premise step length (normalised units)
-    error_goal : float  stop when the training RMSE is at or below this
-    progress : bool  a tqdm progress bar with the training and checking errors
-    min_sigma : float  lower bound of the MF widths (normalised units)
+    ridge : float
+        relative ridge strength for the consequents (0: plain least squares)
+    step : float
+        initial premise step length (normalised units)
+    error_goal : float
+        stop when the training RMSE is at or below this
+    progress : bool
+        a tqdm progress bar with the training and checking errors
+    min_sigma : float
+        lower bound of the MF widths (normalised units)
     """
-    from tqdm import tqdm
 
     if epochs < 1:
         raise TrainingDataError("epochs must be at least 1")

@@ -12,10 +12,12 @@ import numpy as np
 from ..bouc_wen import BoucWenParams
 from ..plant import current_for_force
 from .data import DataSet
+from .inverse import INPUT_KINDS, end_current, loop_inputs
 from .model import ANFIS
 
 
 def forces(p: BoucWenParams, d: DataSet, current: np.ndarray) -> np.ndarray:
+    """The damper model's force [N] on a data set's motion (x [m], v [m/s], z [mm]) at ``current`` [A]."""
     i = np.clip(current, 0.0, p.current_max)
     c0 = p.c0_poly[0] + i * (p.c0_poly[1] + i * p.c0_poly[2])
     al = p.alpha_poly[0] + i * (p.alpha_poly[1] + i * p.alpha_poly[2])
@@ -23,6 +25,7 @@ def forces(p: BoucWenParams, d: DataSet, current: np.ndarray) -> np.ndarray:
 
 
 def figures(p: BoucWenParams, d: DataSet, i_pred: np.ndarray) -> dict:
+    """Current RMSE [A] and force errors [N] (rms, relative) of predicted currents on a data set."""
     f_pred = forces(p, d, i_pred)
     f_err = f_pred - d.f
     f_rms = float(np.sqrt(np.mean(d.f**2)))
@@ -33,13 +36,13 @@ def figures(p: BoucWenParams, d: DataSet, i_pred: np.ndarray) -> dict:
 
 
 def anfis_figures(p: BoucWenParams, model: ANFIS, d: DataSet) -> dict:
+    """:func:`figures` of a paper-input network's currents on a data set."""
     return figures(p, d, model.predict(d.U))
 
 
 def loop_currents(p: BoucWenParams, model: ANFIS, d: DataSet) -> np.ndarray:
     """The currents a loop-trained model (:mod:`.loop`: envelope or state inputs) gives on a paper data set
     at its true state: the envelope's ends explicitly, the network inside (as :class:`.inverse.LoopInverse`)."""
-    from .inverse import INPUT_KINDS, end_current, loop_inputs
 
     kind = next(k for k, names in INPUT_KINDS.items() if tuple(model.input_names) == names)
     i = np.empty(len(d.y))
@@ -57,8 +60,7 @@ def loop_currents(p: BoucWenParams, model: ANFIS, d: DataSet) -> np.ndarray:
 
 
 def is_loop_model(model: ANFIS) -> bool:
-    from .inverse import INPUT_KINDS
-
+    """Whether a network takes one of the loop's input sets (:mod:`mrseat.anfis.loop`) rather than the paper's."""
     return tuple(model.input_names) in INPUT_KINDS.values()
 
 
@@ -73,6 +75,7 @@ def model_figures(p: BoucWenParams, model: ANFIS, d: DataSet) -> dict:
 
 
 def analytic_figures(p: BoucWenParams, d: DataSet) -> dict:
+    """:func:`figures` of the analytic inverse on a data set (the baseline a network must beat)."""
     i = np.array([current_for_force(p, f, 1000.0 * x, 1000.0 * v, z) for f, x, v, z in zip(d.f, d.x, d.v, d.z)])
     return figures(p, d, i)
 
@@ -89,9 +92,11 @@ def baselines(train: DataSet, check: DataSet) -> dict:
 
 def plot(p: BoucWenParams, model: ANFIS, d: DataSet, path, title: str, seconds: float = 2.0) -> None:
     """Fig. 8/9 style: (a) target vs predicted current, (b) target vs predicted force."""
+    # matplotlib only when a figure is drawn (about 0.5 s to import)
     import matplotlib
 
     matplotlib.use("Agg")
+    # matplotlib only when a figure is drawn (about 0.5 s to import)
     import matplotlib.pyplot as plt
 
     n = min(len(d.y), int(seconds * d.fs))

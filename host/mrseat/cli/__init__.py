@@ -5,12 +5,16 @@ values: :class:`mrseat.errors.MrseatError`, and the operating system's
 :class:`OSError` for files) print one line ``mrseat CMD: error: ...`` and exit
 with status 2; Ctrl-C prints one line saying what was kept and exits 130. Any
 other exception is a bug and keeps its traceback.
+
+Each subcommand's module imports what its command runs inside the functions that run it (each such
+import says so): ``mrseat --help`` and an option error load no numerical code.
 """
 from __future__ import annotations
 
 import argparse
 import sys
 
+from .. import __version__
 from ..errors import Interrupted, MrseatError
 from . import anfis, demo, design, firmware, hil, identify, seat_test, simulate, tune
 
@@ -23,8 +27,6 @@ class _Parser(argparse.ArgumentParser):
 
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="mrseat", description="MR seat damper: simulation, firmware, CAN HIL.")
-    from .. import __version__
-
     p.add_argument("--version", action="version", version=f"mrseat {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True

@@ -82,6 +82,7 @@ def add_parser(sub) -> None:
 
 
 def _sets(p, seed, hz, kind="white-noise"):
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..anfis import data
 
     if kind == "sweep":
@@ -92,6 +93,7 @@ def _sets(p, seed, hz, kind="white-noise"):
 
 
 def run_data(a) -> int:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..anfis import data
     from ..bouc_wen import BoucWenParams
 
@@ -109,6 +111,7 @@ def run_data(a) -> int:
 
 
 def run_train(a) -> int:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     import numpy as np
 
     from ..anfis import validate
@@ -162,6 +165,7 @@ def run_train(a) -> int:
 
 
 def _mfs(text, n_inputs: int, default) -> tuple:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..anfis.train import TrainingDataError
 
     if text is None:
@@ -178,6 +182,7 @@ def _mfs(text, n_inputs: int, default) -> tuple:
 
 
 def _train_loop(a, p, mfs) -> int:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..anfis.loop import dagger
     from ..anfis.model import save
     from ..anfis.train import TrainingDataError
@@ -208,6 +213,7 @@ def _train_loop(a, p, mfs) -> int:
 
 
 def _train_csv(a, mfs=(2,) * 5) -> int:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     import numpy as np
 
     from ..anfis import validate
@@ -252,6 +258,7 @@ def _train_csv(a, mfs=(2,) * 5) -> int:
 
 
 def run_validate(a) -> int:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     import numpy as np
 
     from ..anfis import validate
@@ -296,6 +303,7 @@ def run_validate(a) -> int:
 
 def validate_sets(p, seed, hz):
     """The paper's white-noise training and checking halves and its sweep set for one seed."""
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..anfis import data
 
     tr, ck = data.white_noise_set(p, seed=seed, hysteresis_input=hz).split()
@@ -303,6 +311,7 @@ def validate_sets(p, seed, hz):
 
 
 def run_compile(a) -> int:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..anfis.inverse import INPUT_KINDS
     from ..anfis.model import load
     from ..bouc_wen import BoucWenParams

@@ -30,6 +30,7 @@ DEMO_CONTROLLERS = "fw-lqg,lqg,fw-hybrid,skyhook,skyhook-exact,pid,adrc-tuned,fw
 
 
 def add_parser(sub) -> None:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..scenario import PRESETS
 
     p = sub.add_parser("demo", help="run the main demonstration (HIL run + offline comparison)",
@@ -45,6 +46,7 @@ def add_parser(sub) -> None:
 
 
 def run(a) -> int:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..study import build
     from . import hil
     from .simulate import parse_controllers, run_study
@@ -59,6 +61,7 @@ def run(a) -> int:
                     "controllers": study.controllers}
     out = a.out.resolve()
     print(f"mrseat demo: report in {out}/", flush=True)
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from . import build_parser
 
     h = build_parser().parse_args(["hil", "run", "--preset", a.preset, "--controller", "fw-lqg", "--duration",

@@ -9,6 +9,7 @@ from .options import JOBS, count, real
 
 
 def add_parser(sub) -> None:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from .simulate import add_scenario_options
 
     p = sub.add_parser("design", help="which damper and seat spring make control worth it (a design study)",
@@ -33,6 +34,7 @@ def add_parser(sub) -> None:
 
 
 def _scales(text: str, what: str) -> list[float]:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..design import DesignError
 
     try:
@@ -42,6 +44,7 @@ def _scales(text: str, what: str) -> list[float]:
 
 
 def run(a) -> int:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..controllers import make
     from ..design import DesignError, design_study
     from ..study import build, load
@@ -66,9 +69,11 @@ def run(a) -> int:
     print(f"mrseat design: {n} design(s) x {len(study.cases)} case(s), {a.law}; out {a.out}/", flush=True)
     bar = None
     if not a.no_progress and sys.stderr.isatty():
+        # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
         from tqdm import tqdm
 
         bar = tqdm(total=n * len(study.cases) + len(study.cases), desc="designs", unit="case")
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..outputs import Staged
 
     with Staged(a.out) as stage:  # Ctrl-C or a failure: a.out keeps the last study whole

@@ -17,6 +17,7 @@ from .options import real
 
 
 def add_parser(sub) -> None:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from .simulate import add_scenario_options
 
     p = sub.add_parser("firmware", help="fixed-point design and headroom of the C controller",
@@ -36,6 +37,7 @@ def add_parser(sub) -> None:
 
 
 def run_design(a) -> int:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from .. import coefdesign
     from ..bouc_wen import BoucWenParams
     from ..controllers.laws import ADRC_PRESETS
@@ -92,6 +94,7 @@ class _PeakTracker:
 
 
 def run_headroom(a) -> int:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from .. import coefdesign
     from ..controllers.firmware import FW_NAMES, FirmwareController
     from ..simulate import run_closed_loop

@@ -29,6 +29,7 @@ from .options import SEED, real
 
 
 def add_parser(sub) -> None:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from .simulate import add_scenario_options
 
     p = sub.add_parser("hil", help="CAN hardware-in-the-loop", description=__doc__.splitlines()[0])
@@ -95,6 +96,7 @@ def _output_options(p, default: str):
 
 def _bus(a, alone: bool):
     """(interface, channel, bus kwargs), checked; a node on its own needs a bus that crosses processes."""
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from mrseat.hil.runner import parse_bus_kwargs, resolve_bus, vcan0_up
 
     kwargs = parse_bus_kwargs(a.bus_kwargs)
@@ -111,6 +113,7 @@ def _bus(a, alone: bool):
 
 def _logs(a, stage) -> tuple[list[Path], list[Path]]:
     """(the logs asked for, where the run writes them: staged, moved into place at the end)."""
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from mrseat.hil.runner import check_log_paths
 
     if a.no_log:
@@ -124,6 +127,7 @@ def _logs(a, stage) -> tuple[list[Path], list[Path]]:
 
 
 def _bar(a, total: int, desc: str):
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from tqdm import tqdm
 
     return tqdm(total=total, desc=desc, unit="period", unit_scale=True, leave=False,
@@ -133,6 +137,7 @@ def _bar(a, total: int, desc: str):
 def _write(a, stage, sc, name: str, res, header: str, info: dict) -> list[str]:
     """The run's report into the stage: what simulate writes (when the run is long enough to be measured)
     and hil.json; returns the names written."""
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from .. import report
     from ..simulate import evaluate_run
     from .simulate import write_outputs
@@ -166,6 +171,7 @@ def _finish(a, stage, res, written, logs):
 
 
 def run(a) -> int:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from mrseat.hil.faults import Fault
     from mrseat.hil.runner import run_lockstep, run_realtime, tx_delay
     from ..outputs import Staged
@@ -218,6 +224,7 @@ def run(a) -> int:
 
 
 def run_plant_cmd(a) -> int:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     import numpy as np
 
     from mrseat.hil.runner import run_plant, tx_delay
@@ -243,6 +250,7 @@ def run_plant_cmd(a) -> int:
 
 
 def run_ecu_cmd(a) -> int:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from mrseat.hil.runner import run_ecu
     from .simulate import scenario_from_args
 

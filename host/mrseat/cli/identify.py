@@ -25,7 +25,10 @@ See :mod:`mrseat.identify` for the model and its assumptions.
 """
 from __future__ import annotations
 
+import argparse
+import math
 import sys
+import warnings
 from pathlib import Path
 
 from .options import count, real
@@ -67,9 +70,6 @@ def add_parser(sub) -> None:
 
 
 def _window(text: str) -> tuple[float, float]:
-    import argparse
-    import math
-
     try:
         t0, t1 = (float(x) for x in text.split(":"))
     except ValueError:
@@ -81,8 +81,8 @@ def _window(text: str) -> tuple[float, float]:
 
 def _one_line_warnings() -> None:
     """A record's findings (mrseat.records.RecordWarning) as one line each on stderr."""
-    import warnings
 
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..records import RecordWarning
 
     def show(message, category, filename, lineno, file=None, line=None):
@@ -93,6 +93,7 @@ def _one_line_warnings() -> None:
 
 
 def _note_uncompiled() -> None:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..damper_kernels import COMPILED
 
     if not COMPILED:
@@ -106,12 +107,14 @@ class _fitting:
     KeyboardInterrupt)."""
 
     def __enter__(self):
+        # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
         from threadpoolctl import threadpool_limits
 
         self.limits = threadpool_limits(1)
         return self
 
     def __exit__(self, exc_type, exc, tb):
+        # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
         from ..errors import Interrupted
 
         self.limits.unregister()
@@ -125,6 +128,7 @@ class _progress:
     length depends on the data, so it counts evaluations and their rate rather than a percentage."""
 
     def __enter__(self):
+        # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
         from tqdm import tqdm
 
         self.bar = tqdm(desc="mrseat identify: fitting", unit=" evaluations", leave=False,
@@ -137,6 +141,7 @@ class _progress:
 
 
 def run(a) -> int:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from .. import identify as idf
 
     _one_line_warnings()
@@ -175,6 +180,7 @@ def _run(a, idf) -> int:
 
 
 def run_driven(a) -> int:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from .. import identify as idf
 
     if len(a.data) != 1:
@@ -222,6 +228,7 @@ def run_driven(a) -> int:
 
 def run_evaluate(a) -> int:
     """``mrseat identify evaluate PRESET [PRESET ...] DATA.csv``: score presets on a record, no fit."""
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from .. import identify as idf
     from ..outputs import Staged
 

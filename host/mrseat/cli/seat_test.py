@@ -43,6 +43,7 @@ def add_parser(sub) -> None:
 
 
 def _freqs(text: str | None) -> tuple[float, ...] | None:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..seat_test import SeatTestError
 
     if text is None:
@@ -54,6 +55,7 @@ def _freqs(text: str | None) -> tuple[float, ...] | None:
 
 
 def run(a) -> int:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..bouc_wen import BoucWenParams
     from ..controllers import make
     from ..outputs import Staged
@@ -75,6 +77,7 @@ def run(a) -> int:
           f"out {a.out}/", flush=True)
     bar = None
     if not a.no_progress and sys.stderr.isatty():
+        # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
         from tqdm import tqdm
 
         bar = tqdm(total=steps(spec), desc="seat test", unit="step")

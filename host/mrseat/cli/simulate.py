@@ -14,6 +14,7 @@ DEFAULT_CONTROLLERS = "skyhook,adrc-tuned,fw-adrc"
 
 def add_scenario_options(p: argparse.ArgumentParser) -> None:
     """Options that define a Scenario (shared with other subcommands); unset ones come from the preset."""
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..scenario import IDEAL_CHOICES, PRESETS
 
     g = p.add_argument_group("scenario (defaults: the preset's; mrseat.scenario)")
@@ -66,6 +67,7 @@ def scenario_overrides(a) -> dict:
 
 def scenario_from_args(a):
     """One validated Scenario from the command line (the commands that run one case: hil, firmware)."""
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..study import build
 
     st = build({}, "command line", overrides=scenario_overrides(a), controllers=["passive"], references=False)
@@ -102,6 +104,7 @@ def add_parser(sub) -> None:
 
 
 def parse_controllers(text: str) -> list[str]:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..study import StudyError
 
     names = [n.strip() for n in text.split(",") if n.strip()]
@@ -112,6 +115,7 @@ def parse_controllers(text: str) -> list[str]:
 
 def prepare_out(folder: Path) -> Path:
     """Create the output folder up front, so a long run never ends unable to write."""
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..outputs import Staged
 
     Staged(folder).abort()
@@ -123,6 +127,7 @@ def write_outputs(root: Path, cases: list[dict], source: dict | None, command: l
     """What a run leaves, written under ``root`` (a :class:`mrseat.outputs.Staged` folder): results.json,
     summary.csv, table text is the caller's; per case the time series (``csv_rate`` [Hz]), the
     transmissibility and the plots. Returns the names written."""
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from .. import report
 
     report.write_json(root / "results.json", cases, source, command)
@@ -152,6 +157,7 @@ def run_study(study, out: Path, jobs: int, csv_rate: float, plots: bool, progres
     """Run every case of ``study``, print the tables, write results.json, summary.csv, table.txt, time
     series and plots, staged and moved into ``out`` at the end (:mod:`mrseat.outputs`). Ctrl-C keeps the
     cases finished so far (written, marked partial, and :class:`Interrupted` raised). Returns the cases."""
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from .. import report
     from ..errors import Interrupted
     from ..outputs import Staged
@@ -187,6 +193,7 @@ def run_study(study, out: Path, jobs: int, csv_rate: float, plots: bool, progres
 
 
 def run(a) -> int:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..controllers import names as controller_names
     from ..study import build, load
 

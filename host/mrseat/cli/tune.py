@@ -10,6 +10,7 @@ from .options import JOBS, SEED, count, real
 
 
 def add_parser(sub) -> None:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from .simulate import add_scenario_options
 
     p = sub.add_parser("tune", help="tune a law's parameters on a study (Optuna on Dask)",
@@ -40,6 +41,7 @@ def add_parser(sub) -> None:
 
 
 def run(a) -> int:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..study import build, load
     from .simulate import prepare_out, scenario_overrides
 
@@ -48,6 +50,7 @@ def run(a) -> int:
         import optuna  # noqa: F401
     except ImportError:
         raise InputError("mrseat tune needs Optuna and Dask: pip install 'mrseat[tune]'") from None
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..tune import SPACES, TuneError, tune
 
     if a.law not in SPACES:
@@ -59,6 +62,7 @@ def run(a) -> int:
     dur = None if a.tune_duration == 0 else a.tune_duration
     bar = None
     if not a.no_progress and sys.stderr.isatty():
+        # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
         from tqdm import tqdm
 
         bar = tqdm(total=a.trials, desc=f"tuning {a.law}", unit="trial")

@@ -60,6 +60,7 @@ from ..errors import InputError
 from .base import Command, ControlContext, Controller
 from .chain import ActiveSkyhook, OnOffSkyhook, Passive, SemiActiveChain
 from .comfort import DEFAULT_PLAY, ComfortLaw, lqg_law, skyhook_gains
+from .firmware import FirmwareController
 from .inverse import INVERSES
 from .laws import ADRC_PRESETS, ADRCLaw, GroundhookLaw, PIDLaw, SkyhookLaw
 from .optimal import ClippedOptimal
@@ -135,9 +136,12 @@ class ControllerSpec:
 
     Attributes
     ----------
-    name : str  the row's name in reports
-    law : str  a controller name (:func:`names`), e.g. ``skyhook`` or ``skyhook-exact``
-    params : dict  parameter overrides (:func:`law_parameters`), plus ``inverse`` and ``sensing``
+    name : str
+        the row's name in reports
+    law : str
+        a controller name (:func:`names`), e.g. ``skyhook`` or ``skyhook-exact``
+    params : dict
+        parameter overrides (:func:`law_parameters`), plus ``inverse`` and ``sensing``
         for the semi-active chains and ``current`` for ``passive``
     """
 
@@ -233,8 +237,6 @@ def build(spec: ControllerSpec, sensing: str = "measured", current_max: float = 
             raise UnknownControllerError(f"{name}: current must be in [0, {current_max:g}] A")
         return Passive(i, name=name)
     if law in FW_CONTROLLERS:
-        from .firmware import FirmwareController
-
         if params and law not in _FW_TWINS:
             raise UnknownControllerError(f"controller {name!r}: {law} takes no parameters (the comfort laws "
                                          f"{', '.join(_FW_TWINS)} do)")

@@ -34,12 +34,17 @@ class Command:
 
     Attributes
     ----------
-    current : float  commanded coil current [A]
-    force : float or None  if set, the force [N] to apply exactly (an ideal active
+    current : float
+        commanded coil current [A]
+    force : float or None
+        if set, the force [N] to apply exactly (an ideal active
         actuator: the active bounds); the current is then recorded only
-    demand : float  the force law's demanded damper force [N] (nan if none)
-    desired : float  the force after the semi-active limiter [N] (nan if none)
-    direct : bool  the current reaches the fluid at once, without the driver's lag
+    demand : float
+        the force law's demanded damper force [N] (nan if none)
+    desired : float
+        the force after the semi-active limiter [N] (nan if none)
+    direct : bool
+        the current reaches the fluid at once, without the driver's lag
         (the exact inverse's ideal driver)
     """
 
@@ -56,10 +61,14 @@ class ControlContext:
 
     Attributes
     ----------
-    dt : float  control period [s]
-    damper : BoucWenParams  the damper model the controller is designed with
-    seat : SeatParams  nominal seat parameters
-    frames : bool  sensors and commands pass through the HIL's CAN frame scaling
+    dt : float
+        control period [s]
+    damper : BoucWenParams
+        the damper model the controller is designed with
+    seat : SeatParams
+        nominal seat parameters
+    frames : bool
+        sensors and commands pass through the HIL's CAN frame scaling
         (host/mrseat/data/mrseat.dbc), so an offline run matches the HIL bit for bit; the
         plausibility-only readings (FORCE frame) then come at the monitor rate
         (:data:`mrseat.frames.MONITOR_RATE`), not every period

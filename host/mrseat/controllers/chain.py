@@ -26,8 +26,10 @@ class SemiActiveChain(Controller):
     name : str
     law : a force law (``reset(ctx)``, ``demand(s)``, ``commit(f)``, ``describe()``)
     inverse : {"analytic", "exact", "anfis"}
-    lag_comp : bool  put the current through the driver lag's inverse (the context's damper tau)
-    play : float  play of the deflection before the hysteresis observer [m]
+    lag_comp : bool
+        put the current through the driver lag's inverse (the context's damper tau)
+    play : float
+        play of the deflection before the hysteresis observer [m]
     """
 
     def __init__(self, name: str, law, inverse: str = "analytic", lag_comp: bool = False, play: float = 0.0):
@@ -44,6 +46,9 @@ class SemiActiveChain(Controller):
         self.inverse_factory = None
 
     def reset(self, ctx: ControlContext) -> None:
+        """Clear the state for a run with control period ``ctx.dt`` [s] (the context's damper and seat).
+        Builds the hysteresis observer, the limiter and the inverse on the context's damper model.
+        """
         self.law.reset(ctx)
         self.obs = HysteresisObserver(ctx.damper)
         self.limiter = SemiActiveLimiter(ctx.damper)
@@ -55,6 +60,9 @@ class SemiActiveChain(Controller):
         self.wants_force = getattr(self.law, "needs_model_force", False)
 
     def step(self, s) -> Command:
+        """One control period: sensor sample ``s`` -> :class:`Command` (the current [A], with the law's demand and
+        the limited force [N] for the report).
+        """
         if self.truth:  # the exact inverse: the limiter clips to the damper's true envelope
             z_hat = s.hyst_z
             f_dem = self.law.demand(s)
@@ -74,6 +82,7 @@ class SemiActiveChain(Controller):
         return cmd
 
     def describe(self):
+        """The chain's structure and the law's parameters for the report (JSON-serialisable)."""
         d = {"structure": "law -> semi-active limiter -> inverse" + (" -> driver-lag inverse" if self.lag_comp else ""),
              "inverse": self.inverse_name, "law": type(self.law).__name__}
         if self.lag_comp or self.play_width:
@@ -90,13 +99,16 @@ class Passive(Controller):
         self.name = name or f"passive-{current:g}A"
 
     def reset(self, ctx):
+        """Check the current against the context's damper (``current_max`` [A])."""
         if not 0.0 <= self.current <= ctx.damper.current_max:
             raise InputError(f"passive current {self.current} A outside [0, {ctx.damper.current_max}] A")
 
     def step(self, s) -> Command:
+        """The constant current [A], whatever the sample."""
         return Command(self.current)
 
     def describe(self):
+        """The law's parameters for the report (JSON-serialisable)."""
         return {"current": self.current}
 
 
@@ -108,14 +120,17 @@ class OnOffSkyhook(Controller):
         self.est = AbsoluteMotion(f_corner, sensing)
 
     def reset(self, ctx):
+        """Clear the state for a run with control period ``ctx.dt`` [s] (the context's damper and seat)."""
         self.est.reset(ctx.dt)
         self.imax = ctx.damper.current_max
 
     def step(self, s) -> Command:
+        """I_max [A] when the estimated absolute seat velocity and the deflection rate have the same sign, else 0."""
         _, vs = self.est.update(s)
         return Command(self.imax if vs * s.v_rel > 0.0 else 0.0)
 
     def describe(self):
+        """The law's parameters for the report (JSON-serialisable)."""
         return {"sensing": self.est.sensing}
 
 
@@ -132,12 +147,15 @@ class ActiveSkyhook(Controller):
         self.est = AbsoluteMotion(f_corner, sensing)
 
     def reset(self, ctx):
+        """Clear the state for a run with control period ``ctx.dt`` [s] (the context's damper and seat)."""
         self.est.reset(ctx.dt)
 
     def step(self, s) -> Command:
+        """The force [N] c_sky vs, applied by an ideal actuator (no current, no limits)."""
         _, vs = self.est.update(s)
         f = self.c_sky * vs
         return Command(0.0, force=f, demand=f, desired=f)
 
     def describe(self):
+        """The law's parameters for the report (JSON-serialisable)."""
         return {"c_sky": self.c_sky, "sensing": self.est.sensing}

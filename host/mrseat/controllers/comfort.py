@@ -58,9 +58,12 @@ class DriverLagInverse:
 
     Parameters
     ----------
-    tau : float  driver time constant [s]; 0 makes it a pass-through
-    dt : float  control period [s]
-    i_max : float  largest current [A]
+    tau : float
+        driver time constant [s]; 0 makes it a pass-through
+    dt : float
+        control period [s]
+    i_max : float
+        largest current [A]
     """
 
     def __init__(self, tau: float, dt: float, i_max: float):
@@ -138,6 +141,7 @@ class ComfortLaw:
         self._describe = describe
 
     def reset(self, ctx):
+        """Clear the state for a run with control period ``ctx.dt`` [s] (the context's damper and seat)."""
         st = ctx.seat
         self.ms, self.ks, self.k1, self.c1 = st.ms, st.ks, st.k1, st.c1
         self.eq = math.exp(-self.k1 / self.c1 * ctx.dt)
@@ -146,6 +150,9 @@ class ComfortLaw:
         self.model_force = 0.0
 
     def demand(self, s) -> float:
+        """The force demand [N] for sensor sample ``s``: the linear law on the measured signals and the Wk filter's
+        state (the gains of :func:`lqg_gains` or :func:`skyhook_gains`).
+        """
         g = self.gains
         b = self.ms * s.a_seat + self.ks * s.x_rel + self.model_force
         # b = k1 q + c1 q', b held over the period: q exactly discretised
@@ -156,9 +163,11 @@ class ComfortLaw:
                  + g["g_a0"] * s.a_floor)
 
     def commit(self, f_applied: float) -> None:
+        """After the limiter: the force the damper is asked for, ``f_applied`` [N]; updates the law's state."""
         pass
 
     def describe(self):
+        """The law's parameters for the report (JSON-serialisable)."""
         return {**self._describe, **{k: round(v, 9) for k, v in self.gains.items()}, "sensing": self.est.sensing}
 
 

@@ -45,7 +45,8 @@ class AbsoluteMotion:
 
     Parameters
     ----------
-    f_corner : float  corner frequency [Hz]
+    f_corner : float
+        corner frequency [Hz]
     sensing : {"measured", "ideal"}
     """
 
@@ -61,6 +62,7 @@ class AbsoluteMotion:
         self.v0 = 0.0
 
     def reset(self, dt: float):
+        """Clear the estimates for a run with period ``dt`` [s]."""
         wb = 2 * math.pi * self.f_corner
         self._e = math.exp(-wb * dt)
         self._g = (1.0 - self._e) / wb
@@ -94,10 +96,12 @@ class HysteresisObserver:
         self._x = None
 
     def reset(self):
+        """z to 0; the next sample only sets the previous deflection."""
         self.z = 0.0
         self._x = None
 
     def update(self, x_rel_m: float) -> float:
+        """Advance over the change of the deflection to ``x_rel_m`` [m]; returns z [mm]."""
         x_mm = 1000.0 * x_rel_m
         if self._x is not None:
             p = self.p

@@ -31,6 +31,8 @@ from ..firmware import Controller as FwController
 from ..firmware import Ecu
 from ..frames import frame_values, monitor_every
 from .base import Command, ControlContext, Controller
+from .comfort import lqg_gains, skyhook_gains
+from .laws import ADRC_PRESETS
 
 FW_NAMES = {  # name: (firmware law, ADRC preset or the float law it twins, inverse)
     "fw-adrc": ("adrc", "tuned", "analytic"),
@@ -75,7 +77,7 @@ class FirmwareController(Controller):
 
     def law_params(self) -> dict:
         """The parameters of the float law a comfort firmware law twins (defaults: its shipped preset)."""
-        from . import law_parameters
+        from . import law_parameters  # inside: mrseat.controllers imports this module (a cycle at import time)
 
         p = {k: v for k, v in law_parameters(FW_TWINS[self.fw_name]).items()
              if k not in ("sensing", "inverse", "preset")}
@@ -83,9 +85,9 @@ class FirmwareController(Controller):
         return p
 
     def config(self, ctx: ControlContext) -> dict:
-        from .comfort import lqg_gains, skyhook_gains
-        from .laws import ADRC_PRESETS
-
+        """The C controller's configuration (:func:`mrseat.coefdesign.controller_config`) for this law and preset on
+        the context's damper, seat and period.
+        """
         if self.fw_name not in FW_TWINS:
             adrc = ADRC_PRESETS[self.preset] if self.law == "adrc" else None
             return coefdesign.controller_config(self.law, ctx.damper, ctx.dt, adrc=adrc, inverse=self.inverse,
@@ -108,13 +110,11 @@ class FirmwareController(Controller):
                                             **extra, **self.supervisor)
 
     def reset(self, ctx: ControlContext) -> None:
-
         self._cfg = self.config(ctx)
         self._dt = ctx.dt
         self.frames = ctx.frames
         self._k = 0
         if self.frames:
-
             self._ecu = self.ecu()
             self._driver = DamperDriver()
             self._mon_every = monitor_every(1.0 / ctx.dt)

@@ -20,12 +20,21 @@ exact inverse clips to the envelope the damper really has.
 """
 from __future__ import annotations
 
+from importlib import resources
+
+import numpy as np
+
+from ..anfis.model import load
 from ..bouc_wen import BoucWenParams
 from ..plant import current_for_force
 from .base import Command
 
 
 class AnalyticInverse:
+    """The inverse of the damper model (:func:`mrseat.plant.current_for_force`) at the measured deflection and
+    rate and the observed hysteresis state: the current [A] for a desired force [N].
+    """
+
     name = "analytic"
     uses_truth = False
 
@@ -33,11 +42,16 @@ class AnalyticInverse:
         self.p = damper
 
     def command(self, f_desired: float, s, z_hat: float) -> Command:
+        """The current for ``f_desired`` [N] at sample ``s`` (x_rel [m], v_rel [m/s]) and ``z_hat`` [mm]."""
         i = current_for_force(self.p, f_desired, 1000.0 * s.x_rel, 1000.0 * s.v_rel, z_hat)
         return Command(i)
 
 
 class ExactInverse:
+    """The oracle inverse: the current [A] the damper needs now, from the plant's true state, with no driver lag
+    (the ``*-exact`` rows; it never delivers net power, DOMAIN.md section 4).
+    """
+
     name = "exact"
     uses_truth = True
 
@@ -46,6 +60,7 @@ class ExactInverse:
 
     def command(self, f_desired: float, s, z_hat: float) -> Command:
         # the current the damper needs now, from the true state (an oracle), with no driver lag
+        """The current for ``f_desired`` [N] at the true state of sample ``s``, reaching the fluid at once."""
         i = current_for_force(self.p, f_desired, 1000.0 * (s.zs - s.z0), 1000.0 * (s.vs - s.v0), s.hyst_z)
         return Command(i, direct=True)
 
@@ -61,10 +76,6 @@ class AnfisInverse:
     uses_truth = False
 
     def __init__(self, damper: BoucWenParams, model=None):
-        from importlib import resources
-
-        from ..anfis.model import load
-
         self.p = damper
         if model is None:
             model = resources.files("mrseat") / "data" / "anfis_paper.npz"
@@ -73,8 +84,9 @@ class AnfisInverse:
         self._prev = None
 
     def command(self, f_desired: float, s, z_hat: float) -> Command:
-        import numpy as np
-
+        """The current [A] the paper's network gives for ``f_desired`` [N] at sample ``s`` (with v and f of the
+        previous period as its inputs).
+        """
         if self._prev is None:
             self._prev = (s.v_rel, f_desired)
         v_prev, f_prev = self._prev
@@ -85,7 +97,7 @@ class AnfisInverse:
 
 
 def _loop_inverse(damper):
-    from ..anfis.inverse import LoopInverse
+    from ..anfis.inverse import LoopInverse  # inside: mrseat.anfis.inverse imports mrseat.controllers (a cycle)
 
     return LoopInverse(damper)
 

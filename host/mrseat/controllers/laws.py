@@ -44,13 +44,16 @@ class SkyhookLaw(_AbsLaw):
         self.c_sky = c_sky
 
     def reset(self, ctx):
+        """Clear the state for a run with control period ``ctx.dt`` [s] (the context's damper and seat)."""
         self._reset_est(ctx)
 
     def demand(self, s) -> float:
+        """The force demand [N] for sensor sample ``s``: c_sky times the estimated absolute seat velocity."""
         _, vs = self.est.update(s)
         return self.c_sky * vs
 
     def describe(self):
+        """The law's parameters for the report (JSON-serialisable)."""
         return {"c_sky": self.c_sky, "sensing": self.est.sensing}
 
 
@@ -69,14 +72,17 @@ class GroundhookLaw(_AbsLaw):
         self.c_sky, self.c_gnd, self.a = c_sky, c_gnd, a
 
     def reset(self, ctx):
+        """Clear the state for a run with control period ``ctx.dt`` [s] (the context's damper and seat)."""
         self._reset_est(ctx)
 
     def demand(self, s) -> float:
+        """The force demand [N] for sensor sample ``s``: a c_sky vs - (1 - a) c_gnd v0."""
         _, vs = self.est.update(s)
         v0 = vs - s.v_rel
         return self.a * self.c_sky * vs - (1.0 - self.a) * self.c_gnd * v0
 
     def describe(self):
+        """The law's parameters for the report (JSON-serialisable)."""
         return {"c_sky": self.c_sky, "c_gnd": self.c_gnd, "a": self.a, "sensing": self.est.sensing}
 
 
@@ -95,6 +101,7 @@ class PIDLaw(_AbsLaw):
         self.f_d, self.t_t, self.u_max = f_d, t_t, u_max
 
     def reset(self, ctx):
+        """Clear the state for a run with control period ``ctx.dt`` [s] (the context's damper and seat)."""
         self._reset_est(ctx)
         self._i = 0.0
         self._y = None
@@ -104,6 +111,7 @@ class PIDLaw(_AbsLaw):
         self._ad = math.exp(-2 * math.pi * self.f_d * ctx.dt)
 
     def demand(self, s) -> float:
+        """The force demand [N] for sensor sample ``s``: PID on the estimated absolute seat position [m]."""
         y, _ = self.est.update(s)
         if self._y is None:
             self._y = y
@@ -117,10 +125,12 @@ class PIDLaw(_AbsLaw):
         return -1000.0 * u
 
     def commit(self, f_applied: float) -> None:
+        """After the limiter: the force the damper is asked for, ``f_applied`` [N]; updates the law's state."""
         u_lim = -f_applied / 1000.0
         self._i += self.dt * (self.ki * self._e + (u_lim - self._u) / self.t_t)
 
     def describe(self):
+        """The law's parameters for the report (JSON-serialisable)."""
         return {"kp": self.kp, "ki": self.ki, "kd": self.kd, "f_d": self.f_d, "t_t": self.t_t,
                 "sensing": self.est.sensing}
 
@@ -149,13 +159,20 @@ class ADRCLaw(_AbsLaw):
 
     Parameters
     ----------
-    b0 : float  nominal input gain [(m/s^2)/kN]
-    w0 : float  observer bandwidth [rad/s]
-    wc : float  controller bandwidth [rad/s] (position regulation; unused with c_ref)
-    zeta : float  closed-loop damping ratio
-    u_max : float  control magnitude limit [kN]
-    c_ref : float or None  the skyhook reference's damping [N s/m] (None: the paper's position regulation)
-    gamma : float  share of the estimated disturbance cancelled with c_ref [-]
+    b0 : float
+        nominal input gain [(m/s^2)/kN]
+    w0 : float
+        observer bandwidth [rad/s]
+    wc : float
+        controller bandwidth [rad/s] (position regulation; unused with c_ref)
+    zeta : float
+        closed-loop damping ratio
+    u_max : float
+        control magnitude limit [kN]
+    c_ref : float or None
+        the skyhook reference's damping [N s/m] (None: the paper's position regulation)
+    gamma : float
+        share of the estimated disturbance cancelled with c_ref [-]
     """
 
     def __init__(self, b0: float = 125.0, w0: float = 8.5, wc: float = 42.5, zeta: float = 1.0,
@@ -169,6 +186,7 @@ class ADRCLaw(_AbsLaw):
         self.c_ref, self.gamma = c_ref, float(gamma)
 
     def reset(self, ctx):
+        """Clear the state for a run with control period ``ctx.dt`` [s] (the context's damper and seat)."""
         self._reset_est(ctx)
         T = ctx.dt
         beta = math.exp(-self.w0 * T)
@@ -188,6 +206,9 @@ class ADRCLaw(_AbsLaw):
         self.u = 0.0
 
     def demand(self, s) -> float:
+        """The force demand [N] for sensor sample ``s``: the extended state observer's correction, then the PD law
+        on its states (or the skyhook reference model's target).
+        """
         y, _ = self.est.update(s)
         if self.xi is None:
             self.xi = [y, 0.0, 0.0]
@@ -203,6 +224,7 @@ class ADRCLaw(_AbsLaw):
         return -1000.0 * self.u
 
     def commit(self, f_applied: float) -> None:
+        """After the limiter: the observer's prediction with the force the damper is asked for, ``f_applied`` [N]."""
         U = self.bT2 * (-f_applied / 1000.0)
         x1, x2, x3 = self.xi
         self.xi = [x1 + x2 + 0.5 * x3 + 0.5 * U, x2 + x3 + U, x3]
@@ -213,6 +235,7 @@ class ADRCLaw(_AbsLaw):
         return self.xi[2] / (self.dt * self.dt) if self.xi else 0.0
 
     def describe(self):
+        """The law's parameters for the report (JSON-serialisable)."""
         d = {"b0": self.b0, "w0": self.w0, "wc": self.wc, "zeta": self.zeta, "u_max": self.u_max,
              "sensing": self.est.sensing}
         if self.c_ref is not None:

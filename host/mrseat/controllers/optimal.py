@@ -95,6 +95,7 @@ def floor_model(z0, fs: float) -> tuple[float, float]:
     Used by the bounds' optional floor model: the floor velocity as the output of
     ``v0'' + 2 zeta w v0' + w^2 v0 = u`` (white u), so the LQR knows where the floor's energy lies.
     """
+    # scipy on first use: about 0.3 s to import, which most callers of this module never need
     from scipy.signal import welch
 
     v = np.diff(np.asarray(z0, dtype=float)) * fs
@@ -166,11 +167,16 @@ class ClippedOptimal(Controller):
 
     Parameters
     ----------
-    r : float  force weight [1/N^2, relative to (m/s^2)^2 of a_w]
-    q_travel : float  travel weight [1/m^2, relative to (m/s^2)^2 of a_w]
-    floor_hz, floor_zeta : float  the resonant floor model (:func:`floor_model`); 0 Hz: a white floor velocity
-    weighting : {"wk", "none"}  the cost on the Wk-weighted or the unweighted operator acceleration
-    clip : bool  True: clipped to the damper and put in by the exact inverse; False: an ideal force actuator
+    r : float
+        force weight [1/N^2, relative to (m/s^2)^2 of a_w]
+    q_travel : float
+        travel weight [1/m^2, relative to (m/s^2)^2 of a_w]
+    floor_hz, floor_zeta : float
+        the resonant floor model (:func:`floor_model`); 0 Hz: a white floor velocity
+    weighting : {"wk", "none"}
+        the cost on the Wk-weighted or the unweighted operator acceleration
+    clip : bool
+        True: clipped to the damper and put in by the exact inverse; False: an ideal force actuator
     """
 
     def __init__(self, name: str = "bound", r: float = 1e-6, q_travel: float = 100.0, floor_hz: float = 0.0,
@@ -181,6 +187,7 @@ class ClippedOptimal(Controller):
         self.weighting = "wk" if weighting in ("wk", 1, 1.0) else "none" if weighting in ("none", 0, 0.0) else weighting
 
     def reset(self, ctx: ControlContext) -> None:
+        """Compute the LQR gain on the context's seat model and clear the filters' states."""
         K = lqr_gain(ctx.seat, self.r, self.q_travel, self.floor_hz, self.floor_zeta, self.weighting)
         self._nw = 8 if self.weighting == "wk" else 0
         self.K = K.tolist()
@@ -223,6 +230,9 @@ class ClippedOptimal(Controller):
         return y
 
     def step(self, s) -> Command:
+        """One period on the true state: the LQR force [N], clipped to the damper's envelope and inverted exactly
+        (``bound``), or applied by an ideal actuator (``bound-active``).
+        """
         K = self.K
         q1, qs = s.z1 - s.z0, s.zs - s.z0
         f = -(K[0] * q1 + K[1] * qs + K[2] * s.v1 + K[3] * s.vs) - self._wk_term(s.a1)
@@ -238,6 +248,7 @@ class ClippedOptimal(Controller):
         return Command(i, demand=f, desired=f_des, direct=True)
 
     def describe(self):
+        """The law's parameters for the report (JSON-serialisable)."""
         return {"structure": f"LQR on the seat model, cost on the {'Wk-weighted' if self.weighting == 'wk' else 'unweighted'}"
                              " operator acceleration, true state" +
                 (", clipped to the damper, exact inverse" if self.clip else ", ideal force actuator"),
