@@ -21,10 +21,11 @@ import sys
 from pathlib import Path
 
 from mrseat import e2e, frames
+from mrseat import fixedpoint as fx
 from mrseat.coefdesign import ACC_FRAC, CUR_FRAC, FORCE_FRAC, POS_FRAC, VEL_FRAC, coef
 from mrseat.tools.generated import generator_main
 
-GENERATOR_VERSION = 6
+GENERATOR_VERSION = 7
 
 #: the firmware Q format (fraction bits) of each physical signal; None: plain integer
 Q_FORMATS = {
@@ -52,7 +53,6 @@ def conversions(db) -> dict:
 def _to_q_body(raw_lo: int, raw_hi: int, c) -> str:
     """The C body of ``int32_t f(int32_t raw)`` equal to mrs_mul_coef(raw, c) on [raw_lo, raw_hi], checked
     here on every value of the range; saturating mrs_mul_coef where the range could reach saturation."""
-    from mrseat import fixedpoint as fx
 
     want = [fx.mul_shift_s32(r, c.m, c.sh) for r in range(raw_lo, raw_hi + 1)]
     if any(w in (fx.INT32_MIN, fx.INT32_MAX) for w in want):
@@ -100,6 +100,7 @@ def _pack_lines(start: int, length: int, val: str) -> list[str]:
 
 
 def render(path: Path | None = None) -> dict[str, str]:
+    # cantools only to render the DBC (a generator's check, not needed at run time)
     import cantools
 
     path = path or dbc_path()
@@ -112,7 +113,9 @@ def render(path: Path | None = None) -> dict[str, str]:
     hdr = [banner % "mrs_frames.h", "#ifndef MRS_FRAMES_H", "#define MRS_FRAMES_H", "",
            "#include <stdint.h>", "", '#include "mrs/fixed.h"', "",
            f"#define MRS_FRAMES_DBC_HASH \"{h}\"", ""]
-    src = [banner % "mrs_frames.c", '#include "mrs_frames.h"', "",
+    src = [banner % "mrs_frames.c", '#include "mrs_frames.h"', "", '#include "mrs/compiler.h"', "",
+           "/* pack and unpack are inlined into the ECU's frame handling on target (one translation unit): the",
+           " * fields nobody reads (the E2E header the receiver checks itself) and the struct between them go */", "",
            "static int32_t sign_extend(uint32_t v, uint32_t len)",
            "{", "    const uint32_t m = 1u << (len - 1u);",
            "    return (int32_t)(v ^ m) - (int32_t)m;", "}", ""]
@@ -151,7 +154,7 @@ def render(path: Path | None = None) -> dict[str, str]:
                 hdr.append("    " + _to_q_body(f_lo, f_hi, to_q))
                 hdr.append("}")
         hdr.append("")
-        src.append(f"void mrs_frame_{low}_pack(uint8_t dst[8], const mrs_frame_{low}_t *src)")
+        src.append(f"MRS_ALWAYS_INLINE void mrs_frame_{low}_pack(uint8_t dst[8], const mrs_frame_{low}_t *src)")
         src.append("{")
         src.append("    for (uint32_t k = 0u; k < 8u; k++) {")
         src.append("        dst[k] = 0u;")
@@ -161,7 +164,7 @@ def render(path: Path | None = None) -> dict[str, str]:
             src += _pack_lines(s.start, s.length, f"(uint32_t)src->{s.name.lower()}")
         src.append("}")
         src.append("")
-        src.append(f"void mrs_frame_{low}_unpack(mrs_frame_{low}_t *dst, const uint8_t src[8])")
+        src.append(f"MRS_ALWAYS_INLINE void mrs_frame_{low}_unpack(mrs_frame_{low}_t *dst, const uint8_t src[8])")
         src.append("{")
         for s in msg.signals:
             g = _get_expr(s.start, s.length)

@@ -7,6 +7,7 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "mrs/assert.h"
 #include "mrs/fixed.h"
 #include "mrs_frames.h"
 
@@ -53,40 +54,41 @@ static mrs_rx_status_t form(const mrs_can_frame_t *f)
     return st;
 }
 
-mrs_rx_status_t mrs_canio_rx_frame(mrs_canio_t *io, const mrs_can_frame_t *f)
+/* A frame of the wrong form (remote, extended, unknown identifier, wrong DLC): counted; on one of the ECU's
+ * identifiers, an error of that stream for its state machine. */
+static mrs_rx_status_t rx_malformed(mrs_canio_t *io, const mrs_can_frame_t *f)
 {
     const uint32_t id = f->id & ~MRS_CAN_RTR_FLAG; /* a remote frame on an 11-bit identifier still names it */
     const bool sensor = id == MRS_FRAME_SENSOR_ID;
-    const bool force = id == MRS_FRAME_FORCE_ID;
-    io->fresh_force = false;
     const mrs_rx_status_t bad = form(f);
-    if (bad != 0u) {
-        count_form_error(io);
-        if (sensor || force) { /* remote or short: a broken frame of that stream */
-            mrs_e2e_sm_t *sm = sensor ? &io->sm_sensor : &io->sm_force;
-            (void)mrs_e2e_sm_check(sm, &io->cfg->sm, mrs_e2e_sm_class(MRS_E2E_WRONG_CRC, true));
-            if (sensor) {
-                io->seen_sensor = true;
-                io->st_sensor = bad;
-            } else {
-                io->st_force = bad;
-            }
+    MRS_ASSERT(bad != 0u); /* the well-formed frames took the paths of mrs_canio_rx_frame */
+    count_form_error(io);
+    if (sensor || (id == MRS_FRAME_FORCE_ID)) { /* remote or short: a broken frame of that stream */
+        mrs_e2e_sm_t *sm = sensor ? &io->sm_sensor : &io->sm_force;
+        (void)mrs_e2e_sm_check(sm, &io->cfg->sm, mrs_e2e_sm_class(MRS_E2E_WRONG_CRC, true));
+        if (sensor) {
+            io->seen_sensor = true;
+            io->st_sensor = bad;
+        } else {
+            io->st_force = bad;
         }
-        return bad;
     }
-    mrs_e2e_status_t st;
-    if (sensor) {
-        io->seen_sensor = true;
-        st = mrs_e2e_p01_check_seeded(&io->rx_sensor, &io->cfg->rx, f->data, 8u, MRS_FRAME_SENSOR_E2E_SEED, true);
-        io->st_sensor = (mrs_rx_status_t)st;
-        const bool valid = mrs_e2e_sm_check(&io->sm_sensor, &io->cfg->sm, mrs_e2e_sm_class(st, false)) ==
-                           MRS_E2E_SM_VALID;
-        if (mrs_e2e_usable(st)) {
-            io->valid_sensor = true;
-        }
-        if (mrs_e2e_usable(st) && valid) {
+    return bad;
+}
+
+static mrs_rx_status_t rx_sensor(mrs_canio_t *io, const uint8_t data[8])
+{
+    io->seen_sensor = true;
+    const mrs_e2e_status_t st =
+        mrs_e2e_p01_check_seeded(&io->rx_sensor, &io->cfg->rx, data, 8u, MRS_FRAME_SENSOR_E2E_SEED, true);
+    io->st_sensor = (mrs_rx_status_t)st;
+    const bool valid = mrs_e2e_sm_check(&io->sm_sensor, &io->cfg->sm, mrs_e2e_sm_class(st, false)) ==
+                       MRS_E2E_SM_VALID;
+    if (mrs_e2e_usable(st)) {
+        io->valid_sensor = true;
+        if (valid) {
             mrs_frame_sensor_t fs;
-            mrs_frame_sensor_unpack(&fs, f->data);
+            mrs_frame_sensor_unpack(&fs, data);
             io->last.x_rel = mrs_frame_sensor_x_rel_to_q(fs.x_rel);
             io->last.v_rel = mrs_frame_sensor_v_rel_to_q(fs.v_rel);
             io->last.a_floor = mrs_frame_sensor_a_floor_to_q(fs.a_floor);
@@ -94,23 +96,44 @@ mrs_rx_status_t mrs_canio_rx_frame(mrs_canio_t *io, const mrs_can_frame_t *f)
             io->fresh_sensor = true;
             io->have_sensor = true;
         }
-    } else {
-        st = mrs_e2e_p01_check_seeded(&io->rx_force, &io->cfg->rx, f->data, 8u, MRS_FRAME_FORCE_E2E_SEED, true);
-        io->st_force = (mrs_rx_status_t)st;
-        const bool valid = mrs_e2e_sm_check(&io->sm_force, &io->cfg->sm, mrs_e2e_sm_class(st, false)) ==
-                           MRS_E2E_SM_VALID;
-        if (!mrs_e2e_usable(st)) {
-            (void)mrs_e2e_rx_no_data(&io->rx_force); /* a FORCE frame lost: the next may jump one more */
-        } else if (valid) {
-            mrs_frame_force_t ff;
-            mrs_frame_force_unpack(&ff, f->data);
-            io->monitor.force = mrs_frame_force_force_to_q(ff.force);
-            io->fresh_force = true;
-        } else {
-            /* valid frame, the state machine not (yet) VALID: not taken */
-        }
     }
     return (mrs_rx_status_t)st;
+}
+
+static mrs_rx_status_t rx_force(mrs_canio_t *io, const uint8_t data[8])
+{
+    const mrs_e2e_status_t st =
+        mrs_e2e_p01_check_seeded(&io->rx_force, &io->cfg->rx, data, 8u, MRS_FRAME_FORCE_E2E_SEED, true);
+    io->st_force = (mrs_rx_status_t)st;
+    const bool valid = mrs_e2e_sm_check(&io->sm_force, &io->cfg->sm, mrs_e2e_sm_class(st, false)) ==
+                       MRS_E2E_SM_VALID;
+    if (!mrs_e2e_usable(st)) {
+        (void)mrs_e2e_rx_no_data(&io->rx_force); /* a FORCE frame lost: the next may jump one more */
+    } else if (valid) {
+        mrs_frame_force_t ff;
+        mrs_frame_force_unpack(&ff, data);
+        io->monitor.force = mrs_frame_force_force_to_q(ff.force);
+        io->fresh_force = true;
+    } else {
+        /* valid frame, the state machine not (yet) VALID: not taken */
+    }
+    return (mrs_rx_status_t)st;
+}
+
+mrs_rx_status_t mrs_canio_rx_frame(mrs_canio_t *io, const mrs_can_frame_t *f)
+{
+    io->fresh_force = false;
+    /* an identifier equal to one of the ECU's has neither the extended nor the remote flag set: with DLC 8,
+     * these two tests are form() finding nothing */
+    if (f->dlc == 8u) {
+        if (f->id == MRS_FRAME_SENSOR_ID) {
+            return rx_sensor(io, f->data);
+        }
+        if (f->id == MRS_FRAME_FORCE_ID) {
+            return rx_force(io, f->data);
+        }
+    }
+    return rx_malformed(io, f);
 }
 
 const mrs_sensors_t *mrs_canio_sample_in_place(mrs_canio_t *io)

@@ -4,6 +4,8 @@
  */
 #include "mrs/comfort.h"
 
+#include "mrs/compiler.h"
+
 #define MRS_COMFORT_MANT_LIMIT ((int32_t)1 << 28)
 
 static bool mant28(int32_t m)
@@ -24,8 +26,9 @@ void mrs_comfort_reset(mrs_comfort_t *s)
     s->q = 0;
 }
 
-int32_t mrs_comfort_update(mrs_comfort_t *s, const mrs_comfort_coeffs_t *c, int32_t x, int32_t v, int32_t a_seat,
-                           int32_t a_floor, int32_t v0, int32_t f_model)
+/* inlined into the controller's sample on target: its eight arguments went through the stack (10 instructions) */
+MRS_ALWAYS_INLINE int32_t mrs_comfort_update(mrs_comfort_t *s, const mrs_comfort_coeffs_t *c, int32_t x, int32_t v,
+                                             int32_t a_seat, int32_t a_floor, int32_t v0, int32_t f_model)
 {
     /* 28-bit mantissas (mrs_comfort_coeffs_ok): |sum| < 7 2^59, no wrap */
     const int64_t pq = ((int64_t)s->q * c->q_q) + ((int64_t)a_seat * c->q_as) + ((int64_t)x * c->q_x) +

@@ -4,9 +4,12 @@
  */
 #include "mrs/damper.h"
 
+#include "mrs/compiler.h"
+
 #define MRS_QUAD_LIM ((int32_t)1 << 30)
 
-mrs_damper_quad_t mrs_damper_motion(const mrs_damper_coeffs_t *c, int32_t x, int32_t v, int32_t zeta)
+/* inlined into the controller's sample on target (5 instructions of call and return a step) */
+MRS_ALWAYS_INLINE mrs_damper_quad_t mrs_damper_motion(const mrs_damper_coeffs_t *c, int32_t x, int32_t v, int32_t zeta)
 {
     mrs_damper_quad_t q;
     q.a = mrs_mul2_coef(v, c->c0_v[2], zeta, c->alpha_z[2]);

@@ -125,6 +125,10 @@ MRS_ALWAYS_INLINE mrs_e2e_status_t mrs_e2e_p01_check_seeded(mrs_e2e_rx_t *s, con
     /* (ctr - last) mod 15: both are in 0..14 */
     const uint8_t delta = (ctr >= s->last) ? (uint8_t)(ctr - s->last)
                                            : (uint8_t)((ctr + (MRS_E2E_COUNTER_MAX + 1u)) - s->last);
+    if (delta == 1u) { /* the frame after the last: nothing lost (the common case, without the sums below) */
+        take(s, c, ctr);
+        return MRS_E2E_OK;
+    }
     if (delta == 0u) {
         return MRS_E2E_REPEATED;
     }
@@ -161,46 +165,43 @@ bool mrs_e2e_sm_cfg_ok(const mrs_e2e_sm_cfg_t *c)
 
 void mrs_e2e_sm_init(mrs_e2e_sm_t *sm)
 {
-    sm->ok_bits = 0u;
-    sm->err_bits = 0u;
-    sm->ok = 0u;
-    sm->err = 0u;
+    sm->hist = 0u;
+    sm->counts = 0u;
     sm->state = MRS_E2E_SM_NODATA;
 }
 
 MRS_ALWAYS_INLINE uint8_t mrs_e2e_sm_class(mrs_e2e_status_t st, bool form_error)
 {
-    uint8_t cls = MRS_E2E_SM_CLASS_OTHER;
-    if (form_error || (st == MRS_E2E_WRONG_CRC)) {
-        cls = MRS_E2E_SM_CLASS_ERROR;
-    } else if (mrs_e2e_usable(st)) {
-        cls = MRS_E2E_SM_CLASS_OK;
-    } else if (st == MRS_E2E_NO_NEW_DATA) {
-        cls = MRS_E2E_SM_CLASS_NONE;
-    } else {
-        /* REPEATED, WRONG_SEQUENCE, INITIAL, SYNC */
-    }
-    return cls;
+    /* the class of each check outcome, in mrs_e2e_status_t order (a form error is an error too) */
+    static const uint8_t sm_class_of[8] = {
+        MRS_E2E_SM_CLASS_OK,    /* OK */
+        MRS_E2E_SM_CLASS_OK,    /* OK_SOME_LOST */
+        MRS_E2E_SM_CLASS_OTHER, /* REPEATED */
+        MRS_E2E_SM_CLASS_OTHER, /* WRONG_SEQUENCE */
+        MRS_E2E_SM_CLASS_ERROR, /* WRONG_CRC */
+        MRS_E2E_SM_CLASS_NONE,  /* NO_NEW_DATA */
+        MRS_E2E_SM_CLASS_OTHER, /* INITIAL */
+        MRS_E2E_SM_CLASS_OTHER, /* SYNC */
+    };
+    MRS_ASSERT((uint32_t)st < 8u);
+    return form_error ? (uint8_t)MRS_E2E_SM_CLASS_ERROR : sm_class_of[(uint32_t)st & 7u];
 }
 
 MRS_ALWAYS_INLINE mrs_e2e_sm_state_t mrs_e2e_sm_check(mrs_e2e_sm_t *sm, const mrs_e2e_sm_cfg_t *c, uint8_t cls)
 {
-    /* the window as bit masks: the oldest check (bit window - 1) leaves, this one enters at bit 0 */
-    const uint32_t oldest = (uint32_t)1 << ((uint32_t)c->window - 1u);
-    const uint32_t mask = (oldest << 1) - 1u;
-    uint32_t is_ok = 0u;
-    uint32_t is_err = 0u;
-    if (cls == MRS_E2E_SM_CLASS_OK) {
-        is_ok = 1u;
-    } else if (cls == MRS_E2E_SM_CLASS_ERROR) {
-        is_err = 1u;
-    } else {
-        /* NO_DATA: neither count grows */
-    }
-    sm->ok = (uint8_t)(((uint32_t)sm->ok + is_ok) - ((((uint32_t)sm->ok_bits & oldest) != 0u) ? 1u : 0u));
-    sm->err = (uint8_t)(((uint32_t)sm->err + is_err) - ((((uint32_t)sm->err_bits & oldest) != 0u) ? 1u : 0u));
-    sm->ok_bits = (uint16_t)((((uint32_t)sm->ok_bits << 1) | is_ok) & mask);
-    sm->err_bits = (uint16_t)((((uint32_t)sm->err_bits << 1) | is_err) & mask);
+    /* the check entering the window, as lane bits: OK in the low lane, an error in the high one */
+    static const uint32_t lanes_of[4] = {0u, 1u, 0x10000u, 0u}; /* NONE, OK, ERROR, OTHER */
+    const uint32_t in = lanes_of[cls & 3u];
+    /* the check leaving it is bit window - 1 of each lane (the bits above it are never read; the shift's
+     * carry from the low lane into the high one is masked off) */
+    const uint32_t oldest = (uint32_t)c->window - 1u;
+    const uint32_t h = sm->hist;
+    const uint32_t out = (h >> oldest) & 0x00010001u;
+    sm->hist = ((h << 1) & 0xFFFEFFFEu) | in;
+    const uint32_t counts = (sm->counts + in) - out; /* a lane's count holds every bit that leaves it */
+    sm->counts = counts;
+    const uint32_t ok = counts & 0xFFFFu;
+    const uint32_t err = counts >> 16;
     switch (sm->state) {
     case MRS_E2E_SM_NODATA:
         if ((cls == MRS_E2E_SM_CLASS_OK) || (cls == MRS_E2E_SM_CLASS_OTHER)) {
@@ -208,22 +209,22 @@ MRS_ALWAYS_INLINE mrs_e2e_sm_state_t mrs_e2e_sm_check(mrs_e2e_sm_t *sm, const mr
         }
         break;
     case MRS_E2E_SM_INIT:
-        if ((sm->err <= c->max_err_init) && (sm->ok >= c->min_ok_init)) {
+        if ((err <= c->max_err_init) && (ok >= c->min_ok_init)) {
             sm->state = MRS_E2E_SM_VALID;
-        } else if (sm->err > c->max_err_init) {
+        } else if (err > c->max_err_init) {
             sm->state = MRS_E2E_SM_INVALID;
         } else {
             /* stays INIT */
         }
         break;
     case MRS_E2E_SM_VALID:
-        if ((sm->err > c->max_err_valid) || (sm->ok < c->min_ok_valid)) {
+        if ((err > c->max_err_valid) || (ok < c->min_ok_valid)) {
             sm->state = MRS_E2E_SM_INVALID;
         }
         break;
     default: /* MRS_E2E_SM_INVALID */
         MRS_ASSERT(sm->state == MRS_E2E_SM_INVALID);
-        if ((sm->err <= c->max_err_invalid) && (sm->ok >= c->min_ok_invalid)) {
+        if ((err <= c->max_err_invalid) && (ok >= c->min_ok_invalid)) {
             sm->state = MRS_E2E_SM_VALID;
         }
         break;

@@ -125,11 +125,11 @@ int main(void)
     for (int k = 0; k < 5; k++) { /* two of the three errors leave the window */
         (void)mrs_e2e_sm_check(&sm, &sc, mrs_e2e_sm_class(MRS_E2E_OK, false));
     }
-    CHECK(sm.err == 1u && sm.state == MRS_E2E_SM_VALID);
+    CHECK(mrs_e2e_sm_err(&sm) == 1u && sm.state == MRS_E2E_SM_VALID);
     for (int k = 0; k < 8; k++) { /* silence: no OK in the window */
         (void)mrs_e2e_sm_check(&sm, &sc, MRS_E2E_SM_CLASS_NONE);
     }
-    CHECK(sm.ok == 0u && sm.state == MRS_E2E_SM_INVALID);
+    CHECK(mrs_e2e_sm_ok(&sm) == 0u && sm.state == MRS_E2E_SM_INVALID);
     /* the seeded calls are the Data ID calls with the Data ID's CRC precomputed */
     const uint8_t seed = mrs_e2e_p01_seed(0x0110u);
     uint8_t a[8] = {0u, 0u, 1u, 2u, 3u, 4u, 5u, 6u};

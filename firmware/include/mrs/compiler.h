@@ -4,7 +4,10 @@
  *
  * MRS_MUST_CHECK marks a status that must not be ignored; MRS_ALWAYS_INLINE asks for a function to be
  * inlined into its callers in the same translation unit (the target build is one, CMake's unity build):
- * the E2E receiver's per-frame calls, whose call overhead is a fifth of their cost on the M4.
+ * the E2E receiver's per-frame calls, whose call overhead is a fifth of their cost on the M4, the frame
+ * codec's pack and unpack (the fields nobody reads go), the comfort law and the damper's motion terms in
+ * the controller's sample. Each was measured (docs/target.md); inlining more (the range, the estimator,
+ * the frame reception into mrs_ecu_rx) cost instructions, by register pressure, and was left out.
  */
 #ifndef MRS_COMPILER_H
 #define MRS_COMPILER_H

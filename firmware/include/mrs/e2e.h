@@ -106,14 +106,28 @@ typedef struct {
     uint8_t max_err_invalid; /**< INVALID -> VALID: errors at most */
 } mrs_e2e_sm_cfg_t;
 
-/** The state machine's state: the window of the last checks as two bit masks, and their counts. */
+/**
+ * The state machine's state: the window of the last checks as two bit histories in one word, and their
+ * counts in another, each a pair of 16-bit lanes (OK in the low lane, errors in the high one) that one
+ * shift, one mask and one add update together (the window is at most 16 checks).
+ */
 typedef struct {
-    uint16_t ok_bits;         /**< bit k set: the check k back was OK (k < window) */
-    uint16_t err_bits;        /**< bit k set: the check k back was an error */
-    uint8_t ok;               /**< OK checks in the window */
-    uint8_t err;              /**< errors in the window */
+    uint32_t hist;            /**< bit k (k < window): the check k back was OK; bit 16 + k: it was an error */
+    uint32_t counts;          /**< OK checks in the window (bits 0..15), errors in it (bits 16..31) */
     mrs_e2e_sm_state_t state; /**< the state after the last check */
 } mrs_e2e_sm_t;
+
+/** OK checks in the state machine's window. */
+static inline uint8_t mrs_e2e_sm_ok(const mrs_e2e_sm_t *sm)
+{
+    return (uint8_t)(sm->counts & 0xFFFFu);
+}
+
+/** Errors in the state machine's window. */
+static inline uint8_t mrs_e2e_sm_err(const mrs_e2e_sm_t *sm)
+{
+    return (uint8_t)(sm->counts >> 16);
+}
 
 /** CRC-8 SAE J1850 over n bytes with the given start value and final XOR. */
 uint8_t mrs_crc8_j1850(const uint8_t *d, size_t n, uint8_t start, uint8_t xorout);
