@@ -35,8 +35,10 @@ from .options import count, real
 
 
 def add_parser(sub) -> None:
-    p = sub.add_parser("identify", help="fit Bouc-Wen parameters to test-rig data",
-                       description=__doc__.splitlines()[0])
+    p = sub.add_parser("identify", help="fit Bouc-Wen parameters to test-rig data (or score presets: identify evaluate)",
+                       description=__doc__.splitlines()[0] + " Or: `mrseat identify evaluate PRESET [PRESET ...] "
+                       "DATA.csv` scores Bouc-Wen or Spencer presets on a record without fitting (the column options "
+                       "as for a fit; docs/identification.md).")
     p.add_argument("data", nargs="+", metavar="DATA", help="CSV file(s) with displacement, velocity, current, force; "
                    "or: evaluate PRESET [PRESET ...] DATA.csv")
     p.add_argument("-o", "--out", type=Path, default=Path("mrseat-identify"), help="output folder [mrseat-identify]")
