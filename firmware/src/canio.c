@@ -25,6 +25,8 @@ void mrs_canio_init(mrs_canio_t *io, const mrs_canio_cfg_t *cfg)
     mrs_e2e_sm_init(&io->sm_sensor);
     mrs_e2e_sm_init(&io->sm_force);
     io->age = UINT16_MAX;
+    io->last.cmd_age = 0u; /* the CAN ECU has no command path of its own, and is always enabled: */
+    io->last.enable = true; /* constant for every sample, set once */
     io->st_sensor = (mrs_rx_status_t)MRS_E2E_NO_NEW_DATA;
     io->st_force = (mrs_rx_status_t)MRS_E2E_NO_NEW_DATA;
 }
@@ -67,7 +69,7 @@ static mrs_rx_status_t rx_malformed(mrs_canio_t *io, const mrs_can_frame_t *f)
         mrs_e2e_sm_t *sm = sensor ? &io->sm_sensor : &io->sm_force;
         (void)mrs_e2e_sm_check(sm, &io->cfg->sm, mrs_e2e_sm_class(MRS_E2E_WRONG_CRC, true));
         if (sensor) {
-            io->seen_sensor = true;
+            io->period = (uint8_t)(io->period | MRS_CANIO_SEEN);
             io->st_sensor = bad;
         } else {
             io->st_force = bad;
@@ -78,14 +80,14 @@ static mrs_rx_status_t rx_malformed(mrs_canio_t *io, const mrs_can_frame_t *f)
 
 static mrs_rx_status_t rx_sensor(mrs_canio_t *io, const uint8_t data[8])
 {
-    io->seen_sensor = true;
+    uint32_t seen = MRS_CANIO_SEEN;
     const mrs_e2e_status_t st =
         mrs_e2e_p01_check_seeded(&io->rx_sensor, &io->cfg->rx, data, 8u, MRS_FRAME_SENSOR_E2E_SEED, true);
     io->st_sensor = (mrs_rx_status_t)st;
     const bool valid = mrs_e2e_sm_check(&io->sm_sensor, &io->cfg->sm, mrs_e2e_sm_class(st, false)) ==
                        MRS_E2E_SM_VALID;
     if (mrs_e2e_usable(st)) {
-        io->valid_sensor = true;
+        seen |= MRS_CANIO_USABLE;
         if (valid) {
             mrs_frame_sensor_t fs;
             mrs_frame_sensor_unpack(&fs, data);
@@ -93,10 +95,11 @@ static mrs_rx_status_t rx_sensor(mrs_canio_t *io, const uint8_t data[8])
             io->last.v_rel = mrs_frame_sensor_v_rel_to_q(fs.v_rel);
             io->last.a_floor = mrs_frame_sensor_a_floor_to_q(fs.a_floor);
             io->last.a_seat = mrs_frame_sensor_a_seat_to_q(fs.a_seat);
-            io->fresh_sensor = true;
+            seen |= MRS_CANIO_TAKEN;
             io->have_sensor = true;
         }
     }
+    io->period = (uint8_t)(io->period | seen);
     return (mrs_rx_status_t)st;
 }
 
@@ -138,16 +141,17 @@ mrs_rx_status_t mrs_canio_rx_frame(mrs_canio_t *io, const mrs_can_frame_t *f)
 
 const mrs_sensors_t *mrs_canio_sample_in_place(mrs_canio_t *io)
 {
-    if (!io->seen_sensor) {
+    const uint32_t seen = io->period;
+    if ((seen & MRS_CANIO_SEEN) == 0u) {
         /* nothing arrived: a check without new data for the receiver and the state machine */
         io->st_sensor = (mrs_rx_status_t)mrs_e2e_rx_no_data(&io->rx_sensor);
         (void)mrs_e2e_sm_check(&io->sm_sensor, &io->cfg->sm, MRS_E2E_SM_CLASS_NONE);
-    } else if (!io->valid_sensor) {
+    } else if ((seen & MRS_CANIO_USABLE) == 0u) {
         (void)mrs_e2e_rx_no_data(&io->rx_sensor); /* only rejected frames: the allowed jump grows */
     } else {
         /* a valid frame this period */
     }
-    if (io->fresh_sensor) {
+    if ((seen & MRS_CANIO_TAKEN) != 0u) {
         io->age = 0u;
     } else if (io->age < UINT16_MAX) {
         io->age++;
@@ -155,11 +159,7 @@ const mrs_sensors_t *mrs_canio_sample_in_place(mrs_canio_t *io)
         /* saturated: stays stale */
     }
     io->last.sample_age = io->have_sensor ? io->age : UINT16_MAX;
-    io->last.cmd_age = 0u;
-    io->last.enable = true;
-    io->fresh_sensor = false;
-    io->valid_sensor = false;
-    io->seen_sensor = false;
+    io->period = 0u;
     return &io->last;
 }
 

@@ -85,7 +85,8 @@ void mrs_damper_envelope(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *
 
 int32_t mrs_damper_clip(const mrs_damper_range_t *r, int32_t v, int32_t f_demand)
 {
-    const int32_t f = (((f_demand > 0) && (v > 0)) || ((f_demand < 0) && (v < 0))) ? f_demand : 0;
+    /* dissipative: F v > 0, the signs of F and v agree and v is not 0 (F = 0 gives 0 either way) */
+    const int32_t f = ((v != 0) && ((f_demand ^ v) >= 0)) ? f_demand : 0;
     return mrs_clamp_s32(f, r->lo, r->hi);
 }
 

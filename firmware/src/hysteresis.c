@@ -63,12 +63,13 @@ int32_t mrs_hyst_update(mrs_hyst_t *s, const mrs_hyst_coeffs_t *c, int32_t x)
     const int32_t u = up ? dx : mrs_neg_sat_s32(dx);
     const int32_t sgn_one = up ? MRS_ONE_Q30 : -MRS_ONE_Q30;
     const int32_t z = s->zeta;
-    if ((z == 0) || ((z > 0) == up)) {
+    if ((z == 0) || ((z ^ dx) >= 0)) { /* z on the side dx moves to: the signs of z and dx agree */
         s->zeta = relax_with(z, sgn_one, mrs_exp_neg_q30(mrs_mul_coef(u, c->k_with)));
         return s->zeta;
     }
     /* moving against zeta: zeta reaches zero where k_against u0 = ln(1 + |zeta| / rho) */
-    const int32_t az = (z > 0) ? z : mrs_neg_sat_s32(z);
+    /* -z cannot overflow: every branch leaves zeta strictly between -2 and 2 (rho < 2), never INT32_MIN */
+    const int32_t az = (z > 0) ? z : -z;
     const int32_t t = mrs_mul_coef(az, c->inv_rho); /* mrs_log1p_q30 takes t <= 0 as 0, t >= 1 as 1 */
     const int32_t l24 = mrs_shr_round_s32(mrs_log1p_q30(t), 6u); /* Q7.24, as the exponent */
     const int32_t xa = mrs_mul_coef(u, c->k_against);

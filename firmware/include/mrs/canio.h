@@ -45,6 +45,10 @@ typedef struct {
     mrs_e2e_sm_cfg_t sm; /**< the E2E state machine's window and thresholds */
 } mrs_canio_cfg_t;
 
+#define MRS_CANIO_SEEN 1u   /**< mrs_canio_t.period: a frame on SENSOR's identifier arrived */
+#define MRS_CANIO_USABLE 2u /**< an E2E-usable SENSOR frame arrived */
+#define MRS_CANIO_TAKEN 4u  /**< SENSOR values were taken (usable, and the state machine VALID) */
+
 typedef struct {
     const mrs_canio_cfg_t *cfg; /**< the receivers' configuration (not owned) */
     mrs_e2e_rx_t rx_sensor;     /**< E2E receiver of SENSOR */
@@ -53,9 +57,7 @@ typedef struct {
     mrs_e2e_sm_t sm_force;      /**< E2E state machine of FORCE */
     mrs_sensors_t last;         /**< last SENSOR values (firmware formats), with the age of the last sample */
     mrs_monitor_t monitor;      /**< last taken FORCE values (firmware formats) */
-    bool fresh_sensor;          /**< SENSOR values were taken this period */
-    bool valid_sensor;          /**< an E2E-usable SENSOR frame arrived this period */
-    bool seen_sensor;           /**< any frame on SENSOR's identifier arrived this period */
+    uint8_t period;             /**< this period's SENSOR frames so far: MRS_CANIO_SEEN, _USABLE, _TAKEN bits */
     bool have_sensor;           /**< SENSOR values were taken at least once */
     bool fresh_force;           /**< the last mrs_canio_rx_frame() call took FORCE values */
     uint16_t age;               /**< periods since the last fresh sample */

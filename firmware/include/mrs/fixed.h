@@ -141,7 +141,7 @@ static inline int32_t mrs_round_sat_s32_lt32(int64_t p, uint32_t sh)
     const int64_t q = p + (int64_t)((int32_t)1 << (sh - 1u));
     const int32_t qh = (int32_t)(q >> 32);
     const int32_t top = qh >> (sh - 1u);
-    if (((uint32_t)top + 1u) > 1u) { /* top is neither 0 nor -1 */
+    if (top != (top >> 31)) { /* top is neither 0 nor -1 (its own sign extension) */
         return (top < 0) ? INT32_MIN : INT32_MAX;
     }
     return (int32_t)(((uint32_t)q >> sh) | ((uint32_t)qh << (32u - sh)));
@@ -329,18 +329,18 @@ static inline int32_t mrs_mul2_coef(int32_t x1, mrs_coef_t c1, int32_t x2, mrs_c
 {
     const int64_t p = ((int64_t)x1 * (int64_t)c1.m) + ((int64_t)x2 * (int64_t)c2.m);
     const uint32_t sh = c1.sh;
-    if (sh >= 32u) {
-        const int32_t hi = (int32_t)(p >> 32);
-        if (sh == 32u) {
-            return mrs_add_sat_s32(hi, (int32_t)((uint32_t)p >> 31));
-        }
-        const int32_t u = hi >> (sh - 33u); /* floor(p 2^-(sh-1)) */
-        return (u >> 1) + (int32_t)((uint32_t)u & 1u);
+    if ((sh - 1u) < 31u) { /* 1 <= sh <= 31, the usual case, tested first */
+        return mrs_round_sat_s32_lt32(p, sh);
     }
     if (sh == 0u) {
         return mrs_sat_s32(p);
     }
-    return mrs_round_sat_s32_lt32(p, sh);
+    const int32_t hi = (int32_t)(p >> 32);
+    if (sh == 32u) {
+        return mrs_add_sat_s32(hi, (int32_t)((uint32_t)p >> 31));
+    }
+    const int32_t u = hi >> (sh - 33u); /* floor(p 2^-(sh-1)) */
+    return (u >> 1) + (int32_t)((uint32_t)u & 1u);
 }
 
 /** a + b, saturated to int64_t. */
