@@ -557,17 +557,16 @@ def load_model(name_or_path) -> tuple[str, object, str, str]:
     path = Path(name_or_path)
     text = str(name_or_path)
     if path.suffix == ".json" or path.exists():
-        fmt = None
+        data = None
         if path.is_file():
             try:
-                fmt = json.loads(path.read_text()).get("format")
-            except (json.JSONDecodeError, AttributeError, UnicodeDecodeError):
-                fmt = None  # presets.load names what is wrong with it
-        if fmt == spencer.FORMAT:
+                data = json.loads(path.read_text())
+            except (json.JSONDecodeError, UnicodeDecodeError):
+                data = None  # the loader below names what is wrong with it
+        if isinstance(data, dict) and data.get("format") == spencer.FORMAT:
             p, unit = spencer.load(path)
             return "spencer", p, unit, path.stem
-        data = presets.load("damper", path, bouc_wen.DAMPER_FORMAT)
-        p = BoucWenParams.preset(path, voltage_ok=True)
+        p = BoucWenParams.preset(path, voltage_ok=True)  # checks the file (format, model, parameters)
         return "bouc-wen", p, bouc_wen.command_unit(data), p.name
     if text.startswith("spencer-"):
         p, unit = spencer.load(text[len("spencer-"):])

@@ -23,19 +23,26 @@ def _rows(name):
     return np.array([[int(x) for x in ln.split(",")] for ln in lines[1:]], dtype=np.int64)
 
 
+def _interior_demands(rng, v_sd):
+    """Random motions (x [m], v [m/s] with sd ``v_sd``, zeta) and a force demand f [N] strictly inside the
+    envelope, where the network and not the envelope's ends gives the current: (x, v, zeta, z [mm], f, lo, hi)."""
+    while True:
+        x, v, zeta = rng.normal(0, 0.01), rng.normal(0, v_sd), rng.uniform(-1, 1)
+        z = zeta * DP.z_sat
+        lo, hi = sorted((DP.force(1e3 * x, 1e3 * v, z, 0.0), DP.force(1e3 * x, 1e3 * v, z, DP.current_max)))
+        f = rng.uniform(lo, hi)
+        if end_current(DP, x, v, z, f) is None:
+            yield x, v, zeta, z, f, lo, hi
+
+
 def test_envelope_inputs_give_the_models_inverse():
     """u and rho carry everything the current depends on: the root of u = rho s^2 + (1 - rho) s is the
     analytic inverse's current."""
     from mrseat.plant import current_for_force
 
-    rng = np.random.default_rng(2)
+    demands = _interior_demands(np.random.default_rng(2), 0.1)
     for _ in range(200):
-        x, v, zeta = rng.normal(0, 0.01), rng.normal(0, 0.1), rng.uniform(-1, 1)
-        z = zeta * DP.z_sat
-        lo, hi = sorted((DP.force(1e3 * x, 1e3 * v, z, 0.0), DP.force(1e3 * x, 1e3 * v, z, DP.current_max)))
-        f = rng.uniform(lo, hi)
-        if end_current(DP, x, v, z, f) is not None:
-            continue
+        x, v, zeta, z, f, lo, hi = next(demands)
         u = np.array([loop_inputs(DP, x, v, zeta, f)])
         if not RHO_RANGE[0] < u[0, 1] < RHO_RANGE[1]:
             continue  # rho clipped: outside the envelope the inputs describe
@@ -79,15 +86,10 @@ def test_lookup_follows_the_network():
     m = load(LOOP_MODEL)
     t = anfis_codegen.lookup_table(m, DP.current_max)
     dc = coefdesign.damper_coeffs(DP)
-    rng = np.random.default_rng(5)
+    demands = _interior_demands(np.random.default_rng(5), 0.08)
     err, ref = [], []
     while len(err) < 1500:
-        x, v, zeta = rng.normal(0, 0.01), rng.normal(0, 0.08), rng.uniform(-1, 1)
-        z = zeta * DP.z_sat
-        lo, hi = sorted((DP.force(1e3 * x, 1e3 * v, z, 0.0), DP.force(1e3 * x, 1e3 * v, z, DP.current_max)))
-        f = rng.uniform(lo, hi)
-        if end_current(DP, x, v, z, f) is not None:
-            continue
+        x, v, zeta, z, f, _, _ = next(demands)
         i_nn = float(m.predict(np.array([loop_inputs(DP, x, v, zeta, f)]))[0])
         qd = fxcontrol.damper_motion(dc, round(x * 2**24), round(v * 2**20), round(zeta * 2**30))
         i_fx = fxcontrol.lookup_inverse(t, qd, fxcontrol.damper_force(qd, dc["i_max"]), dc["i_max"],
