@@ -80,9 +80,10 @@ ROWS = [  # (measured name, row label, budget)
     ("ecu-control", "control period (`ecu-control`, `mrs_ecu_period`: sample to CURRENT frame), fw-lqg", BUDGET_INSTR),
     ("ecu-rx", "SENSOR reception (`ecu-rx`, `mrs_ecu_rx`: form, E2E, state machine, decode; periods with frames)",
      None),
-    ("ecu", "complete step (`ecu`): reception + control period, in the tick as the QEMU port runs them", None),
+    ("ecu", "complete step (`ecu`): reception + control period, in the tick as the QEMU port runs them",
+     BUDGET_INSTR),
     ("ecu-lookup-control", "control period with the lookup ANFIS in the inverse's slot (fw-lqg-anfis)", BUDGET_INSTR),
-    ("ecu-lookup", "complete step with the lookup ANFIS in the slot", None),
+    ("ecu-lookup", "complete step with the lookup ANFIS in the slot", BUDGET_INSTR),
     ("controller", "`mrs_controller_step`, ADRC", None),
     ("controller-pid", "`mrs_controller_step`, PID", None),
     ("controller-comfort", "`mrs_controller_step`, comfort law with the driver-lag inverse", None),
@@ -112,11 +113,6 @@ class TargetCost:
         """A reception count per frame: each period's count over the frames it received (ecu_frames.csv)."""
         return [c / n for c, n in zip(self.counts[kind], sensor_frames_per_period())]
 
-    def one_frame(self, kind: str = "ecu") -> list[int]:
-        """The complete step's counts in the periods that received exactly one SENSOR frame (the nominal
-        period: a period with a replayed or extra frame adds one reception per frame)."""
-        return [c for c, n in zip(self.counts[kind], frames_per_period(KINDS[kind][1])) if n == 1]
-
     def flash(self) -> int:
         return sum(f for f, _ in self.modules.values())
 
@@ -132,8 +128,7 @@ def frames_per_period(vec_name: str = "ecu_frames.csv") -> list[int]:
 
 def sensor_frames_per_period(vec_name: str = "ecu_frames.csv") -> list[int]:
     """How many SENSOR frames each period of the vector file delivers, for the periods with any."""
-    rows = [ln.split(",") for ln in (VECTORS / vec_name).read_text().splitlines() if not ln.startswith("#")][1:]
-    return [r[0].count("|") + 1 for r in rows if r[0] != "-"]
+    return [n for n in frames_per_period(vec_name) if n > 0]
 
 
 def _run(cmd, **kw):
@@ -292,10 +287,6 @@ def render(results: list[TargetCost], build_type: str, compiler: str) -> str:
     for k, label, budget in ROWS:
         cells = [f"{int(statistics.median(r.counts[k]))} | {max(r.counts[k])}" for r in results]
         lines.append(f"| {label} | " + " | ".join(cells) + f" | {budget or '-'} |")
-    for k, label in (("ecu", "complete step in periods with one SENSOR frame (the nominal period), fw-lqg"),
-                     ("ecu-lookup", "complete step in periods with one SENSOR frame, lookup ANFIS in the slot")):
-        cells = [f"{int(statistics.median(r.one_frame(k)))} | {max(r.one_frame(k))}" for r in results]
-        lines.append(f"| {label} | " + " | ".join(cells) + f" | {BUDGET_INSTR} |")
     cells = [f"{statistics.median(r.per_frame()):.0f} | {max(r.per_frame()):.0f}" for r in results]
     lines.append("| SENSOR reception per frame received (a period with a replayed frame takes two) | "
                  + " | ".join(cells) + f" | {BUDGET_RX_FRAME} |")

@@ -125,11 +125,10 @@ static mrs_rx_status_t rx_force(mrs_canio_t *io, const uint8_t data[8])
 
 mrs_rx_status_t mrs_canio_rx_frame(mrs_canio_t *io, const mrs_can_frame_t *f)
 {
-    io->fresh_force = false;
     /* an identifier equal to one of the ECU's has neither the extended nor the remote flag set: with DLC 8,
      * these two tests are form() finding nothing */
-    if (f->dlc == 8u) {
-        if (f->id == MRS_FRAME_SENSOR_ID) {
+    if (MRS_LIKELY(f->dlc == 8u)) {
+        if (MRS_LIKELY(f->id == MRS_FRAME_SENSOR_ID)) {
             return rx_sensor(io, f->data);
         }
         if (f->id == MRS_FRAME_FORCE_ID) {

@@ -81,6 +81,7 @@ void mrs_e2e_rx_init(mrs_e2e_rx_t *s, const mrs_e2e_rx_cfg_t *c)
 {
     s->max_delta = c->max_delta_init;
     s->last = 0u;
+    s->next = MRS_E2E_NO_COUNTER;
     s->synced = false;
     s->cand = 0u;
     s->cand_n = 0u;
@@ -99,6 +100,7 @@ mrs_e2e_status_t mrs_e2e_rx_no_data(mrs_e2e_rx_t *s)
 static void take(mrs_e2e_rx_t *s, const mrs_e2e_rx_cfg_t *c, uint8_t ctr)
 {
     s->last = ctr;
+    s->next = (ctr >= MRS_E2E_COUNTER_MAX) ? 0u : (uint8_t)(ctr + 1u);
     s->max_delta = c->max_delta_init;
     s->cand_n = 0u;
 }
@@ -110,10 +112,14 @@ MRS_ALWAYS_INLINE mrs_e2e_status_t mrs_e2e_p01_check_seeded(mrs_e2e_rx_t *s, con
     if (!new_data) {
         return mrs_e2e_rx_no_data(s);
     }
-    if (frame[0] != mrs_e2e_p01_crc_seeded(frame, len, seed)) {
+    if (MRS_UNLIKELY(frame[0] != mrs_e2e_p01_crc_seeded(frame, len, seed))) {
         return MRS_E2E_WRONG_CRC;
     }
     const uint8_t ctr = (uint8_t)(frame[1] & 0x0Fu);
+    if (MRS_LIKELY(ctr == s->next)) { /* the frame after the last: nothing lost (the common case, one test) */
+        take(s, c, ctr);
+        return MRS_E2E_OK;
+    }
     if (ctr > MRS_E2E_COUNTER_MAX) {
         return MRS_E2E_WRONG_SEQUENCE;
     }
@@ -125,10 +131,7 @@ MRS_ALWAYS_INLINE mrs_e2e_status_t mrs_e2e_p01_check_seeded(mrs_e2e_rx_t *s, con
     /* (ctr - last) mod 15: both are in 0..14 */
     const uint8_t delta = (ctr >= s->last) ? (uint8_t)(ctr - s->last)
                                            : (uint8_t)((ctr + (MRS_E2E_COUNTER_MAX + 1u)) - s->last);
-    if (delta == 1u) { /* the frame after the last: nothing lost (the common case, without the sums below) */
-        take(s, c, ctr);
-        return MRS_E2E_OK;
-    }
+    MRS_ASSERT(delta != 1u); /* ctr == next: taken above */
     if (delta == 0u) {
         return MRS_E2E_REPEATED;
     }
@@ -136,7 +139,7 @@ MRS_ALWAYS_INLINE mrs_e2e_status_t mrs_e2e_p01_check_seeded(mrs_e2e_rx_t *s, con
         const uint32_t sum = (uint32_t)s->lost + (uint32_t)delta - 1u;
         s->lost = (sum > 0xFFFFu) ? (uint16_t)0xFFFFu : (uint16_t)sum;
         take(s, c, ctr);
-        return (delta == 1u) ? MRS_E2E_OK : MRS_E2E_OK_SOME_LOST;
+        return MRS_E2E_OK_SOME_LOST;
     }
     /* out of sequence: the last valid counter stays; a run of frames in sequence with each other (and no
      * valid frame between, take() clears the run) is a sender that restarted: resynchronise to it */
@@ -202,13 +205,17 @@ MRS_ALWAYS_INLINE mrs_e2e_sm_state_t mrs_e2e_sm_check(mrs_e2e_sm_t *sm, const mr
     sm->counts = counts;
     const uint32_t ok = counts & 0xFFFFu;
     const uint32_t err = counts >> 16;
-    switch (sm->state) {
-    case MRS_E2E_SM_NODATA:
+    /* VALID, where the machine stays while the stream is healthy, tested first */
+    const mrs_e2e_sm_state_t state = sm->state;
+    if (MRS_LIKELY(state == MRS_E2E_SM_VALID)) {
+        if ((err > c->max_err_valid) || (ok < c->min_ok_valid)) {
+            sm->state = MRS_E2E_SM_INVALID;
+        }
+    } else if (state == MRS_E2E_SM_NODATA) {
         if ((cls == MRS_E2E_SM_CLASS_OK) || (cls == MRS_E2E_SM_CLASS_OTHER)) {
             sm->state = MRS_E2E_SM_INIT;
         }
-        break;
-    case MRS_E2E_SM_INIT:
+    } else if (state == MRS_E2E_SM_INIT) {
         if ((err <= c->max_err_init) && (ok >= c->min_ok_init)) {
             sm->state = MRS_E2E_SM_VALID;
         } else if (err > c->max_err_init) {
@@ -216,18 +223,11 @@ MRS_ALWAYS_INLINE mrs_e2e_sm_state_t mrs_e2e_sm_check(mrs_e2e_sm_t *sm, const mr
         } else {
             /* stays INIT */
         }
-        break;
-    case MRS_E2E_SM_VALID:
-        if ((err > c->max_err_valid) || (ok < c->min_ok_valid)) {
-            sm->state = MRS_E2E_SM_INVALID;
-        }
-        break;
-    default: /* MRS_E2E_SM_INVALID */
-        MRS_ASSERT(sm->state == MRS_E2E_SM_INVALID);
+    } else {
+        MRS_ASSERT(state == MRS_E2E_SM_INVALID);
         if ((err <= c->max_err_invalid) && (ok >= c->min_ok_invalid)) {
             sm->state = MRS_E2E_SM_VALID;
         }
-        break;
     }
     return sm->state;
 }

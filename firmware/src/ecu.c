@@ -35,6 +35,7 @@ mrs_rx_status_t mrs_ecu_rx(mrs_ecu_t *e, const mrs_can_frame_t *f)
     }
     const mrs_rx_status_t st = mrs_canio_rx_frame(&e->io, f);
     if (e->io.fresh_force) {
+        e->io.fresh_force = false; /* handed on once */
         if (mrs_controller_monitor(&e->ctrl, &e->io.monitor) != MRS_OK) {
             return (mrs_rx_status_t)MRS_E2E_NO_NEW_DATA; /* not initialised: nothing taken */
         }

@@ -40,7 +40,7 @@ uint16_t mrs_supervisor_check(mrs_supervisor_t *s, const mrs_supervisor_cfg_t *c
         f |= MRS_FAULT_A_RANGE;
     }
     f |= s->mon_flags;
-    if (s->mon_left == 0u) { /* monitor_limit + 1 checks since the last readings: older than the limit */
+    if (MRS_UNLIKELY(s->mon_left == 0u)) { /* monitor_limit + 1 checks since the last readings: older than the limit */
         f |= MRS_FAULT_MONITOR_STALE;
     } else {
         s->mon_left--;

@@ -59,6 +59,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             abort();
         }
         if (io.fresh_force) {
+            io.fresh_force = false;
             if (mrs_controller_monitor(&c, &io.monitor) != MRS_OK) {
                 abort();
             }

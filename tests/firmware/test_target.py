@@ -244,7 +244,9 @@ def test_cost_on_cortex_m4_within_memory_budget(tmp_path):
     assert max(tc.counts["ecu-control"]) <= target_cost.BUDGET_INSTR, max(tc.counts["ecu-control"])
     assert max(tc.counts["ecu-lookup-control"]) <= target_cost.BUDGET_INSTR, max(tc.counts["ecu-lookup-control"])
     assert max(tc.per_frame()) <= target_cost.BUDGET_RX_FRAME, max(tc.per_frame())
-    assert max(tc.one_frame("ecu")) <= target_cost.BUDGET_INSTR, max(tc.one_frame("ecu"))  # the nominal period
+    # the complete step, in every period of the record (a replayed frame's period receives two)
+    assert max(tc.counts["ecu"]) <= target_cost.BUDGET_INSTR, max(tc.counts["ecu"])
+    assert max(tc.counts["ecu-lookup"]) <= target_cost.BUDGET_INSTR, max(tc.counts["ecu-lookup"])
     assert len(tc.counts["ecu-lookup"]) == 1200 and max(tc.counts["lookup"]) <= target_cost.BUDGET_LOOKUP
     assert min(tc.counts["ecu"]) > 100 and np.median(tc.counts["anfis"]) > np.median(tc.counts["ecu"]) / 2
     assert tc.flash() <= target_cost.BUDGET_FLASH and tc.ram() <= target_cost.BUDGET_RAM

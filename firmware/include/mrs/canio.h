@@ -14,7 +14,8 @@
  * stale limit; a period without a usable SENSOR frame is a check without new data for the receiver (its
  * allowed counter jump grows) and, when no SENSOR frame arrived at all, for the state machine. FORCE
  * comes at the slower monitor rate with the plausibility-only readings: taken ones are left in `monitor`
- * (fresh_force set) for mrs_controller_monitor() (ecu.c does that as the frame arrives); their timeout
+ * (fresh_force set, until the caller has handed them to mrs_controller_monitor() and cleared it: ecu.c
+ * does that as the frame arrives); their timeout
  * is the supervisor's monitor_limit. Frame integers become firmware formats with the generated
  * conversions (mrs_frames.h).
  */
@@ -59,7 +60,7 @@ typedef struct {
     mrs_monitor_t monitor;      /**< last taken FORCE values (firmware formats) */
     uint8_t period;             /**< this period's SENSOR frames so far: MRS_CANIO_SEEN, _USABLE, _TAKEN bits */
     bool have_sensor;           /**< SENSOR values were taken at least once */
-    bool fresh_force;           /**< the last mrs_canio_rx_frame() call took FORCE values */
+    bool fresh_force;           /**< FORCE values taken and not yet handed on: the caller clears it (ecu.c) */
     uint16_t age;               /**< periods since the last fresh sample */
     uint16_t form_errors;       /**< frames refused for their form or identifier (saturating) */
     uint8_t ctr_current;        /**< alive counter of CURRENT */

@@ -8,6 +8,10 @@
  * codec's pack and unpack (the fields nobody reads go), the comfort law and the damper's motion terms in
  * the controller's sample. Each was measured (docs/target.md); inlining more (the range, the estimator,
  * the frame reception into mrs_ecu_rx) cost instructions, by register pressure, and was left out.
+ * MRS_LIKELY / MRS_UNLIKELY tell the compiler which way a test usually goes, so that it lays the usual
+ * path out straight and the rare one aside (an executed branch back saved per test): the fixed-point
+ * products' usual shift and no saturation, a well-formed SENSOR frame with the expected counter and a
+ * VALID state machine. They change no value; on the M4 they took about 30 instructions off the step.
  */
 #ifndef MRS_COMPILER_H
 #define MRS_COMPILER_H
@@ -15,9 +19,13 @@
 #if defined(__GNUC__) || defined(__clang__)
 #define MRS_MUST_CHECK __attribute__((warn_unused_result))
 #define MRS_ALWAYS_INLINE __attribute__((always_inline)) inline
+#define MRS_LIKELY(c) (__builtin_expect(!!(c), 1) != 0)
+#define MRS_UNLIKELY(c) (__builtin_expect(!!(c), 0) != 0)
 #else
 #define MRS_MUST_CHECK
 #define MRS_ALWAYS_INLINE inline
+#define MRS_LIKELY(c) (c)
+#define MRS_UNLIKELY(c) (c)
 #endif
 
 #endif /* MRS_COMPILER_H */

@@ -46,6 +46,9 @@ static inline bool mrs_e2e_usable(mrs_e2e_status_t st)
 /** Highest alive-counter value of Profile 1 (the counter counts 0..14). */
 #define MRS_E2E_COUNTER_MAX 14u
 
+/** mrs_e2e_rx_t.next before a first frame: no received counter (0..15) equals it. */
+#define MRS_E2E_NO_COUNTER 0xFFu
+
 /**
  * Receiver configuration for one Data ID (DOMAIN.md section 9).
  *
@@ -65,6 +68,7 @@ typedef struct {
 typedef struct {
     uint8_t max_delta; /**< allowed counter jump now (max_delta_init .. 14) */
     uint8_t last;      /**< last valid counter */
+    uint8_t next;      /**< the counter one past last (0..14), MRS_E2E_NO_COUNTER before the first frame */
     bool synced;       /**< a first frame has been taken (INITIAL) */
     uint8_t cand;      /**< counter of the last out-of-sequence frame (resynchronisation candidate) */
     uint8_t cand_n;    /**< out-of-sequence frames in sequence with each other so far */

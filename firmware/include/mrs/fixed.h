@@ -26,6 +26,8 @@
 
 #include <stdint.h>
 
+#include "mrs/compiler.h"
+
 /*
  * How the saturating sums are computed (the value is the same on every path, and the shared vectors
  * check it on host and targets): with the DSP extension (Cortex-M4) the 32-bit ones are the QADD/QSUB
@@ -141,7 +143,7 @@ static inline int32_t mrs_round_sat_s32_lt32(int64_t p, uint32_t sh)
     const int64_t q = p + (int64_t)((int32_t)1 << (sh - 1u));
     const int32_t qh = (int32_t)(q >> 32);
     const int32_t top = qh >> (sh - 1u);
-    if (top != (top >> 31)) { /* top is neither 0 nor -1 (its own sign extension) */
+    if (MRS_UNLIKELY(top != (top >> 31))) { /* top is neither 0 nor -1 (its own sign extension) */
         return (top < 0) ? INT32_MIN : INT32_MAX;
     }
     return (int32_t)(((uint32_t)q >> sh) | ((uint32_t)qh << (32u - sh)));
@@ -155,7 +157,7 @@ static inline int32_t mrs_round_sat_s32_lt32(int64_t p, uint32_t sh)
 static inline int32_t mrs_mul_shift_s32(int32_t a, int32_t b, uint32_t shift)
 {
     const int64_t p = (int64_t)a * (int64_t)b;
-    if ((shift >= 1u) && (shift <= 31u)) {
+    if (MRS_LIKELY((shift >= 1u) && (shift <= 31u))) {
         return mrs_round_sat_s32_lt32(p, shift); /* the same value, on the product's words */
     }
     return mrs_sat_s32(mrs_rshift_round_s64(p, shift));
@@ -298,10 +300,10 @@ typedef struct {
  */
 static inline int32_t mrs_mul_coef(int32_t x, mrs_coef_t c)
 {
-    if ((c.sh - 1u) < 31u) {
+    if (MRS_LIKELY((c.sh - 1u) < 31u)) {
         const uint32_t k = 32u - c.sh;
         const int32_t xs = (int32_t)((uint32_t)x << k);
-        if ((xs >> k) == x) {
+        if (MRS_LIKELY((xs >> k) == x)) {
             const int64_t ps = (int64_t)xs * (int64_t)c.m;
             return (int32_t)(ps >> 32) + (int32_t)((uint32_t)ps >> 31);
         }
@@ -329,7 +331,7 @@ static inline int32_t mrs_mul2_coef(int32_t x1, mrs_coef_t c1, int32_t x2, mrs_c
 {
     const int64_t p = ((int64_t)x1 * (int64_t)c1.m) + ((int64_t)x2 * (int64_t)c2.m);
     const uint32_t sh = c1.sh;
-    if ((sh - 1u) < 31u) { /* 1 <= sh <= 31, the usual case, tested first */
+    if (MRS_LIKELY((sh - 1u) < 31u)) { /* 1 <= sh <= 31, the usual case, tested first */
         return mrs_round_sat_s32_lt32(p, sh);
     }
     if (sh == 0u) {
