@@ -21,6 +21,7 @@ import json
 import math
 from pathlib import Path
 
+LOCKED = 0.2  # a travel rms below this share of the 0 A seat's is a locked seat (docs/scenario.md)
 SEMI = ("passive", "passive-best", "skyhook", "skyhook-exact", "skyhook-lc", "hybrid-lc", "lqg", "adrc-sky",
         "pid", "adrc", "adrc-tuned", "fw-adrc", "fw-pid", "fw-lqg", "fw-hybrid", "fw-skyhook", "fw-adrc-sky",
         "fw-adrc-anfis")
@@ -57,19 +58,32 @@ def main(argv=None) -> int:
             t, t0 = _v(res, law, "travel_rms"), _v(res, "passive", "travel_rms")
             goal("paper: travel no worse than passive", t <= t0, f"{1e3 * t:.2f} vs {1e3 * t0:.2f} mm")
     floors = _load(a.results, "floors")
-    if floors:
-        worst_pb, worst_b = -math.inf, -math.inf
-        for case in floors["cases"]:
+    cases = [c for c in floors["cases"] if law in c["results"]] if floors else []
+    if cases:
+        worst_pb, worst_b, worst_free = -math.inf, -math.inf, -math.inf
+        locked = []
+        for case in cases:
             res = case["results"]
-            if law not in res:
-                continue
-            aw = _v(res, law)
-            worst_pb = max(worst_pb, aw / _v(res, "passive-best") - 1)
-            worst_b = max(worst_b, aw / _v(res, "bound") - 1)
-            lines.append(f"      {case['name']:22s} {law} {aw:.3f}  passive-best {_v(res, 'passive-best'):.3f}  "
-                         f"bound {_v(res, 'bound'):.3f}")
+            aw, pb, b = _v(res, law), _v(res, "passive-best"), _v(res, "bound")
+            # the bound is a locked seat when its travel rms is below 20 % of the 0 A seat's (the criterion
+            # passive-best uses, docs/scenario.md): no suspension left to control
+            lock = _v(res, "bound", "travel_rms") < LOCKED * _v(res, "passive", "travel_rms")
+            worst_pb = max(worst_pb, aw / pb - 1)
+            worst_b = max(worst_b, aw / b - 1)
+            if lock:
+                locked.append(case["name"])
+            else:
+                worst_free = max(worst_free, aw / b - 1)
+            lines.append(f"      {case['name']:22s} {law} {aw:.3f}  passive-best {pb:.3f} ({100 * (aw / pb - 1):+.1f} %)  "
+                         f"bound {b:.3f} ({100 * (aw / b - 1):+.1f} %; the bound {100 * (b / pb - 1):+.1f} % on "
+                         f"passive-best, its travel {1e3 * _v(res, 'bound', 'travel_rms'):.2f} mm"
+                         + (": a locked seat)" if lock else ")"))
         goal("floors: chain never worse than passive-best", worst_pb <= 0, f"worst case {100 * worst_pb:+.1f} %")
         goal("floors: chain within 10 % of the bound in every case", worst_b <= 0.10, f"worst case {100 * worst_b:+.1f} %")
+        if locked and len(locked) < len(cases):
+            goal(f"floors: chain within 10 % of the bound where the bound keeps the seat a suspension "
+                 f"({len(cases) - len(locked)} of {len(cases)} cases)", worst_free <= 0.10,
+                 f"worst case {100 * worst_free:+.1f} %; the bound locks the seat on {', '.join(locked)}")
     for study in (paper, floors, _load(a.results, "realistic")):
         if not study:
             continue
