@@ -74,12 +74,14 @@ def main(argv=None) -> int:
                 locked.append(case["name"])
             else:
                 worst_free = max(worst_free, aw / b - 1)
-            lines.append(f"      {case['name']:22s} {law} {aw:.3f}  passive-best {pb:.3f} ({100 * (aw / pb - 1):+.1f} %)  "
+            lines.append(f"      {case['name']:22s} {law} {aw:.3f}  "
+                         f"passive-best {pb:.3f} ({100 * (aw / pb - 1):+.1f} %)  "
                          f"bound {b:.3f} ({100 * (aw / b - 1):+.1f} %; the bound {100 * (b / pb - 1):+.1f} % on "
                          f"passive-best, its travel {1e3 * _v(res, 'bound', 'travel_rms'):.2f} mm"
                          + (": a locked seat)" if lock else ")"))
         goal("floors: chain never worse than passive-best", worst_pb <= 0, f"worst case {100 * worst_pb:+.1f} %")
-        goal("floors: chain within 10 % of the bound in every case", worst_b <= 0.10, f"worst case {100 * worst_b:+.1f} %")
+        goal("floors: chain within 10 % of the bound in every case", worst_b <= 0.10,
+             f"worst case {100 * worst_b:+.1f} %")
         if locked and len(locked) < len(cases):
             goal(f"floors: chain within 10 % of the bound where the bound keeps the seat a suspension "
                  f"({len(cases) - len(locked)} of {len(cases)} cases)", worst_free <= 0.10,
