@@ -19,6 +19,7 @@ from __future__ import annotations
 import gc
 import math
 import os
+import signal
 import sys
 import threading
 import time
@@ -135,6 +136,32 @@ def tx_delay(bitrate: float, n_frames: int = 2) -> float:
     return n_frames * busload.frame_bits(8) / bitrate
 
 
+@contextmanager
+def period_interrupt():
+    """Ctrl-C taken at a period's boundary, so that what a partial run writes is whole.
+
+    Yields a :class:`threading.Event`: the first SIGINT sets it, and the run's loop checks it once a
+    period and stops there, so every frame counted is also in the frame logs (a KeyboardInterrupt raised
+    between the count and the write lost one). A second SIGINT raises KeyboardInterrupt at once, for a
+    loop stuck waiting. Outside the main thread nothing is installed (Python delivers signals to the main
+    thread only) and the event is never set."""
+    ev = threading.Event()
+    if threading.current_thread() is not threading.main_thread():
+        yield ev
+        return
+
+    def handler(signum, frame):
+        if ev.is_set():
+            raise KeyboardInterrupt
+        ev.set()
+
+    before = signal.signal(signal.SIGINT, handler)
+    try:
+        yield ev
+    finally:
+        signal.signal(signal.SIGINT, before)
+
+
 def _check_controller(controller: str):
     if controller not in FW_NAMES:
         raise InputError(f"the HIL ECU runs a firmware controller ({', '.join(FW_NAMES)}), got {controller!r}")
@@ -202,34 +229,38 @@ def run_plant(sc: Scenario, interface: str, channel: str, bitrate: float = 1e6, 
     silent, done, interrupted = 0, 0, False
     chunk = max(1, int(sc.fs // 10))
     t0 = time.perf_counter()
-    try:
-        for k in range(n):
-            pn.send()
-            i = pn.receive(reply_timeout if silent == 0 else 0.05 * reply_timeout)
-            silent = silent + 1 if pn.heard == 0 else 0
-            if silent and k == 0:
-                raise BusError(f"no ECU answered on {interface} {channel} within {reply_timeout:g} s: start "
-                               "'mrseat hil ecu' on the same bus first")
-            if silent >= SILENT_PERIODS:
-                raise BusError(f"the ECU stopped answering on {interface} {channel} at t = {plant.t:.3f} s "
-                               f"({SILENT_PERIODS} periods without a frame)")
-            plant_safe[k] = pn.applied_safe
-            outs[k] = pn.step(i)
-            done = k + 1
-            if progress is not None and done % chunk == 0:
-                progress(chunk)
-        # the ECU's last STATUS/CURRENT frames may still be on their way: take them into the log
-        while True:
-            m = bus.recv(0.2)
-            if m is None:
-                break
-            log(m)
-    except KeyboardInterrupt:
-        interrupted = True
-    finally:
-        bus.shutdown()
-        for w in writers:
-            w.stop()
+    with period_interrupt() as ctrl_c:
+        try:
+            for k in range(n):
+                if ctrl_c.is_set():
+                    interrupted = True
+                    break
+                pn.send()
+                i = pn.receive(reply_timeout if silent == 0 else 0.05 * reply_timeout)
+                silent = silent + 1 if pn.heard == 0 else 0
+                if silent and k == 0:
+                    raise BusError(f"no ECU answered on {interface} {channel} within {reply_timeout:g} s: start "
+                                   "'mrseat hil ecu' on the same bus first")
+                if silent >= SILENT_PERIODS:
+                    raise BusError(f"the ECU stopped answering on {interface} {channel} at t = {plant.t:.3f} s "
+                                   f"({SILENT_PERIODS} periods without a frame)")
+                plant_safe[k] = pn.applied_safe
+                outs[k] = pn.step(i)
+                done = k + 1
+                if progress is not None and done % chunk == 0:
+                    progress(chunk)
+            # the ECU's last STATUS/CURRENT frames may still be on their way: take them into the log
+            while not ctrl_c.is_set():
+                m = bus.recv(0.2)
+                if m is None:
+                    break
+                log(m)
+        except KeyboardInterrupt:
+            interrupted = True
+        finally:
+            bus.shutdown()
+            for w in writers:
+                w.stop()
 
     hist = _history(outs[:done], [Command(float("nan"))] * done, done)
     hist["plant_safe"] = plant_safe[:done]
@@ -326,26 +357,30 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     chunk = max(1, int(sc.fs // 10))
     done, interrupted = 0, False
     t0 = time.perf_counter()
-    try:
-        for k in range(n):
-            t = plant.t
-            pn.send()
-            cmd = en.poll(wait, t)
-            ecu_faults[k], ecu_state[k] = ctrl.last_status
-            i = pn.receive(wait)
-            plant_safe[k] = pn.applied_safe
-            outs[k] = pn.step(i)
-            cmds[k] = cmd
-            done = k + 1
-            if progress is not None and done % chunk == 0:
-                progress(chunk)
-    except KeyboardInterrupt:
-        interrupted = True
-    finally:
-        b_plant.shutdown()
-        b_ecu.shutdown()
-        for w in writers:
-            w.stop()
+    with period_interrupt() as ctrl_c:
+        try:
+            for k in range(n):
+                if ctrl_c.is_set():
+                    interrupted = True
+                    break
+                t = plant.t
+                pn.send()
+                cmd = en.poll(wait, t)
+                ecu_faults[k], ecu_state[k] = ctrl.last_status
+                i = pn.receive(wait)
+                plant_safe[k] = pn.applied_safe
+                outs[k] = pn.step(i)
+                cmds[k] = cmd
+                done = k + 1
+                if progress is not None and done % chunk == 0:
+                    progress(chunk)
+        except KeyboardInterrupt:
+            interrupted = True
+        finally:
+            b_plant.shutdown()
+            b_ecu.shutdown()
+            for w in writers:
+                w.stop()
     wall = time.perf_counter() - t0
 
     n = done
@@ -492,7 +527,7 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     jitter = np.zeros(n)
     missed, done, interrupted = 0, 0, False
     chunk = max(1, int(sc.fs // 10))
-    with _realtime_process(tuned) as setup:
+    with _realtime_process(tuned) as setup, period_interrupt() as ctrl_c:
         th = threading.Thread(target=ecu_loop, name="mrseat-ecu", daemon=True)
         th.start()
         restore = None
@@ -503,6 +538,9 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
         t0 = clock() + 0.02
         try:
             for k in range(n):
+                if ctrl_c.is_set():
+                    interrupted = True
+                    break
                 due = t0 + k * T
                 rem = due - clock()
                 if rem > spin:
