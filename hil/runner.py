@@ -162,6 +162,17 @@ def period_interrupt():
         signal.signal(signal.SIGINT, before)
 
 
+def _periods(n: int, ctrl_c: threading.Event, progress=None, chunk: int = 1):
+    """The period indices 0..n-1 of a run, ending early at the first period after Ctrl-C
+    (:func:`period_interrupt`); ``progress(chunk)`` after every ``chunk`` periods run."""
+    for k in range(n):
+        if ctrl_c.is_set():
+            return
+        yield k
+        if progress is not None and (k + 1) % chunk == 0:
+            progress(chunk)
+
+
 def _check_controller(controller: str):
     if controller not in FW_NAMES:
         raise InputError(f"the HIL ECU runs a firmware controller ({', '.join(FW_NAMES)}), got {controller!r}")
@@ -231,10 +242,7 @@ def run_plant(sc: Scenario, interface: str, channel: str, bitrate: float = 1e6, 
     t0 = time.perf_counter()
     with period_interrupt() as ctrl_c:
         try:
-            for k in range(n):
-                if ctrl_c.is_set():
-                    interrupted = True
-                    break
+            for k in _periods(n, ctrl_c, progress, chunk):
                 pn.send()
                 i = pn.receive(reply_timeout if silent == 0 else 0.05 * reply_timeout)
                 silent = silent + 1 if pn.heard == 0 else 0
@@ -247,8 +255,6 @@ def run_plant(sc: Scenario, interface: str, channel: str, bitrate: float = 1e6, 
                 plant_safe[k] = pn.applied_safe
                 outs[k] = pn.step(i)
                 done = k + 1
-                if progress is not None and done % chunk == 0:
-                    progress(chunk)
             # the ECU's last STATUS/CURRENT frames may still be on their way: take them into the log
             while not ctrl_c.is_set():
                 m = bus.recv(0.2)
@@ -258,6 +264,7 @@ def run_plant(sc: Scenario, interface: str, channel: str, bitrate: float = 1e6, 
         except KeyboardInterrupt:
             interrupted = True
         finally:
+            interrupted = interrupted or ctrl_c.is_set()  # stopped at a period's end by Ctrl-C
             bus.shutdown()
             for w in writers:
                 w.stop()
@@ -359,10 +366,7 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     t0 = time.perf_counter()
     with period_interrupt() as ctrl_c:
         try:
-            for k in range(n):
-                if ctrl_c.is_set():
-                    interrupted = True
-                    break
+            for k in _periods(n, ctrl_c, progress, chunk):
                 t = plant.t
                 pn.send()
                 cmd = en.poll(wait, t)
@@ -372,11 +376,10 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
                 outs[k] = pn.step(i)
                 cmds[k] = cmd
                 done = k + 1
-                if progress is not None and done % chunk == 0:
-                    progress(chunk)
         except KeyboardInterrupt:
             interrupted = True
         finally:
+            interrupted = interrupted or ctrl_c.is_set()  # stopped at a period's end by Ctrl-C
             b_plant.shutdown()
             b_ecu.shutdown()
             for w in writers:
@@ -537,10 +540,7 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
         spin = SPIN_S[tuned] if spin_s is None else spin_s
         t0 = clock() + 0.02
         try:
-            for k in range(n):
-                if ctrl_c.is_set():
-                    interrupted = True
-                    break
+            for k in _periods(n, ctrl_c, progress, chunk):
                 due = t0 + k * T
                 rem = due - clock()
                 if rem > spin:
@@ -558,11 +558,10 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
                     missed += 1
                 outs[k] = pn.step(i)
                 done = k + 1
-                if progress is not None and done % chunk == 0:
-                    progress(chunk)
         except KeyboardInterrupt:
             interrupted = True
         finally:
+            interrupted = interrupted or ctrl_c.is_set()  # stopped at a period's end by Ctrl-C
             stop.set()
             th.join(timeout=2)
             b_plant.shutdown()

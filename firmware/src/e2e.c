@@ -80,9 +80,7 @@ bool mrs_e2e_rx_cfg_ok(const mrs_e2e_rx_cfg_t *c)
 void mrs_e2e_rx_init(mrs_e2e_rx_t *s, const mrs_e2e_rx_cfg_t *c)
 {
     s->max_delta = c->max_delta_init;
-    s->last = 0u;
     s->next = MRS_E2E_NO_COUNTER;
-    s->synced = false;
     s->cand = 0u;
     s->cand_n = 0u;
     s->lost = 0u;
@@ -99,7 +97,6 @@ mrs_e2e_status_t mrs_e2e_rx_no_data(mrs_e2e_rx_t *s)
 /* A valid counter: taken, the allowed jump back at its initial value, no resynchronisation pending. */
 static void take(mrs_e2e_rx_t *s, const mrs_e2e_rx_cfg_t *c, uint8_t ctr)
 {
-    s->last = ctr;
     s->next = (ctr >= MRS_E2E_COUNTER_MAX) ? 0u : (uint8_t)(ctr + 1u);
     s->max_delta = c->max_delta_init;
     s->cand_n = 0u;
@@ -123,14 +120,14 @@ MRS_ALWAYS_INLINE mrs_e2e_status_t mrs_e2e_p01_check_seeded(mrs_e2e_rx_t *s, con
     if (ctr > MRS_E2E_COUNTER_MAX) {
         return MRS_E2E_WRONG_SEQUENCE;
     }
-    if (!s->synced) {
-        s->synced = true;
+    if (s->next == MRS_E2E_NO_COUNTER) { /* the first frame */
         take(s, c, ctr);
         return MRS_E2E_INITIAL;
     }
-    /* (ctr - last) mod 15: both are in 0..14 */
-    const uint8_t delta = (ctr >= s->last) ? (uint8_t)(ctr - s->last)
-                                           : (uint8_t)((ctr + (MRS_E2E_COUNTER_MAX + 1u)) - s->last);
+    /* (ctr - last) mod 15, the last valid counter one before next: both are in 0..14 */
+    const uint8_t last = (s->next == 0u) ? (uint8_t)MRS_E2E_COUNTER_MAX : (uint8_t)(s->next - 1u);
+    const uint8_t delta = (ctr >= last) ? (uint8_t)(ctr - last)
+                                        : (uint8_t)((ctr + (MRS_E2E_COUNTER_MAX + 1u)) - last);
     MRS_ASSERT(delta != 1u); /* ctr == next: taken above */
     if (delta == 0u) {
         return MRS_E2E_REPEATED;

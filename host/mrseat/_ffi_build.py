@@ -174,7 +174,7 @@ const mrs_lookup_t *mrs_anfis_lookup_default_get(void);
 typedef enum { MRS_E2E_OK = 0, MRS_E2E_OK_SOME_LOST = 1, MRS_E2E_REPEATED = 2, MRS_E2E_WRONG_SEQUENCE = 3,
                MRS_E2E_WRONG_CRC = 4, MRS_E2E_NO_NEW_DATA = 5, MRS_E2E_INITIAL = 6, MRS_E2E_SYNC = 7 } mrs_e2e_status_t;
 typedef struct { uint8_t max_delta_init; uint8_t sync_frames; } mrs_e2e_rx_cfg_t;
-typedef struct { uint8_t max_delta; uint8_t last; bool synced; uint16_t lost; ...; } mrs_e2e_rx_t;
+typedef struct { uint8_t max_delta; uint8_t next; uint16_t lost; ...; } mrs_e2e_rx_t;
 typedef enum { MRS_E2E_SM_NODATA = 0, MRS_E2E_SM_INIT = 1, MRS_E2E_SM_VALID = 2, MRS_E2E_SM_INVALID = 3 }
     mrs_e2e_sm_state_t;
 typedef struct {

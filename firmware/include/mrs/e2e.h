@@ -67,9 +67,8 @@ typedef struct {
 /** Receiver state for one Data ID. */
 typedef struct {
     uint8_t max_delta; /**< allowed counter jump now (max_delta_init .. 14) */
-    uint8_t last;      /**< last valid counter */
-    uint8_t next;      /**< the counter one past last (0..14), MRS_E2E_NO_COUNTER before the first frame */
-    bool synced;       /**< a first frame has been taken (INITIAL) */
+    uint8_t next;      /**< the counter after the last valid one (0..14); MRS_E2E_NO_COUNTER before a first
+                            frame has been taken (INITIAL) */
     uint8_t cand;      /**< counter of the last out-of-sequence frame (resynchronisation candidate) */
     uint8_t cand_n;    /**< out-of-sequence frames in sequence with each other so far */
     uint16_t lost;     /**< frames counted lost (saturating) */
