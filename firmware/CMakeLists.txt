@@ -36,7 +36,7 @@ target_compile_options(mrs_port_template PRIVATE ${MRS_FIRMWARE_C_FLAGS})
 # Host port: in-memory HAL and batch calls for the Python binding and the C tests (not flashed).
 if(NOT CMAKE_CROSSCOMPILING)
   add_library(mrs_port_host STATIC ${CMAKE_CURRENT_SOURCE_DIR}/port/host/batch.c
-              ${CMAKE_CURRENT_SOURCE_DIR}/port/host/hal_host.c)
+              ${CMAKE_CURRENT_SOURCE_DIR}/port/host/hal_host.c ${CMAKE_CURRENT_SOURCE_DIR}/port/host/twin.c)
   add_library(mrs::port_host ALIAS mrs_port_host)
   target_include_directories(mrs_port_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/port/host)
   target_link_libraries(mrs_port_host PUBLIC mrs::firmware)

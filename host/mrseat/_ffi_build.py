@@ -318,6 +318,21 @@ mrs_status_t mrs_controller_run(mrs_controller_t *c, const mrs_sensors_t *in, co
 enum { MRS_FLAT_X_REL, MRS_FLAT_V_REL, MRS_FLAT_A_SEAT, MRS_FLAT_A_FLOOR, MRS_FLAT_FORCE, MRS_FLAT_IN };
 enum { MRS_FLAT_CURRENT, MRS_FLAT_F_DEMAND, MRS_FLAT_F_DESIRED, MRS_FLAT_FAULTS, MRS_FLAT_STATE, MRS_FLAT_OUT };
 mrs_status_t mrs_controller_step_flat(mrs_controller_t *c, const int32_t *in, int32_t *out);
+
+/* port/host/twin.h */
+typedef struct { double offset; double scale; int32_t lo; int32_t hi; } mrs_twin_signal_t;
+enum { MRS_TWIN_X_REL, MRS_TWIN_V_REL, MRS_TWIN_A_SEAT, MRS_TWIN_A_FLOOR, MRS_TWIN_FORCE, MRS_TWIN_I_MEAS,
+       MRS_TWIN_W_SETTING, MRS_TWIN_I_CMD, MRS_TWIN_SIGNALS };
+#define MRS_TWIN_IN ...
+enum { MRS_TWIN_CURRENT, MRS_TWIN_F_DEMAND, MRS_TWIN_F_DESIRED, MRS_TWIN_FAULTS, MRS_TWIN_STATE, MRS_TWIN_CLIPPED,
+       MRS_TWIN_OUT };
+typedef struct {
+    mrs_ecu_t *ecu; mrs_e2e_rx_t *drv_rx; const mrs_e2e_rx_cfg_t *drv_rx_cfg; mrs_e2e_sm_t *drv_sm;
+    const mrs_e2e_sm_cfg_t *drv_sm_cfg; mrs_twin_signal_t sig[8]; double safe_current; double last_valid;
+    uint32_t timeout; uint32_t missing; uint32_t mon_every; uint32_t k; uint32_t clipped[4]; uint32_t outcomes[8];
+    uint8_t ctr_sensor; uint8_t ctr_force; bool mon_pending; bool applied_safe; uint8_t mon[8]; ...;
+} mrs_twin_t;
+mrs_status_t mrs_twin_step(mrs_twin_t *t, const double *in, double *out);
 """
 
 SOURCE = r"""
@@ -343,6 +358,7 @@ SOURCE = r"""
 #include "mrs_anfis_model.h"
 #include "mrs_anfis_lookup.h"
 #include "batch.h"
+#include "twin.h"
 
 static const mrs_anfis_model_t *mrs_anfis_model_default_get(void) { return &mrs_anfis_model_default; }
 static const mrs_lookup_t *mrs_anfis_lookup_default_get(void) { return &mrs_anfis_lookup_default; }

@@ -9,13 +9,17 @@ usable command for more than ``timeout_periods`` periods the driver applies its 
 
 Both the HIL's plant node (:mod:`mrseat.hil.nodes`) and the offline frames path
 (:meth:`mrseat.controllers.firmware.FirmwareController.step_frames`) use it, which keeps the two equal
-bit for bit.
+bit for bit. :class:`FramesTwin` is that frames path in one C call a period (``firmware/port/host/twin.c``),
+for the compiled closed loop: it drives this driver's own C receiver and the ECU it is given, so both are
+left as a reference run leaves them (the outcome counts, kept in C there, are :attr:`FramesTwin.outcomes`).
 """
 from __future__ import annotations
 
+import numpy as np
+
 from . import e2e, frames
 from .coefdesign import E2E_DEFAULTS
-from .firmware import E2EReceiver
+from .firmware import E2EReceiver, Ecu, ffi, lib
 
 SAFE_CURRENT = 0.3  # A: what the damper driver applies without a valid command
 
@@ -78,3 +82,52 @@ class DamperDriver:
         self._got, self._usable = False, None
         self.applied_safe = self.missing > self.timeout
         return self.safe_current if self.applied_safe else self.last_valid
+
+
+class FramesTwin:
+    """The offline frames path of :class:`DamperDriver` ``driver`` and the C ECU ``ecu``
+    (:class:`mrseat.firmware.Ecu`), with a FORCE frame every ``mon_every`` periods carrying the weight
+    setting ``weight`` [kg]: ``mrs_twin_t`` (``twin.h``), stepped by the compiled loop through
+    ``mrs_twin_step``. The frames' fields are the DBC's (:mod:`mrseat.frames`)."""
+
+    _FIELDS = (("SENSOR", "X_rel"), ("SENSOR", "V_rel"), ("SENSOR", "A_seat"), ("SENSOR", "A_floor"),
+               ("FORCE", "Force"), ("FORCE", "I_meas"), ("FORCE", "W_setting"), ("CURRENT", "I_cmd"))
+
+    def __init__(self, driver: DamperDriver, ecu: Ecu, mon_every: int, weight: float):
+        t = ffi.new("mrs_twin_t *")
+        t.ecu = ecu._e
+        rx = driver.rx
+        t.drv_rx, t.drv_rx_cfg, t.drv_sm, t.drv_sm_cfg = rx._r, rx._rc, rx._sm, rx._sc
+        for j, (msg, name) in enumerate(self._FIELDS):
+            sig = frames.message(msg).get_signal_by_name(name)
+            s = t.sig[j]
+            s.offset, s.scale = float(sig.offset), float(sig.scale)
+            s.lo = frames._round_half_away((sig.minimum - sig.offset) / sig.scale)
+            s.hi = frames._round_half_away((sig.maximum - sig.offset) / sig.scale)
+        t.safe_current = driver.safe_current
+        t.last_valid = driver.last_valid
+        t.timeout = driver.timeout
+        t.missing = driver.missing
+        t.mon_every = max(1, int(mon_every))
+        self._t, self._keep = t, (driver, ecu)
+        self.weight = float(weight)
+
+    def memory(self):
+        """``mrs_twin_t`` as a writable byte array (no copy), valid while this object lives."""
+        return np.frombuffer(ffi.buffer(self._t), np.uint8)
+
+    @staticmethod
+    def step_address() -> int:
+        """The address of ``mrs_twin_step``."""
+        return int(ffi.cast("uintptr_t", ffi.addressof(lib, "mrs_twin_step")))
+
+    @property
+    def clipped(self) -> dict[str, int]:
+        """SENSOR's saturated fields so far, by ``"SENSOR.Signal"`` (as the reference path counts them)."""
+        return {f"{m}.{n}": int(self._t.clipped[j]) for j, (m, n) in enumerate(self._FIELDS[:4])
+                if self._t.clipped[j]}
+
+    @property
+    def outcomes(self) -> dict[str, int]:
+        """The driver's E2E outcomes so far, by name (as :attr:`DamperDriver.outcomes`)."""
+        return {e2e.E2EStatus(j).name: int(self._t.outcomes[j]) for j in range(8) if self._t.outcomes[j]}

@@ -158,7 +158,6 @@ def test_what_has_no_compiled_form_runs_the_reference():
     sc = Scenario.from_preset("tractor", duration=1.0).validate()
     ctx = sc.context()
     assert compiled_form(make("lqg-anfis"), ctx) is None  # the float ANFIS: numpy's reductions
-    assert compiled_form(make("fw-lqg"), ctx.__class__(ctx.dt, ctx.damper, ctx.seat, frames=True)) is None
     a, b = _both(sc, "skyhook-anfis")
     assert not _equal(a, b)
 
@@ -179,3 +178,62 @@ def test_bump_through_the_stops_counts_the_same_hits():
     for _ in range(4000):
         oa, ob = a.step(0.0, 5e-4), b.step(0.0, 5e-4)
     assert oa == ob and oa.stop_hits >= 1
+
+
+#: every firmware chain over the HIL's frames (the frames twin in C, twin.c)
+FW_FAMILIES = [n for n in FAMILIES if n.startswith("fw-")]
+
+
+@pytest.mark.parametrize("kind", ["tractor floor", "end stops hit", "delay: whole periods and a fraction",
+                                  "accelerometers at their full scale",
+                                  "the seat as built, the person as measured"])
+@pytest.mark.parametrize("name", FW_FAMILIES)
+def test_over_frames_compiled_equals_reference_bit_for_bit(name, kind, tmp_path):
+    sc = _scenario(kind, tmp_path).replace(frames=True)
+    sc.validate()
+    mk = lambda: make(name, sensing=sc.sensing, current_max=sc.damper_params().current_max)  # noqa: E731
+    ca, cb = mk(), mk()
+    a, b = run_closed_loop(sc, ca, 0, path="reference"), run_closed_loop(sc, cb, 0)
+    assert not _equal(a, b), f"{name} over frames on {kind}: channels differ: {_equal(a, b)}"
+    assert ca.describe() == cb.describe()  # the clipped-signal counts among them
+    da, db = ca._driver, cb._driver
+    assert (da.outcomes, da.missing, da.last_valid) == (db.outcomes, db.missing, db.last_valid)
+    assert ca.last_status == cb.last_status
+
+
+def test_the_frames_twin_steps_as_the_python_frames_path():
+    """Readings past every frame field's range (each saturation counted), a supervisor that trips: the C
+    twin's command, its clipped counts and the driver's outcomes are step_frames' to the last bit."""
+    from mrseat.kernel.laws import C_CLIPPED, C_CURRENT, C_DEMAND, C_DESIRED, C_FAULTS, NCMD, control
+    from mrseat.kernel.plant import NOUT, O_AFLOOR, O_ASEAT, O_CURRENT, O_FORCE, O_VREL, O_XREL
+    from mrseat.plant import PlantOutput
+
+    sc = Scenario.from_preset("tractor", duration=1.0).replace(frames=True).validate()
+    ctx = sc.context()
+    ref, twin = make("fw-sky-adapt"), make("fw-sky-adapt")
+    ref.reset(ctx)
+    form = compiled_form(twin, ctx)
+    rng = np.random.default_rng(3)
+    cmd, r = np.zeros(NCMD), np.zeros(NOUT)
+    fw, fi, fo, ti, to = laws_fw(form)
+    for k in range(3000):
+        big = 40.0 if k % 97 == 0 else 1.0  # now and then far past the fields' ends
+        x, v = 0.02 * big * rng.standard_normal(), 0.3 * big * rng.standard_normal()
+        a_s, a_f = 5.0 * big * rng.standard_normal(), 5.0 * big * rng.standard_normal()
+        f, i = 300.0 * big * rng.standard_normal(), abs(rng.standard_normal())
+        s = PlantOutput(k * ctx.dt, x, v, a_s, a_f, f, i, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0)
+        c = ref.step(s)
+        r[O_XREL], r[O_VREL], r[O_ASEAT], r[O_AFLOOR], r[O_FORCE], r[O_CURRENT] = x, v, a_s, a_f, f, i
+        assert control(form.cp, form.cs, r, cmd, fw, form.fw_ctrl, fi, fo, ti, to) == 0
+        got = (cmd[C_CURRENT], cmd[C_DEMAND], cmd[C_DESIRED], int(cmd[C_FAULTS]), int(cmd[C_CLIPPED]))
+        assert got == (c.current, c.demand, c.desired, c.faults, c.clipped), k
+    form.after()
+    assert ref.clipped == twin.clipped and sum(ref.clipped.values()) > 50
+    assert ref._driver.outcomes == twin._driver.outcomes
+    assert ref.last_status == twin.last_status
+
+
+def laws_fw(form):
+    from mrseat.kernel.laws import fw_step
+
+    return (fw_step(form.fw_address), np.zeros(8, np.int32), np.zeros(8, np.int32), np.zeros(8), np.zeros(8))

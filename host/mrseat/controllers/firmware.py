@@ -25,7 +25,7 @@ from __future__ import annotations
 
 from .. import coefdesign
 from .. import frames as fr
-from ..damper_driver import DamperDriver
+from ..damper_driver import DamperDriver, FramesTwin
 from ..errors import InputError
 from ..firmware import Controller as FwController
 from ..firmware import Ecu
@@ -177,16 +177,35 @@ class FirmwareController(Controller):
 
     def compiled_form(self):
         """The compiled form after :meth:`reset` (:mod:`mrseat.kernel.laws`): this C controller itself, stepped
-        through its flat entry point; None over frames (the codec and the E2E sender are the HIL's, in Python)."""
-        if self.frames:
-            return None
+        through its flat entry point; over frames the C ECU and damper driver this reset made, stepped by the
+        frames twin (:class:`mrseat.damper_driver.FramesTwin`: :meth:`step_frames` in C), which leaves the
+        clipped-signal counts here and the driver's state in the driver after the run."""
         # inside: mrseat.kernel imports numba, which the reference path never needs
         from ..kernel import laws
 
+        if self.frames:
+            twin = FramesTwin(self._driver, self._ecu, self._mon_every, self._weight)
+            f = laws.CompiledForm(laws.K_FRAMES, twin.memory(), twin.step_address())
+            f.keep = twin
+            f.law(twin.weight, _SF)
+            f.after = lambda: self._after_twin(twin)
+            return f
         f = laws.CompiledForm(laws.K_FIRMWARE, self.fw.memory())
         f.keep = self.fw
         f.law(_SP, _SV, _SA, _SF, _INV_I)
         return f
+
+    def _after_twin(self, twin: FramesTwin) -> None:
+        """After a compiled run over frames: what :meth:`step_frames` would have left behind."""
+        for key, k in twin.clipped.items():
+            self.clipped[key] = self.clipped.get(key, 0) + k
+        d, t = self._driver, twin._t
+        d.last_valid, d.missing, d.applied_safe = float(t.last_valid), int(t.missing), bool(t.applied_safe)
+        for name, k in twin.outcomes.items():
+            d.outcomes[name] = d.outcomes.get(name, 0) + k
+        self._k += int(t.k)
+        o = self._ecu.out
+        self.last_status = (o.faults, o.state)
 
     def step_frames(self, values: dict) -> Command:
         """One period as the HIL's ECU sees it: the FORCE frame sent after the previous period's CURRENT

@@ -28,14 +28,14 @@ import numpy as np
 
 from ..plant import envelope, solve_current
 from . import INLINE, JIT, njit
-from .plant import (O_A1, O_AFLOOR, O_ASEAT, O_FORCE, O_HYST, O_V0, O_V1, O_VREL, O_VS, O_XREL, O_Z0, O_Z1,
+from .plant import (O_A1, O_AFLOOR, O_ASEAT, O_CURRENT, O_FORCE, O_HYST, O_V0, O_V1, O_VREL, O_VS, O_XREL, O_Z0, O_Z1,
                     O_ZS, _hyst_n1, _hyst_rk4)
 
 _solve = njit(**JIT)(solve_current)
 _envelope = njit(**JIT)(envelope)
 
 # controller kinds
-K_PASSIVE, K_FIRMWARE, K_CHAIN, K_ONOFF, K_ACTIVE, K_BOUND = range(6)
+K_PASSIVE, K_FIRMWARE, K_CHAIN, K_ONOFF, K_ACTIVE, K_BOUND, K_FRAMES = range(7)
 # chain laws and inverses
 L_SKYHOOK, L_GROUNDHOOK, L_PID, L_ADRC, L_COMFORT = range(5)
 INV_ANALYTIC, INV_EXACT = range(2)
@@ -48,8 +48,8 @@ NCP = 128
 (CS_V0, CS_ZS, CS_VS, CS_OBS_Z, CS_OBS_X, CS_OBS_HAVE, CS_PLAY_X, CS_PLAY_HAVE, CS_IMODEL) = range(9)
 CS_LAW0 = 9
 NCS = 48
-(C_CURRENT, C_FORCE, C_HAS_FORCE, C_DEMAND, C_DESIRED, C_DIRECT, C_FAULTS) = range(7)
-NCMD = 7
+(C_CURRENT, C_FORCE, C_HAS_FORCE, C_DEMAND, C_DESIRED, C_DIRECT, C_FAULTS, C_CLIPPED) = range(8)
+NCMD = 8
 
 
 def _fw_step_pointer():
@@ -66,8 +66,11 @@ def _fw_step_pointer():
 _FW_STEP = []
 
 
-def fw_step():
-    """The firmware's flat step function pointer (made once per process)."""
+def fw_step(address: int | None = None):
+    """The firmware's flat step function pointer (made once per process), or that of the C function at
+    ``address`` of the same form (``int f(void *state, const void *in, void *out)``: the frames twin)."""
+    if address is not None:
+        return ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p)(address)
     if not _FW_STEP:
         _FW_STEP.append(_fw_step_pointer())
     return _FW_STEP[0]
@@ -312,9 +315,10 @@ def _q(x, s):
 
 
 @njit(**JIT)
-def control(cp, cs, r, cmd, fw_fn, fw_ctrl, fw_in, fw_out):
+def control(cp, cs, r, cmd, fw_fn, fw_ctrl, fw_in, fw_out, tw_in, tw_out):
     """One period of the controller ``cp``/``cs`` on the sensor reading ``r`` into ``cmd``; returns the C
-    status for the firmware (0: OK), else 0."""
+    status for the firmware (0: OK), else 0. ``fw_in``/``fw_out`` (int32) and ``tw_in``/``tw_out`` (float64)
+    are the C step's work arrays (the controller's flat step, the frames twin's)."""
     cmd[C_CURRENT] = 0.0
     cmd[C_FORCE] = 0.0
     cmd[C_HAS_FORCE] = 0.0
@@ -322,6 +326,7 @@ def control(cp, cs, r, cmd, fw_fn, fw_ctrl, fw_in, fw_out):
     cmd[C_DESIRED] = math.nan
     cmd[C_DIRECT] = 0.0
     cmd[C_FAULTS] = 0.0
+    cmd[C_CLIPPED] = 0.0
     kind = int(cp[CP_KIND])
     if kind == K_PASSIVE:
         cmd[C_CURRENT] = cp[CP_LAW0]
@@ -339,6 +344,22 @@ def control(cp, cs, r, cmd, fw_fn, fw_ctrl, fw_in, fw_out):
         cmd[C_DEMAND] = fw_out[1] / cp[L + 3]
         cmd[C_DESIRED] = fw_out[2] / cp[L + 3]
         cmd[C_FAULTS] = fw_out[3]
+    elif kind == K_FRAMES:  # twin.h: the SENSOR and FORCE frames, the C ECU, the damper driver
+        tw_in[0] = r[O_XREL]
+        tw_in[1] = r[O_VREL]
+        tw_in[2] = r[O_ASEAT]
+        tw_in[3] = r[O_AFLOOR]
+        tw_in[4] = r[O_FORCE]
+        tw_in[5] = r[O_CURRENT]
+        tw_in[6] = cp[CP_LAW0]
+        st = fw_fn(fw_ctrl.ctypes, tw_in.ctypes, tw_out.ctypes)
+        if st != 0:
+            return st
+        cmd[C_CURRENT] = tw_out[0]
+        cmd[C_DEMAND] = tw_out[1] / cp[CP_LAW0 + 1]
+        cmd[C_DESIRED] = tw_out[2] / cp[CP_LAW0 + 1]
+        cmd[C_FAULTS] = tw_out[3]
+        cmd[C_CLIPPED] = tw_out[5]
     elif kind == K_CHAIN:
         _chain(cp, cs, r, cmd)
     elif kind == K_ONOFF:
@@ -360,12 +381,14 @@ def control(cp, cs, r, cmd, fw_fn, fw_ctrl, fw_in, fw_out):
 class CompiledForm:
     """A controller's compiled form: ``cp``, ``cs`` and, for a firmware chain, the C controller's bytes."""
 
-    def __init__(self, kind: int, fw_ctrl: np.ndarray | None = None):
+    def __init__(self, kind: int, fw_ctrl: np.ndarray | None = None, fw_address: int | None = None):
         self.cp = np.zeros(NCP)
         self.cs = np.zeros(NCS)
         self.cp[CP_KIND] = kind
         self.fw_ctrl = np.zeros(8, np.uint8) if fw_ctrl is None else fw_ctrl
+        self.fw_address = fw_address  # the C step's address (None: mrs_controller_step_flat)
         self.keep = None  # what owns fw_ctrl's memory
+        self.after = None  # called after the run (the controller takes back what the C side counted)
 
     def damper(self, p) -> None:
         """The damper model the controller is designed with (:class:`mrseat.bouc_wen.BoucWenParams`)."""

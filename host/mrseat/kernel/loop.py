@@ -14,7 +14,7 @@ import numpy as np
 from ..errors import InputError
 from ..plant import Plant
 from . import JIT, njit
-from .laws import (C_CURRENT, C_DEMAND, C_DESIRED, C_DIRECT, C_FAULTS, C_FORCE, C_HAS_FORCE, NCMD, CompiledForm,
+from .laws import (C_CLIPPED, C_CURRENT, C_DEMAND, C_DESIRED, C_DIRECT, C_FAULTS, C_FORCE, C_HAS_FORCE, NCMD, CompiledForm,
                    control, fw_step)
 from .plant import (NOUT, O_CLIP, P_NODES, S_I, O_A1, O_AFLOOR, O_ASEAT, O_ASURF, O_CURRENT, O_ED, O_EIN, O_FORCE, O_T, O_VREL,
                     O_XREL, O_Z0, disc_array, output, plant_arrays, plant_step, state_array)
@@ -44,6 +44,8 @@ def run_loop(n, dt, periods, frac, st, prm, elem, masses, d_full, d_frac, d_rest
     cmd = np.zeros(NCMD)
     fw_in = np.zeros(8, np.int32)
     fw_out = np.zeros(8, np.int32)
+    tw_in = np.zeros(8)
+    tw_out = np.zeros(8)
     ring = np.zeros((periods + 1, NCMD))
     for j in range(periods + 1):
         ring[j, C_DEMAND] = np.nan
@@ -58,7 +60,7 @@ def run_loop(n, dt, periods, frac, st, prm, elem, masses, d_full, d_frac, d_rest
     rest = dt - frac
     for k in range(n):
         read(sp, ss, noise, k, out, r)
-        status = control(cp, cs, r, cmd, fw_fn, fw_ctrl, fw_in, fw_out)
+        status = control(cp, cs, r, cmd, fw_fn, fw_ctrl, fw_in, fw_out, tw_in, tw_out)
         if status != 0:
             return k, status
         if periods > 0:  # the command issued now acts `periods` periods later
@@ -75,6 +77,7 @@ def run_loop(n, dt, periods, frac, st, prm, elem, masses, d_full, d_frac, d_rest
             _step_cmd(st, prm, elem, masses, d_full, zl, act, dt, True, out, work)
         for j in range(NCMD):
             prev[j] = act[j]
+        clip = int(r[O_CLIP]) | int(cmd[C_CLIPPED])  # the reading's and the frames' (of the command issued)
         hist[0, k] = out[O_T]
         hist[1, k] = out[O_Z0]
         hist[2, k] = out[O_XREL]
@@ -89,7 +92,7 @@ def run_loop(n, dt, periods, frac, st, prm, elem, masses, d_full, d_frac, d_rest
         hist[11, k] = out[O_ED]
         hist[12, k] = out[O_EIN]
         hist[13, k] = out[O_ASURF]
-        hist[14, k] = r[O_CLIP]
+        hist[14, k] = clip
         hist[15, k] = act[C_FAULTS]
     return n, 0
 
@@ -105,7 +108,9 @@ def run(plant: Plant, chain, form: CompiledForm, n: int, dt: float, periods: int
     sp, ss, noise = sensor_arrays(chain, n)
     hist = np.empty((len(HISTORY), n))
     done, status = run_loop(n, float(dt), int(periods), float(frac), st, prm, elem, masses, d_full, d_frac, d_rest,
-                            zl, sp, ss, noise, form.cp, form.cs, fw_step(), form.fw_ctrl, hist)
+                            zl, sp, ss, noise, form.cp, form.cs, fw_step(form.fw_address), form.fw_ctrl, hist)
+    if form.after is not None:
+        form.after()
     if status:
         raise FirmwareStatusError(f"the firmware refused the sample of period {done} (status {status})")
     out = {name: hist[i] for i, name in enumerate(HISTORY)}
