@@ -17,8 +17,8 @@ Prints, in one run, on the machine it runs on (its load and hypervisor steal bes
 3. **commands** (wall time, one run each; ``--skip-long`` leaves them out): ``mrseat demo``, ``mrseat simulate
    --config realistic`` (every shipped chain and the references, 3 seeds x 60 s) and ``mrseat design --config
    floors``;
-4. **Dask**: the same batch of comparisons on 1 and on 2 local workers, throughput after the workers are up,
-   and the ratio.
+4. **Dask**: the floors study's runs (13 cases x 3 seeds x 4 rows, 60 s each, as the study makes them) here, on 1
+   and on 2 local workers, throughput after the workers are up, and the ratio.
 
 ``--doc`` writes the tables into docs/benchmarks.md (between its ``bench_loop`` markers). Goals (issue 25):
 passive <= 1.0 us, fw-lqg and lqg <= 2.0 us a step, passive within 3x of the C reference, demo <= 60 s, the
@@ -178,16 +178,17 @@ def _warm() -> None:
 
 
 def dask_scaling() -> dict:
-    """Section 4: a batch of comparisons (the floors study's cases, 20 s, 2 seeds, four rows) in this process and
-    on a Dask LocalCluster of 1 and of 2 workers (each worker warmed up first: imports and the compiled loop)."""
+    """Section 4: a batch of comparisons (the floors study's runs as it makes them: its 13 cases, 3 seeds of 60 s,
+    the firmware over frames; four rows) in this process and on a Dask LocalCluster of 1 and of 2 workers (each
+    worker warmed up first: imports and the compiled loop)."""
     from distributed import Client, LocalCluster
     from mrseat.simulate import CasePlan, run_plans
     from mrseat.study import build, load
     from mrseat.workers import Workers, pin_threads
 
     pin_threads()
-    study = build(load("floors"), "floors", overrides={"duration": 20.0, "seeds": 2},
-                  controllers=["passive", "fw-lqg", "lqg", "skyhook"], references=False)
+    study = build(load("floors"), "floors", controllers=["passive", "fw-sky-adapt", "lqg", "skyhook"],
+                  references=False)
     res = {}
     for label in ("here", 1, 2):
         cluster = None
@@ -235,7 +236,7 @@ def report(m0: dict, steps, comp, cmds, dsk, m1: dict) -> str:
         goals = {"mrseat demo": "≤ 60", "mrseat design --config floors": "≤ 180"}
         lines += [f"| `{c}` | {w:.1f} | {goals.get(c, '')} |" for c, w in cmds]
         lines.append("")
-    lines += ["| the floors cases × 2 seeds × 4 rows, 20 s each | runs | wall [s] | runs a minute |",
+    lines += ["| the floors study's runs: 13 cases × 3 seeds × 4 rows, 60 s each | runs | wall [s] | runs a minute |",
               "|---|---:|---:|---:|"]
     for j, label in (("here", "this process (`--jobs 1`)"), (1, "Dask LocalCluster, 1 worker"),
                      (2, "Dask LocalCluster, 2 workers")):
