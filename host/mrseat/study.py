@@ -97,10 +97,29 @@ class Study:
     source: dict = field(default_factory=dict)
 
 
-def scenario_options(table: dict, where: str) -> dict:
-    """Scenario keyword options from a table of a study (or the command line), checked."""
+#: the scenario keys that may name a file (a floor record, a damper, seat or person preset file)
+FILE_KEYS = ("input", "floor_file", "damper", "seat", "person")
+
+
+def _beside(v, folder: Path | None):
+    """A study file's relative path ``v`` resolved against the study's ``folder`` (where that file exists);
+    anything else as it is (a preset name, an absolute path, the command line's paths: against the
+    working directory)."""
+    if folder is None or not isinstance(v, str) or Path(v).is_absolute():
+        return v
+    if not (v.endswith((".json", ".csv", ".txt")) or "/" in v):
+        return v  # a preset's name
+    cand = folder / v
+    return str(cand) if cand.exists() else v
+
+
+def scenario_options(table: dict, where: str, folder: Path | None = None) -> dict:
+    """Scenario keyword options from a table of a study (or the command line), checked; with ``folder``
+    (the study file's), relative file paths (:data:`FILE_KEYS`) are resolved against it."""
     out = {}
     for k, v in table.items():
+        if k in FILE_KEYS:
+            v = _beside(v, folder)
         if k == "preset":
             if v not in PRESETS:
                 raise StudyError(f"{where}: unknown preset {v!r}; use one of {', '.join(PRESETS)}")
@@ -227,7 +246,8 @@ def build(data: dict, origin: str, overrides: dict | None = None, controllers: l
     if not isinstance(base, dict):
         raise StudyError(f"{origin}: [scenario] must be a table")
     base_preset = overrides.pop("preset", None) or base.get("preset", "tractor")
-    base_opts = scenario_options(base, f"{origin} [scenario]")
+    folder = Path(origin).resolve().parent if Path(origin).is_file() else None  # a shipped study: none
+    base_opts = scenario_options(base, f"{origin} [scenario]", folder)
     cli_opts = scenario_options(overrides, "command line")
     tables = data.get("scenarios", {})
     if not isinstance(tables, dict):
@@ -244,7 +264,7 @@ def build(data: dict, origin: str, overrides: dict | None = None, controllers: l
         if not isinstance(t, dict):
             raise StudyError(f"{origin}: scenarios.{cname} must be a table")
         preset = t.get("preset", base_preset)
-        opts = {**base_opts, **scenario_options(t, f"{origin} [scenarios.{cname}]"), **cli_opts}
+        opts = {**base_opts, **scenario_options(t, f"{origin} [scenarios.{cname}]", folder), **cli_opts}
         if ops and "mass" not in t:  # a table that names its own operator runs with that one only
             for m in ops:
                 cases.append(make_case(f"{cname}-{m:g}kg", preset, {**opts, "mass": float(m)},

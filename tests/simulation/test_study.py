@@ -126,3 +126,26 @@ def test_cli_bad_toml_gives_one_line(tmp_path):
     f.write_text("[scenario\nx=1")
     r = _cli("--config", str(f), "--out", str(tmp_path / "o"))
     assert r.returncode == 2 and "not valid TOML" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
+def test_a_study_files_relative_paths_are_its_folders(tmp_path, monkeypatch):
+    """A study that names its own seat file and floor record beside it runs from any working directory;
+    a preset's name stays a name."""
+    import shutil
+    from importlib import resources
+
+    folder = tmp_path / "bench"
+    folder.mkdir()
+    shutil.copy(str(resources.files("mrseat") / "data" / "seat_table4.json"), folder / "my_seat.json")
+    t = [i / 500.0 for i in range(2000)]
+    (folder / "floor.csv").write_text("t [s],a_floor [m/s^2]\n" + "".join(f"{x:.4f},{0.5 * (i % 7 - 3):.3f}\n"
+                                                                         for i, x in enumerate(t)))
+    (folder / "s.toml").write_text('[scenario]\nseat = "my_seat.json"\ndamper = "table2"\n'
+                                   '[scenarios.rec]\ninput = "floor.csv"\n')
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    st = study.build(study.load("../bench/s.toml"), "../bench/s.toml", controllers=["passive"], references=False)
+    sc = st.cases[0].scenario
+    assert sc.seat == str((folder / "my_seat.json").resolve()) and sc.damper == "table2"
+    assert sc.floor_file == str((folder / "floor.csv").resolve())
