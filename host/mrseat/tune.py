@@ -57,8 +57,13 @@ from .workers import Workers, check_address, dask_client
 OBJECTIVES = ("aw", "vdv", "aw-worst", "comfort", "comfort-worst")
 #: the seat surface's and the VDV's weight in the comfort objectives (above)
 SURFACE_WEIGHT = 0.8
-#: what the law is read against: the same seat at 0 A, or the best linear passive seat of the same stroke
-REFERENCES = ("passive", "passive-ref")
+#: what the law is read against: the same seat at 0 A; the best linear passive seat of the same stroke; or
+#: "goals": both seats a user would pick instead, at once -- the ratio of a case is the largest of the law's a_w
+#: over GOAL_RATIO x passive-ref's, over passive-best's (the same seat at its best constant current), and (comfort)
+#: its seat surface's a_w and VDV over passive-ref's: at most 1 where the case meets every goal of docs/seat.md
+REFERENCES = ("passive", "passive-ref", "goals")
+#: the goal against passive-ref on every floor (operator a_w): 0.8 of it
+GOAL_RATIO = 0.8
 SEEDS_DEFAULT = 2
 DURATION_DEFAULT = 20.0  # s per tuning run
 
@@ -169,7 +174,13 @@ def _scores(setup: TuneSetup, runs: dict, refs: dict) -> tuple[list[float], list
         mean = {k: sum(m[k] for m in ms) / len(ms) for k in METRICS}
         ref = refs[name]
         per[name] = mean
-        if setup.objective.startswith("comfort"):
+        if setup.reference == "goals":
+            terms = [mean["aw_operator"] / (GOAL_RATIO * ref["aw_operator"]),
+                     mean["aw_operator"] / ref["best_aw_operator"]]
+            if setup.objective.startswith("comfort"):
+                terms += [mean["aw_surface"] / ref["aw_surface"], mean["vdv_operator"] / ref["vdv_operator"]]
+            o1.append(max(terms))
+        elif setup.objective.startswith("comfort"):
             o1.append(max(mean["aw_operator"] / ref["aw_operator"],
                           SURFACE_WEIGHT * mean["vdv_operator"] / ref["vdv_operator"],
                           SURFACE_WEIGHT * mean["aw_surface"] / ref["aw_surface"]))
@@ -214,13 +225,18 @@ def _suggest(trial, space: dict) -> dict:
 
 def _passive_ref(setup: TuneSetup, client) -> dict:
     """The reference of each case: the best linear passive seat of the same stroke (passive-ref, tuned on seeds
-    of its own), on the tune's seeds: ``{case: {metric: mean}}``."""
+    of its own), on the tune's seeds: ``{case: {metric: mean}}``; for the "goals" reference also passive-best's
+    operator a_w (``best_aw_operator``: the same seat at its best constant current, chosen on seeds of its own)."""
+    rows = ["passive-ref", "passive-best"] if setup.reference == "goals" else ["passive-ref"]
     plans = [CasePlan(Scenario.from_dict(case).replace(seed=setup.seeds[0], seeds=len(setup.seeds)),
-                      ["passive-ref"], keep_history_seed=-1) for _, case in setup.cases]
+                      rows, keep_history_seed=-1) for _, case in setup.cases]
     refs = {}
     with Workers(scheduler=client.scheduler.address) as pool:
         for idx, (res, _, _) in run_plans(plans, pool):
-            refs[setup.cases[idx][0]] = {k: res["passive-ref"][k]["mean"] for k in METRICS}
+            r = {k: res["passive-ref"][k]["mean"] for k in METRICS}
+            if "passive-best" in res:
+                r["best_aw_operator"] = res["passive-best"]["aw_operator"]["mean"]
+            refs[setup.cases[idx][0]] = r
     return refs
 
 
@@ -309,7 +325,7 @@ def _tune(setup, law, out, storage, trials, workers, scheduler, sampler_seed, st
     try:
         nworkers = max(1, len(client.scheduler_info().get("workers", {})) or workers)
         refs = {}
-        if setup.reference == "passive-ref":
+        if setup.reference in ("passive-ref", "goals"):
             refs = _passive_ref(setup, client)
         else:
             ref_futs = {client.submit(evaluate, case, "passive", {}, s, pure=False): (name, s)

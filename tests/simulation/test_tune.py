@@ -64,3 +64,22 @@ def test_cli_one_line_errors(tmp_path):
         lines = r.stderr.strip().splitlines()
         assert len(lines) == 1 and msg in lines[0] and "Traceback" not in r.stderr, r.stderr
         assert not (tmp_path / "o" / "trials.journal").exists()  # a refused tune leaves no journal
+
+
+def test_the_goals_reference_scores_both_seats_a_user_would_pick():
+    """reference "goals": a case's ratio is 1 exactly where the law is at 0.8 of passive-ref or at passive-best,
+    whichever binds (and, for comfort, the seat surface and VDV at passive-ref's)."""
+    from mrseat.tune import GOAL_RATIO, METRICS, _scores
+
+    setup = setup_from_study(_study(), "skyhook-lc", seeds=1, objective="comfort-worst", reference="goals")
+    ref = {k: 1.0 for k in METRICS} | {"best_aw_operator": 0.9}
+    refs = {name: ref for name, _ in setup.cases}
+    law = {k: 1.0 for k in METRICS}
+    runs = {(name, s): dict(law, aw_operator=0.7, aw_surface=0.5, vdv_operator=0.5)
+            for name, _ in setup.cases for s in setup.seeds}
+    (o, _), _, _ = _scores(setup, runs, refs)
+    assert o == pytest.approx(0.7 / GOAL_RATIO)  # 0.8 x passive-ref binds
+    refs = {name: ref | {"best_aw_operator": 0.5} for name, _ in setup.cases}
+    assert _scores(setup, runs, refs)[0][0] == pytest.approx(1.4)  # passive-best binds
+    runs = {k: v | {"aw_surface": 1.6} for k, v in runs.items()}
+    assert _scores(setup, runs, refs)[0][0] == pytest.approx(1.6)  # the seat surface binds

@@ -31,9 +31,10 @@ def add_parser(sub) -> None:
                    help="what the front minimises: the mean a_w (VDV) ratio over the cases, or the worst case's; "
                         "comfort: the largest of the operator's a_w and VDV ratios and 0.8 x the seat surface's a_w "
                         "ratio, mean (or worst) over the cases [aw]")
-    p.add_argument("--reference", default="passive", choices=("passive", "passive-ref"),
-                   help="what the law is read against: the same seat at 0 A, or the best linear passive seat of the "
-                        "same stroke, tuned per case [passive]")
+    p.add_argument("--reference", default="passive", choices=("passive", "passive-ref", "goals"),
+                   help="what the law is read against: the same seat at 0 A; the best linear passive seat of the "
+                        "same stroke, tuned per case; or goals: 0.8 x passive-ref and passive-best at once, "
+                        "with the seat surface and VDV at most passive-ref's (1: every goal met) [passive]")
     p.add_argument("--max-travel", type=real(0, 1000, lo_open=True, unit="mm"), default=None, help="travel rms limit in every case [mm]")
     p.add_argument("--max-power", type=real(0, 1e5, lo_open=True, unit="W"), default=None, help="coil power limit in every case [W]")
     p.add_argument("--workers", type=JOBS, default=os.cpu_count() or 1,
