@@ -323,7 +323,6 @@ mrs_status_t mrs_controller_step_flat(mrs_controller_t *c, const int32_t *in, in
 typedef struct { double offset; double scale; int32_t lo; int32_t hi; } mrs_twin_signal_t;
 enum { MRS_TWIN_X_REL, MRS_TWIN_V_REL, MRS_TWIN_A_SEAT, MRS_TWIN_A_FLOOR, MRS_TWIN_FORCE, MRS_TWIN_I_MEAS,
        MRS_TWIN_W_SETTING, MRS_TWIN_I_CMD, MRS_TWIN_SIGNALS };
-#define MRS_TWIN_IN ...
 enum { MRS_TWIN_CURRENT, MRS_TWIN_F_DEMAND, MRS_TWIN_F_DESIRED, MRS_TWIN_FAULTS, MRS_TWIN_STATE, MRS_TWIN_CLIPPED,
        MRS_TWIN_OUT };
 typedef struct {

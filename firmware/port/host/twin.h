@@ -38,8 +38,8 @@ typedef struct {
     int32_t hi;    /**< the largest raw value (the DBC's maximum) */
 } mrs_twin_signal_t;
 
-/** The physical readings mrs_twin_step reads, and the fields of the twin's signal table (same order). */
-enum {
+/** The physical readings mrs_twin_step reads (X_REL..W_SETTING), and the twin's signal table (same order). */
+enum mrs_twin_field {
     MRS_TWIN_X_REL = 0, /**< SENSOR.X_rel, m */
     MRS_TWIN_V_REL,     /**< SENSOR.V_rel, m/s */
     MRS_TWIN_A_SEAT,    /**< SENSOR.A_seat, m/s^2 */
@@ -50,11 +50,8 @@ enum {
     MRS_TWIN_I_CMD,     /**< CURRENT.I_cmd, A (table only) */
     MRS_TWIN_SIGNALS    /**< length of the table */
 };
-/** The readings in (the first MRS_TWIN_IN of the table). */
-#define MRS_TWIN_IN 7u
-
 /** What mrs_twin_step writes (doubles). */
-enum {
+enum mrs_twin_out {
     MRS_TWIN_CURRENT = 0, /**< the current the driver applies, A */
     MRS_TWIN_F_DEMAND,    /**< the ECU's law demand, Q15.16 N (an integer) */
     MRS_TWIN_F_DESIRED,   /**< after the limiter, Q15.16 N (an integer) */
@@ -87,7 +84,7 @@ typedef struct {
     uint8_t mon[8];                     /**< that FORCE frame */
 } mrs_twin_t;
 
-/** One period (the file comment) from the readings in[MRS_TWIN_IN] [SI] into out[MRS_TWIN_OUT]; returns the
+/** One period (the file comment) from the readings in[0..MRS_TWIN_W_SETTING] [SI] into out[MRS_TWIN_OUT]; returns the
  * ECU period's status (MRS_OK, else out is not written). */
 mrs_status_t mrs_twin_step(mrs_twin_t *t, const double *in, double *out);
 
