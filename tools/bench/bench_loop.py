@@ -112,9 +112,27 @@ def per_step(repeat: int) -> list[dict]:
             run_closed_loop(sc, make(name), 0, plant=Plant(exc, ctx.seat, ctx.damper), path="reference")
             ref = (time.process_time() - t0) / n * 1e6
         rows.append({"row": name, "reference": ref, "loop": _stat(loops), "run": _stat(whole)})
-    # the C reference: the same passive physics, no sensors, no controller
+    # the C reference: the same passive physics, no sensors, no controller, on the seat it is written for (Table 4's
+    # two nodes, linear stops, no friction, cushion or person; the paper's damper, n = 1), beside the compiled
+    # passive loop on that same seat
+    sc = Scenario.from_preset("tractor", duration=60.0, seat="table4", damper="table2", person="seat").validate()
+    ctx = sc.context()
+    exc = sc.excitation(0)
     lib = build_ref()
     plant = Plant(exc, ctx.seat, ctx.damper)
+    form = compiled_form(make("passive"), ctx)
+    prm, elem, masses, zl = plant_arrays(plant)
+    d = disc_array(plant, ctx.dt)
+    sp, ss, noise = sensor_arrays(sc.sensor_chain(0), n)
+    hist = np.empty((len(kloop.HISTORY), n))
+    loops = []
+    for _ in range(repeat):
+        st = state_array(Plant(exc, ctx.seat, ctx.damper))
+        t0 = time.process_time()
+        kloop.run_loop(n, ctx.dt, 0, 0.0, st, prm, elem, masses, d, d, d, zl, sp, ss, noise, form.cp, form.cs,
+                       fw_step(), form.fw_ctrl, hist)
+        loops.append((time.process_time() - t0) / n * 1e6)
+    rows[0]["loop_table4"] = _stat(loops)
     d = np.ascontiguousarray(disc_array(plant, ctx.dt)[:, :7])  # Phi | G_z0 | G_v0 | G_F
     dp, seat = ctx.damper, ctx.seat
     bw = np.array([*dp.c0_poly, *dp.alpha_poly, dp.k0, dp.x0, dp.beta, dp.gamma, dp.A])
@@ -127,7 +145,8 @@ def per_step(repeat: int) -> list[dict]:
     for _ in range(repeat):
         ns = lib.ref_passive_run(ctypes.c_int(n), ctypes.c_double(ctx.dt), ctypes.c_int(nsub), ptr(d), ptr(bw),
                                  ctypes.c_double(0.0), ctypes.c_double(dp.tau), ptr(stops), ptr(z0),
-                                 ctypes.c_int(len(z0)), ctypes.c_double(exc.fs), ptr(x_ref))
+                                 ctypes.c_int(len(z0)), ctypes.c_double(exc.fs),
+                                 ctypes.c_double(exc.start_velocity()), ptr(x_ref))
         c_times.append(ns / n / 1e3)
     h = run_closed_loop(sc.replace(ideal=("sensors",)), make("passive"), 0, plant=Plant(exc, ctx.seat, ctx.damper))
     rows[0]["c"] = _stat(c_times)
@@ -225,10 +244,11 @@ def report(m0: dict, steps, comp, cmds, dsk, m1: dict) -> str:
         ref = f"{r['reference']:.1f}" if r["reference"] else "-"
         lines.append(f"| `{r['row']}` | {ref} | {f(r['loop'])} | {f(r['run'])} | {goal[r['row']]} |")
     p = steps[0]
-    lines += ["", f"C reference, passive (the same physics, `tools/bench/ref_passive.c`, gcc -O2): {f(p['c'])} µs a "
-              f"step; the compiled passive loop is {p['loop'][0] / p['c'][0]:.2f}× it, the whole compiled run "
-              f"{p['run'][0] / p['c'][0]:.2f}× (goal ≤ 3×); their deflection histories differ by at most "
-              f"{p['c_diff']:.1e} m.", "",
+    lines += ["", f"C reference, passive (`tools/bench/ref_passive.c`, gcc -O2, written for the Table 4 seat and the "
+              f"paper's damper: the tractor floor on that seat): {f(p['c'])} µs a step; the compiled passive loop on "
+              f"the same seat {f(p['loop_table4'])} µs, {p['loop_table4'][0] / p['c'][0]:.2f}× it (goal ≤ 3×); their "
+              f"deflection histories differ by at most {p['c_diff']:.1e} m. (The seat as built above has more "
+              "nodes, friction, progressive stops and the person: more work a step than the C reference does.)", "",
               f"Compile: the first process with an empty cache {comp['first']:.1f} s (imports, compiling the loop, "
               f"two 1 s runs), the next {comp['cached']:.1f} s (the cache in `__pycache__`, or numba's user cache).", ""]
     if cmds:

@@ -55,17 +55,19 @@ static double hyst(double A, double beta, double gamma, double z, double dx)
 /**
  * n periods of dt [s], nsub sub-steps each; disc: 4 x 7 row-major (Phi | G_z0 | G_v0 | G_F) of one
  * sub-step; bw: c0a c0b c0c ala alb alc k0 x0 beta gamma A (mm, N, A); current [A], tau [s] the driver;
- * stops: enabled, limit [m], stiffness [N/m]; z0 [nz] the base displacement at fs_in [Hz];
+ * stops: enabled, limit [m], stiffness [N/m]; z0 [nz] the base displacement at fs_in [Hz]; v_start [m/s]
+ * the floor's velocity at t = 0 (the seat starts at rest on the floor, moving with it);
  * x_rel [n] out: the deflection at the end of each period [m]. Returns the loop's CPU time [ns].
  */
 long long ref_passive_run(int n, double dt, int nsub, const double *disc, const double *bw, double current,
-                          double tau, const double *stops, const double *z0, int nz, double fs_in, double *x_rel)
+                          double tau, const double *stops, const double *z0, int nz, double fs_in, double v_start,
+                          double *x_rel)
 {
     struct timespec t0, t1;
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t0);
     const double h = dt / nsub;
-    double x[4] = {z0[0], z0[0], 0.0, 0.0};
-    double z = 0.0, i_f = 0.0, t = 0.0, zb = z0[0], v0 = 0.0;
+    double x[4] = {z0[0], z0[0], v_start, v_start}; /* at rest on the floor, moving with it */
+    double z = 0.0, i_f = 0.0, t = 0.0, zb = z0[0], v0 = v_start;
     const double e = (tau > 0.0) ? exp(-h / tau) : 0.0;
     const double g = (tau > 0.0) ? tau / h * (1.0 - e) : 0.0;
     for (int k = 0; k < n; k++) {
