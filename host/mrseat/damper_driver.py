@@ -95,9 +95,8 @@ class FramesTwin:
 
     def __init__(self, driver: DamperDriver, ecu: Ecu, mon_every: int, weight: float):
         t = ffi.new("mrs_twin_t *")
-        t.ecu = ecu._e
-        rx = driver.rx
-        t.drv_rx, t.drv_rx_cfg, t.drv_sm, t.drv_sm_cfg = rx._r, rx._rc, rx._sm, rx._sc
+        t.ecu = ecu.c_ecu
+        t.drv_rx, t.drv_rx_cfg, t.drv_sm, t.drv_sm_cfg = driver.rx.c_parts
         for j, (msg, name) in enumerate(self._FIELDS):
             sig = frames.message(msg).get_signal_by_name(name)
             s = t.sig[j]
@@ -120,6 +119,15 @@ class FramesTwin:
     def step_address() -> int:
         """The address of ``mrs_twin_step``."""
         return int(ffi.cast("uintptr_t", ffi.addressof(lib, "mrs_twin_step")))
+
+    @property
+    def periods(self) -> int:
+        """Periods stepped so far."""
+        return int(self._t.k)
+
+    def driver_state(self) -> tuple[float, int, bool]:
+        """The driver's (last usable command [A], periods since it, whether it applies its safe current)."""
+        return float(self._t.last_valid), int(self._t.missing), bool(self._t.applied_safe)
 
     @property
     def clipped(self) -> dict[str, int]:

@@ -374,6 +374,12 @@ class Ecu:
         return bytes(ffi.buffer(self._buf, 8))
 
     @property
+    def c_ecu(self):
+        """The ``mrs_ecu_t *`` itself (cffi), for C code that steps this ECU (the frames twin, ``twin.h``); valid
+        while this object lives."""
+        return self._e
+
+    @property
     def out(self):
         """This period's ``mrs_output_t`` (current Q15.16 A, f_demand and f_desired Q15.16 N, faults, state)."""
         return self._e.out
@@ -413,6 +419,12 @@ class E2EReceiver:
             st = lib.mrs_e2e_p01_check(self._r, self._rc, ffi.from_buffer(bytes(frame)), len(frame), self.data_id, True)
         state = lib.mrs_e2e_sm_check(self._sm, self._sc, lib.mrs_e2e_sm_class(st, False))
         return int(st), (st in (lib.MRS_E2E_OK, lib.MRS_E2E_OK_SOME_LOST)) and state == lib.MRS_E2E_SM_VALID
+
+    @property
+    def c_parts(self):
+        """``(mrs_e2e_rx_t *, mrs_e2e_rx_cfg_t *, mrs_e2e_sm_t *, mrs_e2e_sm_cfg_t *)`` (cffi), for C code that
+        checks frames with this receiver (the frames twin, ``twin.h``); valid while this object lives."""
+        return self._r, self._rc, self._sm, self._sc
 
     @property
     def lost(self) -> int:

@@ -199,11 +199,11 @@ class FirmwareController(Controller):
         """After a compiled run over frames: what :meth:`step_frames` would have left behind."""
         for key, k in twin.clipped.items():
             self.clipped[key] = self.clipped.get(key, 0) + k
-        d, t = self._driver, twin._t
-        d.last_valid, d.missing, d.applied_safe = float(t.last_valid), int(t.missing), bool(t.applied_safe)
+        d = self._driver
+        d.last_valid, d.missing, d.applied_safe = twin.driver_state()
         for name, k in twin.outcomes.items():
             d.outcomes[name] = d.outcomes.get(name, 0) + k
-        self._k += int(t.k)
+        self._k += twin.periods
         o = self._ecu.out
         self.last_status = (o.faults, o.state)
 
