@@ -364,3 +364,12 @@ def test_two_presets_of_one_name_get_distinct_columns_and_legends():
           NS(name="table2", preset="table2"), NS(name="identified", preset="c/damper.json")]
     labs = unique_labels(ev)
     assert len(set(labs)) == 4 and labs[2] == "table2" and labs[1] == "identified (other.json)"
+
+
+def test_evaluate_has_its_own_help():
+    """`identify evaluate --help` prints the evaluation's usage and options, not the fit's."""
+    e = _cli("evaluate", "--help")
+    assert e.returncode == 0 and "usage: mrseat identify evaluate" in e.stdout and "PRESET" in e.stdout
+    assert "--mode" not in e.stdout and "--A " not in e.stdout
+    f = _cli("--help")
+    assert f.returncode == 0 and "--mode" in f.stdout and "usage: mrseat identify [-h]" in f.stdout

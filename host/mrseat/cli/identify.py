@@ -34,11 +34,60 @@ from pathlib import Path
 from .options import count, real
 
 
+class _Help(argparse.Action):
+    """``-h``: the fit's help, or after ``evaluate`` the evaluation's (its own usage and options)."""
+
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS, help=None):
+        super().__init__(option_strings, dest=dest, default=default, nargs=0, help=help)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        data = getattr(namespace, "data", None) or []
+        (_evaluate_parser(parser.prog) if data[:1] == ["evaluate"] else parser).print_help()
+        parser.exit()
+
+
+def _evaluate_parser(prog: str) -> argparse.ArgumentParser:
+    """The evaluation's options, for its help (``identify evaluate --help``); the one parser parses both."""
+    e = argparse.ArgumentParser(prog=f"{prog} evaluate", add_help=False,
+                                description="Score Bouc-Wen or Spencer presets on a record without fitting: "
+                                "OUT/evaluate.json, evaluate.csv (NRMSE = rms error / sd of the force, per "
+                                "preset) and evaluate.png (docs/identification.md).")
+    e.add_argument("preset", nargs="+", metavar="PRESET", help="damper preset names or JSON files")
+    e.add_argument("record", metavar="DATA.csv", help="the record (the last positional)")
+    e.add_argument("-o", "--out", type=Path, default=Path("mrseat-identify"), help="output folder [mrseat-identify]")
+    _record_options(e)
+    return e
+
+
+def _record_options(p) -> None:
+    """The options that read a record (columns, scales, rate, stride, settling, window, command unit, screening),
+    for a fit and an evaluation alike."""
+    for col, default, unit in (("x", "x", "mm"), ("v", "v", "mm/s"), ("i", "current", "A (V for a voltage-driven "
+                                                                                  "record)"), ("f", "force", "N")):
+        p.add_argument(f"--{col}-col", default=default, help=f"column name [{default}]")
+        p.add_argument(f"--{col}-scale", type=real(nonzero=True), default=1.0, help=f"factor from the column's unit to {unit} [1]")
+    p.add_argument("--t-col", default="t", help="time column, for the rate when --fs is not given [t]")
+    p.add_argument("--fs", type=real(1, 1e7, unit="Hz"), default=None, help="sample rate [Hz] (default: from the time column)")
+    p.add_argument("--settle", type=real(0, 1e4, unit="s"), default=None,
+                   help="seconds at the start of each test left out of the fit [10 %% of the test]")
+    p.add_argument("--window", type=_window, default=None, metavar="T0:T1",
+                   help="use only the samples from T0 to T1 seconds after the record's start")
+    p.add_argument("--command-unit", choices=("A", "V"), default=None,
+                   help="driven mode and evaluate: the record's command is a coil current (A) or the driver's "
+                        "voltage (V); a voltage fit is labelled so in the preset, which the plant then refuses "
+                        "[A; a warning when the command column's name or range says volts]")
+    p.add_argument("--stride", type=count(1, 10**6), default=1,
+                   help="driven mode and evaluate: use every N-th sample [1]")
+    p.add_argument("--strict", action="store_true",
+                   help="refuse a record with clipped, stuck or jumping samples (default: warn, naming them)")
+
+
 def add_parser(sub) -> None:
     p = sub.add_parser("identify", help="fit Bouc-Wen parameters to test-rig data (or score presets: identify evaluate)",
-                       description=__doc__.splitlines()[0] + " Or: `mrseat identify evaluate PRESET [PRESET ...] "
+                       add_help=False, description=__doc__.splitlines()[0] + " Or: `mrseat identify evaluate PRESET [PRESET ...] "
                        "DATA.csv` scores Bouc-Wen or Spencer presets on a record without fitting (the column options "
                        "as for a fit; docs/identification.md).")
+    p.add_argument("-h", "--help", action=_Help, help="show this help (after evaluate: the evaluation's) and exit")
     p.add_argument("data", nargs="+", metavar="DATA", help="CSV file(s) with displacement, velocity, current, force; "
                    "or: evaluate PRESET [PRESET ...] DATA.csv")
     p.add_argument("-o", "--out", type=Path, default=Path("mrseat-identify"), help="output folder [mrseat-identify]")
@@ -49,26 +98,10 @@ def add_parser(sub) -> None:
                    help="driven mode: which model(s) to fit [both]")
     p.add_argument("--check-fraction", type=real(0.05, 0.95), default=0.3,
                    help="driven mode: the end of the record held out to check the fit [0.3]")
-    p.add_argument("--stride", type=count(1, 10**6), default=1, help="driven mode: use every N-th sample [1]")
-    for col, default, unit in (("x", "x", "mm"), ("v", "v", "mm/s"), ("i", "current", "A (V for a voltage-driven "
-                                                                                  "record)"), ("f", "force", "N")):
-        p.add_argument(f"--{col}-col", default=default, help=f"column name [{default}]")
-        p.add_argument(f"--{col}-scale", type=real(nonzero=True), default=1.0, help=f"factor from the column's unit to {unit} [1]")
-    p.add_argument("--t-col", default="t", help="time column, for the rate when --fs is not given [t]")
-    p.add_argument("--fs", type=real(1, 1e7, unit="Hz"), default=None, help="sample rate [Hz] (default: from the time column)")
+    _record_options(p)
     p.add_argument("--A", type=real(0, 1e6, lo_open=True), default=55.237,
                    help="Bouc-Wen A, held fixed (alpha and A are not separately identifiable for n = 1) [55.237]")
-    p.add_argument("--settle", type=real(0, 1e4, unit="s"), default=None,
-                   help="seconds at the start of each test left out of the fit [10 %% of the test]")
     p.add_argument("--name", default="identified", help="preset name written into damper.json")
-    p.add_argument("--window", type=_window, default=None, metavar="T0:T1",
-                   help="fit only the samples from T0 to T1 seconds after the record's start")
-    p.add_argument("--command-unit", choices=("A", "V"), default=None,
-                   help="driven mode and evaluate: the record's command is a coil current (A) or the driver's "
-                        "voltage (V); a voltage fit is labelled so in the preset, which the plant then refuses "
-                        "[A; a warning when the command column's name or range says volts]")
-    p.add_argument("--strict", action="store_true",
-                   help="refuse a record with clipped, stuck or jumping samples (default: warn, naming them)")
     p.set_defaults(func=run)
 
 
