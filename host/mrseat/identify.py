@@ -314,6 +314,7 @@ class DrivenFit:
     nfev: int
     force: np.ndarray  # the model's force over the whole record [N]
     start: dict = field(default_factory=dict)  # quality of the start (Spencer: the published values)
+    capped: bool = False  # the search stopped at its evaluation cap, not at convergence
 
 
 def _parts(rec: Record, settle: float | None, check_fraction: float) -> tuple[slice, slice]:
@@ -464,7 +465,7 @@ def fit_spencer(rec: Record, start=None, settle: float | None = None, check_frac
     fm = spencer.simulate(p, rec.x, rec.v, rec.cmd, rec.fs)
     f0 = spencer.simulate(p0, rec.x, rec.v, rec.cmd, rec.fs)
     return DrivenFit("spencer", p, _q(fm, f, fit), _q(fm, f, check), time.perf_counter() - t0, int(r.nfev), fm,
-                     start={"fit": _q(f0, f, fit), "check": _q(f0, f, check)})
+                     start={"fit": _q(f0, f, fit), "check": _q(f0, f, check)}, capped=r.status == 0)
 
 
 def write_driven(rec: Record, fits: list[DrivenFit], out: Path, source: str, command_unit: str = "A") -> list[Path]:
@@ -496,7 +497,8 @@ def write_driven(rec: Record, fits: list[DrivenFit], out: Path, source: str, com
                 d["driver"]["current_max"]["unit"] = "V"
         path.write_text(json.dumps(d, indent=2) + "\n")
         written.append(path)
-        report["models"][ft.model] = {"fit": ft.fit, "check": ft.check, "seconds": ft.seconds, "nfev": ft.nfev}
+        report["models"][ft.model] = {"fit": ft.fit, "check": ft.check, "seconds": ft.seconds, "nfev": ft.nfev,
+                                      "stopped": "at the evaluation cap" if ft.capped else "converged"}
         if ft.start:
             report["models"][ft.model]["start"] = ft.start
     if len(fits) > 1:

@@ -373,3 +373,17 @@ def test_evaluate_has_its_own_help():
     assert "--mode" not in e.stdout and "--A " not in e.stdout
     f = _cli("--help")
     assert f.returncode == 0 and "--mode" in f.stdout and "usage: mrseat identify [-h]" in f.stdout
+
+
+def test_spencer_says_when_it_stops_at_its_evaluation_cap(tmp_path):
+    """A Spencer fit cut short by its evaluation cap is marked so, and fit.json says it; an ended search
+    says converged."""
+    rng = np.random.default_rng(5)
+    x, v = _multisine(1000.0, 2.0, ((0.9, 6, 0.0), (2.7, 2, 1.0)))
+    cmd = _switched(rng, len(x), [0.0, 1.0], 100)
+    p = BoucWenParams.preset("table2").with_(tau=0.01)
+    rec = idf.Record("s", x, v, cmd, idf.simulate_driven(p, idf.Record("s", x, v, cmd, x, 1000.0)), 1000.0)
+    ft = idf.fit_spencer(rec, max_nfev=1)
+    assert ft.capped and ft.nfev <= 2
+    idf.write_driven(rec, [ft], tmp_path, "s.csv")
+    assert json.loads((tmp_path / "fit.json").read_text())["models"]["spencer"]["stopped"] == "at the evaluation cap"

@@ -274,6 +274,11 @@ def run_driven(a) -> int:
             p = ft.params
             print("spencer:  " + ", ".join(f"{k} = {getattr(p, k):.4g}" for k in idf.SPENCER_FREE)
                   + f" (A = {p.A:g}, n = {p.n:g} held)")
+    for ft in fits:
+        if ft.capped:
+            sys.stderr.write(f"mrseat identify: warning: {ft.model} stopped at its evaluation cap ({ft.nfev} "
+                             "evaluations) before it converged: its parameters are where the search was, not an "
+                             "optimum (fit.json says so)\n")
     if len(fits) > 1:
         best = min(fits, key=lambda ft: ft.check.get("nrmse", ft.fit["nrmse"]))
         print(f"better on the held-out part: {best.model}")
