@@ -342,6 +342,20 @@ def _bw_design(rec: Record, beta: float, gamma: float, eta: float, A: float) -> 
     return np.column_stack([v, u * v, u * u * v, z, u * z, u * u * z, rec.x, np.ones_like(v)])
 
 
+#: the coil and current driver's first-order lag a fit may report without a warning [s] (DOMAIN.md section 4:
+#: typically 5-30 ms); beyond it the record's command is more likely late, filtered or not the coil's current
+LAG_PLAUSIBLE = 0.030
+
+
+def lag_warning(p: BoucWenParams) -> str | None:
+    """What to tell the user about a driven fit's driver lag ``p.tau`` [s]: None when it is plausible."""
+    if p.tau <= LAG_PLAUSIBLE:
+        return None
+    return (f"the fitted driver lag is {1e3 * p.tau:.0f} ms, above the {1e3 * LAG_PLAUSIBLE:.0f} ms an MR coil and "
+            "its current driver take: check that the command column is the coil's current and in time with the "
+            "force (a late or filtered command shows up as lag)")
+
+
 def fit_bouc_wen_driven(rec: Record, A: float = 55.237, settle: float | None = None, check_fraction: float = 0.3,
                         name: str = "identified", progress=None) -> DrivenFit:
     """The paper's Bouc-Wen (n = 1, A held) with c0, alpha quadratic in the lagged command u, u' = -eta (u - cmd).

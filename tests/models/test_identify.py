@@ -387,3 +387,11 @@ def test_spencer_says_when_it_stops_at_its_evaluation_cap(tmp_path):
     assert ft.capped and ft.nfev <= 2
     idf.write_driven(rec, [ft], tmp_path, "s.csv")
     assert json.loads((tmp_path / "fit.json").read_text())["models"]["spencer"]["stopped"] == "at the evaluation cap"
+
+
+def test_a_driver_lag_beyond_what_a_coil_takes_is_warned_of():
+    """52 ms (the audit's stepped record) is warned of; 10 ms is not."""
+    p = BoucWenParams.preset("table2")
+    assert idf.lag_warning(p.with_(tau=0.010)) is None
+    w = idf.lag_warning(p.with_(tau=0.052))
+    assert w and "52 ms" in w and "command column" in w

@@ -275,6 +275,9 @@ def run_driven(a) -> int:
             print("spencer:  " + ", ".join(f"{k} = {getattr(p, k):.4g}" for k in idf.SPENCER_FREE)
                   + f" (A = {p.A:g}, n = {p.n:g} held)")
     for ft in fits:
+        lag = idf.lag_warning(ft.params) if ft.model == "bouc-wen" else None
+        if lag:
+            sys.stderr.write(f"mrseat identify: warning: {lag}\n")
         if ft.capped:
             sys.stderr.write(f"mrseat identify: warning: {ft.model} stopped at its evaluation cap ({ft.nfev} "
                              "evaluations) before it converged: its parameters are where the search was, not an "
