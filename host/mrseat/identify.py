@@ -78,6 +78,11 @@ class Record:
 
 @dataclass
 class LevelFit:
+    """One constant-current test's fit: ``params`` in Table 1's units (c0 N s/mm, k0 N/mm, x0 mm, alpha N/mm,
+    beta and gamma 1/mm^2), ``stderr`` their standard errors from the Jacobian at the optimum (the residuals'
+    variance times (J^T J)^-1: a lower bound where the residuals are correlated), ``at_bound`` the parameters
+    the search left on a bound of its box (constrained there, not identified)."""
+
     test: str
     current: float
     params: dict[str, float]
@@ -85,6 +90,8 @@ class LevelFit:
     r2: float
     cost: float
     nfev: int
+    stderr: dict[str, float] = field(default_factory=dict)
+    at_bound: list[str] = field(default_factory=list)
 
 
 @dataclass
@@ -196,7 +203,39 @@ def fit_level(t: Test, A: float = 55.237, bounds: dict | None = None, start: dic
                       max_nfev=400)
     d = {k: float(v) for k, v in zip(LEVEL_PARAMS, r.x)}
     nr, r2, _ = quality(_model(d, t.x, t.v, A=A)[k0:], t.force[k0:])
-    return LevelFit(t.name, t.current, d, nr, r2, float(r.cost), int(r.nfev))
+    return LevelFit(t.name, t.current, d, nr, r2, float(r.cost), int(r.nfev), _stderr(r, scale),
+                    [k for k, v, a, b_ in zip(LEVEL_PARAMS, r.x, lo, hi) if _on_bound(v, a, b_)])
+
+
+def _on_bound(v: float, lo: float, hi: float) -> bool:
+    """Whether a fitted value sits on its box's bound (within 1e-6 of the box's width)."""
+    tol = 1e-6 * (hi - lo)
+    return v <= lo + tol or v >= hi - tol
+
+
+def _stderr(r, scale: float) -> dict[str, float]:
+    """Standard errors of a least_squares result ``r`` of residuals divided by ``scale``, in the parameters'
+    units: sqrt(diag((J^T J)^+) s^2), s^2 the residual variance (nan where a parameter is not determined)."""
+    J = np.asarray(r.jac, float)
+    m, n = J.shape
+    if m <= n:
+        return {k: float("nan") for k in LEVEL_PARAMS}
+    s2 = 2.0 * float(r.cost) / (m - n)
+    cov = np.linalg.pinv(J.T @ J) * s2
+    return {k: float(np.sqrt(c)) if c > 0 else float("nan") for k, c in zip(LEVEL_PARAMS, np.diag(cov))}
+
+
+def check_bounds(bounds: dict) -> dict:
+    """``{name: (lo, hi)}`` for :data:`LEVEL_PARAMS`, checked: a known name, finite, lo < hi."""
+    out = {}
+    for k, v in bounds.items():
+        if k not in LEVEL_PARAMS:
+            raise IdentifyError(f"no bound for {k!r}: the fitted parameters are {', '.join(LEVEL_PARAMS)}")
+        lo, hi = (float(x) for x in v)
+        if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+            raise IdentifyError(f"the bounds of {k} must be finite with LO < HI, got {lo:g}:{hi:g}")
+        out[k] = (lo, hi)
+    return out
 
 
 def _params_from(levels: list[LevelFit], A: float, name: str, current_max: float) -> BoucWenParams:
@@ -240,16 +279,19 @@ def _joint(tests: list[Test], p: BoucWenParams, settle: float | None, progress=N
 
 
 def identify(tests: list[Test], mode: str = "levels", A: float = 55.237, name: str = "identified",
-             current_max: float | None = None, settle: float | None = None, progress=None) -> Identification:
+             current_max: float | None = None, settle: float | None = None, progress=None,
+             bounds: dict | None = None) -> Identification:
     """Fit every level, then Table 2's current dependence (``levels``) or everything at once (``joint``);
-    ``progress(1)`` after each model evaluation."""
+    ``progress(1)`` after each model evaluation; ``bounds`` ``{name: (lo, hi)}`` replace Table 1's search box
+    for those parameters of the level fits (:func:`check_bounds`)."""
     if mode not in ("levels", "joint"):
         raise IdentifyError(f"unknown mode {mode!r} (levels or joint)")
     if not tests:
         raise IdentifyError("no tests given")
     if not (0.0 < A <= TABLE1_BOUNDS["A"][1]):
         raise IdentifyError(f"A must be in (0, {TABLE1_BOUNDS['A'][1]:g}], got {A:g}")
-    levels = [fit_level(t, A=A, settle=settle, progress=progress) for t in tests]
+    bounds = check_bounds(bounds or {})
+    levels = [fit_level(t, A=A, bounds=bounds, settle=settle, progress=progress) for t in tests]
     imax = current_max if current_max is not None else max(max(t.current for t in tests), 1e-3)
     p = _params_from(levels, A, name, imax)
     if mode == "joint":
@@ -271,8 +313,9 @@ def write_results(res: Identification, tests: list[Test], out: Path, source: str
     written = [out / "damper.json", out / "fit.json", out / "fig4.png"]
     written[0].write_text(json.dumps(preset, indent=2) + "\n")
     report = {"mode": res.mode, "A_held": res.params.A,
-              "levels": [{"test": lf.test, "current": lf.current, "params": lf.params, "nrmse": lf.nrmse,
-                          "r2": lf.r2, "nfev": lf.nfev} for lf in res.levels],
+              "levels": [{"test": lf.test, "current": lf.current, "params": lf.params, "stderr": lf.stderr,
+                          "at_bound": lf.at_bound, "nrmse": lf.nrmse, "r2": lf.r2, "nfev": lf.nfev}
+                         for lf in res.levels],
               "final": res.quality}
     written[1].write_text(json.dumps(report, indent=2) + "\n")
     # matplotlib only when a figure is drawn (about 0.5 s to import)

@@ -395,3 +395,23 @@ def test_a_driver_lag_beyond_what_a_coil_takes_is_warned_of():
     assert idf.lag_warning(p.with_(tau=0.010)) is None
     w = idf.lag_warning(p.with_(tau=0.052))
     assert w and "52 ms" in w and "command column" in w
+
+
+def test_parameters_pinned_at_a_bound_are_flagged_and_the_bounds_can_be_set(tmp_path):
+    """A damper whose x0 lies beyond Table 1's box leaves the fit on that bound: flagged per level, with
+    standard errors in fit.json; --bound x0=0:20 widens the box and the flag goes; a bad bound is one line."""
+    p = BoucWenParams.preset("table2").with_(x0=8.0)
+    tests = _synthetic(p, levels=(0.0, 0.75, 1.5))
+    r = idf.identify(tests)
+    assert all("x0" in lf.at_bound for lf in r.levels)
+    assert all(lf.stderr["alpha"] > 0 for lf in r.levels)
+    wide = idf.identify(tests, bounds={"x0": (0.0, 20.0)})
+    assert not any("x0" in lf.at_bound for lf in wide.levels) and abs(wide.params.x0 - 8.0) < 0.5
+    _write_csv(tmp_path / "rig.csv", tests)
+    c = _cli(tmp_path / "rig.csv", "-o", tmp_path / "out")
+    assert c.returncode == 0 and "x0 = 5 (bounds 0:5) left on the search box's bound" in c.stderr
+    lv = json.loads((tmp_path / "out" / "fit.json").read_text())["levels"][0]
+    assert "x0" in lv["at_bound"] and set(lv["stderr"]) == set(idf.LEVEL_PARAMS)
+    for bad, msg in (("x0=5:1", "LO < HI"), ("zeta=0:1", "no bound for 'zeta'"), ("x0=a:b", "NAME=LO:HI")):
+        e = _cli(tmp_path / "rig.csv", "--bound", bad, "-o", tmp_path / "bad")
+        assert e.returncode == 2 and msg in e.stderr and "Traceback" not in e.stderr, e.stderr

@@ -102,6 +102,9 @@ def add_parser(sub) -> None:
     p.add_argument("--A", type=real(0, 1e6, lo_open=True), default=55.237,
                    help="Bouc-Wen A, held fixed (alpha and A are not separately identifiable for n = 1) [55.237]")
     p.add_argument("--name", default="identified", help="preset name written into damper.json")
+    p.add_argument("--bound", type=_bound, action="append", default=[], metavar="NAME=LO:HI",
+                   help="levels and joint modes: the search box of a level fit's parameter (c0, k0, x0, alpha, "
+                        "beta, gamma; Table 1's units) instead of Table 1's (repeatable)")
     p.set_defaults(func=run)
 
 
@@ -199,7 +202,8 @@ def _run(a, idf) -> int:
         tests += idf.read_csv(path, a.x_col, a.v_col, a.i_col, a.f_col, a.t_col, a.x_scale, a.v_scale,
                               a.i_scale, a.f_scale, fs=a.fs, window=a.window, strict=a.strict)
     with _progress() as tick:
-        res = idf.identify(tests, mode=a.mode, A=a.A, name=a.name, settle=a.settle, progress=tick)
+        res = idf.identify(tests, mode=a.mode, A=a.A, name=a.name, settle=a.settle, progress=tick,
+                           bounds=dict(a.bound))
     written = idf.write_results(res, tests, a.out, ", ".join(str(p) for p in a.data))
     p = res.params
     print(f"Bouc-Wen ({res.mode}), n = 1, A = {p.A:g} (held):")
@@ -209,10 +213,25 @@ def _run(a, idf) -> int:
     print(f"{'test':24s} {'I [A]':>6s} {'NRMSE':>7s} {'R2':>7s} {'NRMSE/range':>11s}   (NRMSE: rms error / sd of F, = sqrt(1 - R2))")
     for q in res.quality:
         print(f"{q['test']:24s} {q['current']:6.3f} {q['nrmse']:7.4f} {q['r2']:7.4f} {q['nrmse_range']:11.4f}")
+    for lf in res.levels:
+        if lf.at_bound:
+            box = dict(idf.TABLE1_BOUNDS, **dict(a.bound))
+            names = ", ".join(f"{k} = {lf.params[k]:.4g} (bounds {box[k][0]:g}:{box[k][1]:g})" for k in lf.at_bound)
+            sys.stderr.write(f"mrseat identify: warning: {lf.test} ({lf.current:g} A): {names} left on the search "
+                             "box's bound: constrained there, not identified (--bound NAME=LO:HI widens it; fit.json "
+                             "has every level's standard errors)\n")
     for w in written:
         print(f"wrote {w}")
     return 0
 
+
+def _bound(text: str) -> tuple[str, tuple[float, float]]:
+    try:
+        name, rng = text.split("=", 1)
+        lo, hi = (float(x) for x in rng.split(":"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not NAME=LO:HI (e.g. x0=0:20)") from None
+    return name.strip(), (lo, hi)
 
 
 #: above this a command column is not a coil current of a seat damper (they run at 0-2 A) [A]
