@@ -75,13 +75,15 @@ def read_columns(path, cols: list[str], t_col: str | None = "t", fs: float | Non
         except ValueError:
             fs = None
     if fs is None and t_col is None:
-        return {c: a[:, j] for j, c in enumerate(cols)}, float("nan")
-    if fs is None:
+        if window is not None:
+            raise RecordError(f"{path}: a window in seconds needs the sample rate: give --fs, or a time or fs column")
+        fs = float("nan")  # unknown: the record is screened without it
+    elif fs is None:
         dt = np.diff(a[:, len(cols)])
         if np.any(dt <= 0):
             raise RecordError(f"{path}: the time column {t_col!r} does not increase")
         fs = 1.0 / float(np.median(dt))
-    if not (fs > 0 and math.isfinite(fs)):
+    if not (fs > 0 and math.isfinite(fs)) and not (t_col is None and math.isnan(fs)):
         raise RecordError(f"the sample rate must be positive, got {fs}")
     out = {c: a[:, j] for j, c in enumerate(cols)}
     if window is not None:
@@ -121,6 +123,8 @@ class Finding:
 
     def __str__(self) -> str:
         n = self.last - self.first + 1
+        if not math.isfinite(self.fs):  # a record without its rate: samples only
+            return f"{self.column}: {n} {self.kind} sample(s), samples {self.first}-{self.last}"
         return (f"{self.column}: {n} {self.kind} sample(s) from t = {self.first / self.fs:.4g} s to "
                 f"{self.last / self.fs:.4g} s (samples {self.first}-{self.last})")
 

@@ -126,3 +126,34 @@ def test_real_data_inverse_has_skill():
     train(m, tr.U, tr.y, epochs=10, U_check=ck.U, y_check=ck.y)
     rms = np.sqrt(np.mean((m.predict(ck.U) - ck.y) ** 2))
     assert rms < 0.9 * ck.y.std()  # better than predicting the mean command
+
+
+def _rig_csv(path, tail_stuck: bool):
+    """A 4 s rig-like record at 500 Hz (fs column, as the Dyke files): the last second's force stuck."""
+    fs = 500.0
+    t = np.arange(0, 4.0, 1 / fs)
+    rng = np.random.default_rng(2)
+    x = 1.5 * np.sin(2 * np.pi * 1.3 * t)
+    v = 1.5 * 2 * np.pi * 1.3 * np.cos(2 * np.pi * 1.3 * t)
+    y = np.clip(1.0 + 0.8 * np.sin(2 * np.pi * 0.4 * t) + 0.05 * rng.standard_normal(len(t)), 0, 2.25)
+    f = 400 * np.tanh(v / 3) * (0.5 + y) + 5 * rng.standard_normal(len(t))
+    if tail_stuck:
+        f[t >= 3.0] = f[int(3.0 * fs)]
+    rows = [f"{x[k]:.5f},{v[k]:.5f},{f[k]:.3f},{y[k]:.4f},{fs if k == 0 else ''}" for k in range(len(t))]
+    path.write_text("D,V,F,Y,fs\n" + "\n".join(rows) + "\n")
+
+
+def test_train_csv_screens_the_record_and_takes_a_window(tmp_path):
+    """anfis train --csv screens the record as identify does (a stuck tail: one warning line naming it),
+    --window leaves the tail out, --strict refuses it (one line, exit 2)."""
+    rec = tmp_path / "rig.csv"
+    _rig_csv(rec, tail_stuck=True)
+    base = [sys.executable, "-m", "mrseat", "anfis", "train", "--csv", str(rec), "--epochs", "2", "--no-progress"]
+    r = subprocess.run(base + ["--out", str(tmp_path / "m1.npz")], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "mrseat anfis train: warning:" in r.stderr and "F: " in r.stderr and "stuck" in r.stderr
+    r = subprocess.run(base + ["--window", "0:2.9", "--out", str(tmp_path / "m2.npz")], capture_output=True, text=True)
+    assert r.returncode == 0 and "stuck" not in r.stderr, r.stderr
+    r = subprocess.run(base + ["--strict", "--out", str(tmp_path / "m3.npz")], capture_output=True, text=True)
+    assert r.returncode == 2 and "stuck" in r.stderr and "Traceback" not in r.stderr and len(r.stderr.splitlines()) == 1
+    assert not (tmp_path / "m3.npz").exists()

@@ -14,7 +14,7 @@ import sys
 from pathlib import Path
 
 from ..errors import InputError
-from .options import SEED, count, real
+from .options import SEED, count, one_line_record_warnings, real, window
 
 
 def add_parser(sub) -> None:
@@ -50,6 +50,14 @@ def add_parser(sub) -> None:
     t.add_argument("--columns", default="D,V,F,Y", help="CSV columns x,v,f,command [D,V,F,Y]")
     t.add_argument("--scales", default="0.01,0.01,1", help="factors to SI for x,v,f [0.01,0.01,1: cm, cm/s, N]")
     t.add_argument("--stride", type=count(1, 10**6), default=1, help="use every n-th CSV row [1]")
+    t.add_argument("--window", type=window, default=None, metavar="T0:T1",
+                   help="with --csv: use only the samples from T0 to T1 seconds after the record's start")
+    t.add_argument("--fs", type=real(1, 1e7, unit="Hz"), default=None,
+                   help="with --csv: the sample rate [Hz] (default: the record's fs column, else its time column)")
+    t.add_argument("--t-col", default=None, help="with --csv: the time column, for the rate [none: an fs column]")
+    t.add_argument("--strict", action="store_true",
+                   help="with --csv: refuse a record with clipped, stuck or jumping samples (default: warn, naming "
+                        "them, as mrseat identify does)")
     t.add_argument("--loop", action="store_true",
                    help="train the inverse in the loop: DAgger rounds of the law's closed loop on the study's cases, "
                         "labelled by the exact inverse (mrseat.anfis.loop)")
@@ -231,7 +239,9 @@ def _train_csv(a, mfs=(2,) * 5) -> int:
         raise InputError(f"--scales must be numbers, got {a.scales!r}") from None
     if a.stride < 1:
         raise InputError("--stride must be at least 1")
-    d = from_csv(a.csv, *cols, x_scale=sx, v_scale=sv, f_scale=sf, stride=a.stride)
+    one_line_record_warnings("mrseat anfis train")
+    d = from_csv(a.csv, *cols, x_scale=sx, v_scale=sv, f_scale=sf, stride=a.stride, t_col=a.t_col, fs=a.fs,
+                 window=a.window, strict=a.strict)
     act = active_span(d)
     tr, ck = take(d, act).split()
     if len(tr.y) < 50 or len(ck.y) < 50:

@@ -26,12 +26,10 @@ See :mod:`mrseat.identify` for the model and its assumptions.
 from __future__ import annotations
 
 import argparse
-import math
 import sys
-import warnings
 from pathlib import Path
 
-from .options import count, real
+from .options import count, one_line_record_warnings, real, window
 
 
 class _Help(argparse.Action):
@@ -70,7 +68,7 @@ def _record_options(p) -> None:
     p.add_argument("--fs", type=real(1, 1e7, unit="Hz"), default=None, help="sample rate [Hz] (default: from the time column)")
     p.add_argument("--settle", type=real(0, 1e4, unit="s"), default=None,
                    help="seconds at the start of each test left out of the fit [10 %% of the test]")
-    p.add_argument("--window", type=_window, default=None, metavar="T0:T1",
+    p.add_argument("--window", type=window, default=None, metavar="T0:T1",
                    help="use only the samples from T0 to T1 seconds after the record's start")
     p.add_argument("--command-unit", choices=("A", "V"), default=None,
                    help="driven mode and evaluate: the record's command is a coil current (A) or the driver's "
@@ -106,29 +104,6 @@ def add_parser(sub) -> None:
                    help="levels and joint modes: the search box of a level fit's parameter (c0, k0, x0, alpha, "
                         "beta, gamma; Table 1's units) instead of Table 1's (repeatable)")
     p.set_defaults(func=run)
-
-
-def _window(text: str) -> tuple[float, float]:
-    try:
-        t0, t1 = (float(x) for x in text.split(":"))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not T0:T1 in seconds (e.g. 0:30.5)") from None
-    if not (math.isfinite(t0) and math.isfinite(t1) and 0 <= t0 < t1):
-        raise argparse.ArgumentTypeError(f"{text!r}: need 0 <= T0 < T1, both finite")
-    return t0, t1
-
-
-def _one_line_warnings() -> None:
-    """A record's findings (mrseat.records.RecordWarning) as one line each on stderr."""
-
-    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
-    from ..records import RecordWarning
-
-    def show(message, category, filename, lineno, file=None, line=None):
-        sys.stderr.write(f"mrseat identify: warning: {message}\n")
-
-    warnings.simplefilter("always", RecordWarning)
-    warnings.showwarning = show
 
 
 def _note_uncompiled() -> None:
@@ -183,7 +158,7 @@ def run(a) -> int:
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from .. import identify as idf
 
-    _one_line_warnings()
+    one_line_record_warnings("mrseat identify")
     _note_uncompiled()
     with _fitting():
         return run_evaluate(a) if a.data[0] == "evaluate" else _run(a, idf)

@@ -78,3 +78,29 @@ def jobs_or_auto(text: str) -> int:
 
 
 jobs_or_auto.__name__ = "number of workers or auto"
+
+
+def window(text: str) -> tuple[float, float]:
+    """An argparse type for ``--window T0:T1``: seconds after a record's first sample, 0 <= T0 < T1, finite."""
+    try:
+        t0, t1 = (float(x) for x in text.split(":"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not T0:T1 in seconds (e.g. 0:30.5)") from None
+    if not (math.isfinite(t0) and math.isfinite(t1) and 0 <= t0 < t1):
+        raise argparse.ArgumentTypeError(f"{text!r}: need 0 <= T0 < T1, both finite")
+    return t0, t1
+
+
+def one_line_record_warnings(prog: str) -> None:
+    """A record's findings (:class:`mrseat.records.RecordWarning`) as one line each on stderr, ``prog: warning: ...``."""
+    import sys
+    import warnings
+
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
+    from ..records import RecordWarning
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        sys.stderr.write(f"{prog}: warning: {message}\n")
+
+    warnings.simplefilter("always", RecordWarning)
+    warnings.showwarning = show
