@@ -85,7 +85,8 @@ def read_columns(path, cols: list[str], t_col: str | None = "t", fs: float | Non
         fs = 1.0 / float(np.median(dt))
     if not (fs > 0 and math.isfinite(fs)) and not (t_col is None and math.isnan(fs)):
         raise RecordError(f"the sample rate must be positive, got {fs}")
-    out = {c: a[:, j] for j, c in enumerate(cols)}
+    whole = {c: a[:, j] for j, c in enumerate(cols)}
+    k0, k1 = 0, len(a)
     if window is not None:
         t0, t1 = window
         n = len(a)
@@ -94,15 +95,30 @@ def read_columns(path, cols: list[str], t_col: str | None = "t", fs: float | Non
             raise RecordError(f"{path}: the window {t0:g}:{t1:g} s holds no samples (the record is {n / fs:g} s)")
         if k1 - k0 < min_samples:
             raise RecordError(f"{path}: the window {t0:g}:{t1:g} s holds {k1 - k0} samples; need at least {min_samples}")
-        out = {c: v[k0:k1] for c, v in out.items()}
-    findings = [f for c in (screen_cols or []) for f in screen(out[c], fs, c)]
+    out = {c: v[k0:k1] for c, v in whole.items()}
+    # screened over the whole record, on its own scale (a window's short stretch would call an ordinary step a
+    # jump); what falls inside the window is reported, in the record's time
+    findings = [Finding(c, f.kind, max(f.first, k0), min(f.last, k1 - 1), fs)
+                for c in (screen_cols or []) for f in screen(whole[c], fs, c) if f.last >= k0 and f.first < k1]
     if findings:
         text = "; ".join(str(f) for f in findings[:6]) + (f"; and {len(findings) - 6} more" if len(findings) > 6 else "")
+        cut = _cut_before(findings, k0, k1, fs)
         if strict:
-            raise RecordError(f"{path}: {text} (drop --strict to fit anyway, or --window to leave them out)")
+            raise RecordError(f"{path}: {text} (drop --strict to fit anyway, or {cut or '--window'} to leave them out)")
         for f in findings:
             warnings.warn(f"{path}: {f}", RecordWarning, stacklevel=2)
+        if cut:
+            warnings.warn(f"{path}: {cut} keeps the record up to its first finding", RecordWarning, stacklevel=2)
     return out, float(fs)
+
+
+def _cut_before(findings: list, k0: int, k1: int, fs: float) -> str | None:
+    """The ``--window`` that keeps the kept part up to its first finding (a corrupt tail cut off), when that
+    leaves at least half of it; else None."""
+    first = min(f.first for f in findings)
+    if not math.isfinite(fs) or first - k0 < 0.5 * (k1 - k0):
+        return None
+    return f"--window {k0 / fs:.6g}:{(first - 1) / fs:.6g}"
 
 
 class RecordWarning(UserWarning):
@@ -117,7 +133,7 @@ class Finding:
 
     column: str
     kind: str
-    first: int  # sample index (0 = the first sample kept)
+    first: int  # sample index (0 = the record's first sample)
     last: int
     fs: float
 

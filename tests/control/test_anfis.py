@@ -152,6 +152,7 @@ def test_train_csv_screens_the_record_and_takes_a_window(tmp_path):
     r = subprocess.run(base + ["--out", str(tmp_path / "m1.npz")], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert "mrseat anfis train: warning:" in r.stderr and "F: " in r.stderr and "stuck" in r.stderr
+    assert "--window 0:2.998 keeps the record up to its first finding" in r.stderr, r.stderr
     r = subprocess.run(base + ["--window", "0:2.9", "--out", str(tmp_path / "m2.npz")], capture_output=True, text=True)
     assert r.returncode == 0 and "stuck" not in r.stderr, r.stderr
     r = subprocess.run(base + ["--strict", "--out", str(tmp_path / "m3.npz")], capture_output=True, text=True)

@@ -415,3 +415,27 @@ def test_parameters_pinned_at_a_bound_are_flagged_and_the_bounds_can_be_set(tmp_
     for bad, msg in (("x0=5:1", "LO < HI"), ("zeta=0:1", "no bound for 'zeta'"), ("x0=a:b", "NAME=LO:HI")):
         e = _cli(tmp_path / "rig.csv", "--bound", bad, "-o", tmp_path / "bad")
         assert e.returncode == 2 and msg in e.stderr and "Traceback" not in e.stderr, e.stderr
+
+
+def test_a_window_is_screened_on_the_whole_records_scale(tmp_path):
+    """A window that holds a quiet stretch and the start of the motion raises no "jump" alarm that the whole
+    record's screen does not (the robust scale is the record's); a finding is told in the record's time."""
+    from mrseat.records import read_columns
+
+    fs = 1000.0
+    t = np.arange(0, 10.0, 1 / fs)
+    x = np.where(t < 2.0, 1e-4 * np.sin(2 * np.pi * 50 * t), 2.0 * np.sin(2 * np.pi * 1.0 * (t - 2.0)))
+    x[7000:7010] = x[7000]  # stuck at 7 s
+    p = tmp_path / "r.csv"
+    p.write_text("t,x\n" + "".join(f"{a:.4f},{b:.7f}\n" for a, b in zip(t, x)))
+    import warnings as w
+
+    with w.catch_warnings(record=True) as got:
+        w.simplefilter("always")
+        read_columns(p, ["x"], window=(0.0, 2.1), screen_cols=["x"])
+    assert not [g for g in got if "jump" in str(g.message)], [str(g.message) for g in got]
+    with w.catch_warnings(record=True) as got:
+        w.simplefilter("always")
+        read_columns(p, ["x"], window=(5.0, 9.0), screen_cols=["x"])
+    msgs = [str(g.message) for g in got]
+    assert any("stuck" in m and "t = 7 s" in m for m in msgs), msgs
