@@ -161,13 +161,14 @@ def from_csv(path, x_col: str = "D", v_col: str = "V", f_col: str = "F", u_col: 
     Defaults read ``../shared/data/dyke-mr-damper/ranran_50.csv``: displacement D and
     velocity V in cm (scaled to m), force F in N, the driver voltage Y as the command.
     The hysteresis state is not measured: ``z`` is zero (train with the paper's inputs).
-    ``fs`` [Hz], an ``fs`` column or the time column ``t_col`` give the rate; with it the four columns are
-    screened as identification's are (clipped, stuck, jumping samples: :func:`mrseat.records.screen`, a
-    warning each, ``strict`` an error) and ``window`` (t0, t1) [s] keeps part of the record.
+    ``fs`` [Hz], an ``fs`` column or the time column ``t_col`` give the rate; the displacement and force are
+    screened as identification's are (clipped, stuck, jumping samples: :func:`mrseat.records.screen`, a warning
+    each, ``strict`` an error; not the command, which a switched drive steps by design) and ``window`` (t0, t1)
+    [s] keeps part of the record.
     """
 
     c, fs = read_columns(path, [x_col, v_col, f_col, u_col], t_col=t_col, fs=fs, min_samples=100, window=window,
-                         screen_cols=[x_col, v_col, f_col, u_col], strict=strict)
+                         screen_cols=[x_col, f_col], strict=strict)  # as identify: a switched command steps
     arr = np.column_stack([c[x_col], c[v_col], c[f_col], c[u_col]])[::stride]
     fs = fs / stride
     x, v, f, u = arr[:, 0] * x_scale, arr[:, 1] * v_scale, arr[:, 2] * f_scale, arr[:, 3]

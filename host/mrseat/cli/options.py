@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
+import warnings
 
 from ..ranges import SCENARIO_RANGES
 
@@ -93,9 +95,6 @@ def window(text: str) -> tuple[float, float]:
 
 def one_line_record_warnings(prog: str) -> None:
     """A record's findings (:class:`mrseat.records.RecordWarning`) as one line each on stderr, ``prog: warning: ...``."""
-    import sys
-    import warnings
-
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..records import RecordWarning
 
