@@ -101,8 +101,7 @@ class FramesTwin:
             sig = frames.message(msg).get_signal_by_name(name)
             s = t.sig[j]
             s.offset, s.scale = float(sig.offset), float(sig.scale)
-            s.lo = frames._round_half_away((sig.minimum - sig.offset) / sig.scale)
-            s.hi = frames._round_half_away((sig.maximum - sig.offset) / sig.scale)
+            s.lo, s.hi = frames.raw_range(sig)
         t.safe_current = driver.safe_current
         t.last_valid = driver.last_valid
         t.timeout = driver.timeout

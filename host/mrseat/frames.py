@@ -80,6 +80,12 @@ def _round_half_away(x: float) -> int:
     return int(x + 0.5) if x >= 0 else -int(-x + 0.5)
 
 
+def raw_range(sig) -> tuple[int, int]:
+    """A cantools signal's smallest and largest raw value (its minimum and maximum, rounded as values are)."""
+    return (_round_half_away((sig.minimum - sig.offset) / sig.scale),
+            _round_half_away((sig.maximum - sig.offset) / sig.scale))
+
+
 def to_raw(name: str, values: dict, clipped: dict | None = None) -> dict:
     """Physical values -> the integers the frame carries (round half away from zero, saturated to the range).
     ``clipped`` (a dict) counts each signal that reached an end of its range, by ``"FRAME.Signal"``."""
@@ -91,8 +97,7 @@ def to_raw(name: str, values: dict, clipped: dict | None = None) -> dict:
         if sig.name not in values:
             raise InputError(f"{msg.name}: signal {sig.name} missing")
         r = _round_half_away((float(values[sig.name]) - sig.offset) / sig.scale)
-        lo = _round_half_away((sig.minimum - sig.offset) / sig.scale)
-        hi = _round_half_away((sig.maximum - sig.offset) / sig.scale)
+        lo, hi = raw_range(sig)
         v = min(max(r, lo), hi)
         if clipped is not None and v != r:
             key = f"{msg.name}.{sig.name}"
