@@ -86,9 +86,26 @@ def send_logged(bus, m: can.Message, log) -> None:
         log(m)
 
 
+class _Frame(can.Message):
+    """A frame a node sends: a :class:`can.Message` whose deep copy is a copy of its fields. python-can's virtual
+    bus deep-copies every frame for every receiver, and ``Message.__deepcopy__`` walks the payload and the
+    channel with :mod:`copy` (about 20 us a frame here, the largest single cost of a real-time period); the
+    payload is copied here as a new ``bytearray`` and the channel, immutable, shared."""
+
+    __slots__ = ()
+
+    def __deepcopy__(self, memo):
+        if not isinstance(self.channel, (str, int, type(None))):
+            return super().__deepcopy__(memo)
+        return can.Message(timestamp=self.timestamp, arbitration_id=self.arbitration_id,
+                           is_extended_id=self.is_extended_id, is_remote_frame=self.is_remote_frame,
+                           is_error_frame=self.is_error_frame, channel=self.channel, dlc=self.dlc,
+                           data=bytearray(self.data), is_fd=self.is_fd, is_rx=self.is_rx,
+                           bitrate_switch=self.bitrate_switch, error_state_indicator=self.error_state_indicator)
+
+
 def _msg(name: str, data: bytes, t: float) -> can.Message:
-    return can.Message(arbitration_id=frames.message(name).frame_id, data=data, is_extended_id=False,
-                       timestamp=t, dlc=8)
+    return _Frame(arbitration_id=frames.message(name).frame_id, data=data, is_extended_id=False, timestamp=t, dlc=8)
 
 
 class PlantNode:
@@ -120,6 +137,7 @@ class PlantNode:
         self.monitor_every = frames.monitor_every(sc.fs) if monitor_every is None else max(1, int(monitor_every))
         self.k = 0
         self.heard = 0
+        self.commanded = False
         #: the seat's weight adjustment, set for the operator [kg] (the FORCE frame's W_setting)
         self.weight = round(sc.seat_params().person_mass)
         #: signals the frames clipped ("FRAME.Signal": count) and readings the sensors clipped (signal: count)
@@ -153,6 +171,7 @@ class PlantNode:
         wait, after it only what is already queued is taken."""
         wait = timeout
         self.heard = 0  # frames heard this period (a plant on its own notices a silent bus)
+        self.commanded = False  # a well-formed CURRENT came within the wait (the real-time loop's deadline)
         while True:
             m = self.bus.recv(wait)
             if m is None:
@@ -164,6 +183,7 @@ class PlantNode:
                 continue
             if self.driver.take(m.arbitration_id, bytes(m.data), m.is_extended_id, m.is_remote_frame):
                 wait = 0.0
+                self.commanded = True
         return self.driver.period()
 
     def step(self, current: float):
@@ -199,6 +219,10 @@ class EcuNode:
         self.status = (0, 0)
         #: periods whose sample raised an input range fault (MRS_FAULT_X/V/A_RANGE: a reading at its end of scale)
         self.range_fault_periods = 0
+        #: CLOCK_MONOTONIC [ns] when the last SENSOR frame was taken off the bus, and when its CURRENT went out
+        #: (the real-time loop's stage timing: mrseat.hil.realtime)
+        self.heard_ns = 0
+        self.replied_ns = 0
 
     def _count(self, name, st):
         key = e2e.E2EStatus(int(st)).name
@@ -223,6 +247,7 @@ class EcuNode:
             name = self.ids.get(m.arbitration_id) if not m.is_extended_id else None
             self._count(name or "other", st)
             if name == "SENSOR":
+                self.heard_ns = time.perf_counter_ns()
                 self.last_t = m.timestamp
                 got_sensor = True
                 wait = 0.0  # once this period's SENSOR is in, take only what is already queued
@@ -239,6 +264,7 @@ class EcuNode:
             self.range_fault_periods += 1
         m = _msg("CURRENT", data, t + self.reply_delay)
         send_logged(self.bus, m, self.log)
+        self.replied_ns = time.perf_counter_ns()
         if status_due:
             ms = _msg("STATUS", self.ecu.status(), t + self.reply_delay)
             send_logged(self.bus, ms, self.log)

@@ -16,11 +16,9 @@ interface and channel can be named.
 """
 from __future__ import annotations
 
-import gc
 import math
 import os
 import signal
-import sys
 import threading
 import time
 from contextlib import contextmanager
@@ -40,7 +38,6 @@ from mrseat.jit import COMPILED
 from mrseat.kernel.plant import CompiledPlant
 from mrseat.plant import Plant
 from mrseat.simulate import Scenario, history
-from threadpoolctl import threadpool_limits
 
 VCAN_HELP = ("set it up with: sudo modprobe vcan && sudo ip link add dev vcan0 type vcan && "
              "sudo ip link set up vcan0 (hil/setup-vcan.sh), or use -i virtual")
@@ -74,42 +71,6 @@ def resolve_bus(bus: str, interface: str | None, channel: str | None, allow_lan:
         raise InputError(f"unknown python-can interface {name!r}; use auto, virtual, socketcan or one of: "
                          + ", ".join(sorted(can.VALID_INTERFACES)))
     return name, channel or "0"
-
-
-#: the real-time goals (issue 18/31): the share of deadlines a run may miss by rate [Hz], and its p99 latency
-REALTIME_GOAL_MISSED = {1000.0: 0.001, 2000.0: 0.005}
-REALTIME_GOAL_P99_US = 500.0
-
-
-def realtime_goal(fs: float) -> dict:
-    """The goal a real-time run at ``fs`` [Hz] is held to: the missed share of the nearest rate at or above it
-    (0.1 % up to 1 kHz, 0.5 % above), p99 latency <= 500 us."""
-    rate = min((r for r in REALTIME_GOAL_MISSED if r >= fs), default=max(REALTIME_GOAL_MISSED))
-    return {"missed_share": REALTIME_GOAL_MISSED[rate], "latency_p99_us": REALTIME_GOAL_P99_US}
-
-
-def cpu_steal() -> tuple[int, int]:
-    """(steal, total) jiffies of all CPUs from /proc/stat (Linux; zeros elsewhere): the share of CPU time the
-    hypervisor took from this virtual machine is their difference over a run."""
-    try:
-        f = [int(x) for x in Path("/proc/stat").read_text().splitlines()[0].split()[1:]]
-    except (OSError, ValueError, IndexError):
-        return 0, 0
-    return (f[7] if len(f) > 7 else 0), sum(f[:8])
-
-
-def realtime_verdict(stats: dict, fs: float) -> dict:
-    """Whether a real-time run met its goal (:func:`realtime_goal`): ``{"goal", "met", "why"}``; a run that did
-    not is not valid for comfort figures (its fall-backs and late commands are in them)."""
-    goal = realtime_goal(fs)
-    why = []
-    if stats["missed_share"] > goal["missed_share"]:
-        why.append(f"missed {100 * stats['missed_share']:.3f} % of its deadlines (goal <= "
-                   f"{100 * goal['missed_share']:g} %)")
-    p99 = stats["latency_us"]["p99"]
-    if not (p99 <= goal["latency_p99_us"]):
-        why.append(f"p99 command latency {p99:.0f} us (goal <= {goal['latency_p99_us']:g} us)")
-    return {"goal": goal, "met": not why, "why": "; ".join(why)}
 
 
 def log_channel(interface: str, channel: str) -> str:
@@ -471,197 +432,4 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
                     "injected": f.injected} for f in (faults or [])],
         **saturation(pn, en),
     }
-    return HILResult(hist, stats)
-
-
-@contextmanager
-def _realtime_process(enable: bool):
-    """What a wall-clock loop in CPython needs, undone afterwards: the cyclic garbage collector off (its
-    pauses run to milliseconds; the loop allocates nothing cyclic, so reference counting frees it all),
-    what exists frozen out of its reach, BLAS at one thread, and a short GIL switch interval so the ECU
-    thread gets the interpreter as soon as its frame is there (CPython's default waits up to 5 ms)."""
-    if not enable:
-        yield {}
-        return
-
-    old_si, was = sys.getswitchinterval(), gc.isenabled()
-    gc.collect()
-    gc.freeze()
-    gc.disable()
-    sys.setswitchinterval(REALTIME_SWITCH_INTERVAL)
-    try:
-        limits = threadpool_limits(1)
-    except ImportError:  # optional: the loop itself calls no BLAS
-        limits = None
-    try:
-        yield {"gc": "frozen and disabled", "switch_interval_s": REALTIME_SWITCH_INTERVAL}
-    finally:
-        sys.setswitchinterval(old_si)
-        gc.unfreeze()
-        if was:
-            gc.enable()
-        if limits is not None:
-            limits.unregister()
-
-
-#: GIL switch interval during a real-time run [s] (CPython's default is 5e-3).
-REALTIME_SWITCH_INTERVAL = 1e-4
-#: The pacing loop sleeps until this long before a period's start, then spins [s]: the tuned loop spins
-#: the whole period (measured: a vCPU left idle between periods wakes up late, 0.4 % missed at 1 kHz
-#: with a 0.3 ms spin against 0.1 % spinning throughout; it costs one core), the untuned one 0.3 ms.
-SPIN_S = {True: float("inf"), False: 3e-4}
-
-
-def _try_priority() -> tuple[str, object]:
-    """SCHED_FIFO for the calling thread where the OS allows it (root or CAP_SYS_NICE); returns what was
-    set and what to restore (:func:`_restore_priority`)."""
-    try:
-        before = (os.sched_getscheduler(0), os.sched_getparam(0))
-        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(10))
-        return "SCHED_FIFO 10", before
-    except (AttributeError, OSError):
-        return "normal (SCHED_FIFO not permitted)", None
-
-
-def _restore_priority(before) -> None:
-    if before is not None:
-        try:
-            os.sched_setscheduler(0, before[0], before[1])
-        except OSError:
-            pass
-
-
-def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", interface: str | None = None,
-                 channel: str | None = None, bitrate: float = 1e6, status_rate: float = 10.0,
-                 logs=None, seed: int | None = None, bus_kwargs: dict | None = None, progress=None,
-                 tuned: bool = True, priority: bool = False, spin_s: float | None = None,
-                 ecu_spin: bool | None = None) -> HILResult:
-    """Real-time mode: wall-clock periods, the ECU answering in its own thread.
-
-    Each period the plant node sends at its scheduled wall-clock time, waits for the command until the
-    period ends (a missed deadline otherwise: it applies its fall-back), and steps. Reported: the command
-    latency (send -> reply) p50 / p99 / max, missed deadlines, and the send-time jitter against the
-    schedule. Not deterministic: the numbers depend on the machine.
-
-    ``tuned`` (default) runs the loop as :func:`_realtime_process` sets the interpreter up, the frame logs
-    written after the run (a BLF writer compresses in the loop's thread otherwise); ``priority`` asks the
-    OS for SCHED_FIFO for both threads. A late period is not made up: the schedule stays on its grid, so
-    one late period cannot make the next ones late. ``spin_s`` [s]: how long before each period the
-    pacing loop stops sleeping and spins (default :data:`SPIN_S`); ``ecu_spin``: the ECU thread polls
-    the bus instead of blocking on it (measured no better here; kept for machines where it is).
-    """
-
-    if priority and (os.cpu_count() or 1) < 2:
-        raise InputError("--priority needs at least two cores: on one, the SCHED_FIFO plant thread's pacing starves "
-                         "the ECU thread (measured in the one-core QEMU guest: every deadline missed)")
-    load, iface, chan, plant, sensors, ctrl, paths = _setup(sc, controller, bus, interface, channel, bitrate,
-                                                            status_rate, logs, seed)
-    b_plant, b_ecu, writers = _open_pair(iface, chan, bitrate, bus_kwargs, paths)
-    lock = threading.Lock()
-    log_inner = FrameLog(writers, channel=log_channel(iface, chan))
-    deferred: list = []
-
-    def log(msg):
-        if tuned:
-            deferred.append(msg)  # list.append is atomic under the GIL
-        else:
-            with lock:
-                log_inner(msg)
-
-    pn = PlantNode(b_plant, plant, sc, tx_delay(bitrate), log, sensors=sensors)
-    en = EcuNode(b_ecu, ctrl, sc, log, status_every=int(round(sc.fs / status_rate)))
-    stop = threading.Event()
-    prio = {}
-    spin_ecu = bool(ecu_spin)
-
-    def ecu_loop():
-        if priority:
-            prio["ecu"], _ = _try_priority()  # the thread ends with the run: nothing to restore
-        if not spin_ecu:
-            while not stop.is_set():
-                en.poll(0.05, respond_if_silent=False)
-            return
-        sleep = time.sleep
-        while not stop.is_set():  # poll, giving the GIL away between polls: no futex wake-up per frame
-            if en.poll(0.0, respond_if_silent=False) is None:
-                sleep(0)
-
-    n = min(int(round(sc.run_duration * sc.fs)), int(np.floor(plant.t_end * sc.fs + 1e-6)))
-    T = 1.0 / sc.fs
-    outs = [None] * n
-    lat = np.full(n, np.nan)
-    jitter = np.zeros(n)
-    missed, done, interrupted = 0, 0, False
-    chunk = max(1, int(sc.fs // 10))
-    steal0 = cpu_steal()
-    with _realtime_process(tuned) as setup, period_interrupt() as ctrl_c:
-        th = threading.Thread(target=ecu_loop, name="mrseat-ecu", daemon=True)
-        th.start()
-        restore = None
-        if priority:
-            prio["plant"], restore = _try_priority()
-        clock, sleep = time.perf_counter, time.sleep
-        spin = SPIN_S[tuned] if spin_s is None else spin_s
-        t0 = clock() + 0.02
-        try:
-            for k in _periods(n, ctrl_c, progress, chunk):
-                due = t0 + k * T
-                rem = due - clock()
-                if rem > spin:
-                    sleep(rem - spin)
-                while clock() < due:  # the last part: sleep(0) gives the GIL (and the core) away each turn,
-                    sleep(0)          # a bare spin would keep the ECU thread waiting on a SCHED_FIFO thread
-                ts = clock()
-                jitter[k] = ts - due
-                pn.send()
-                i = pn.receive(max(0.0, due + T - clock()))
-                tr = clock()
-                if pn.missing == 0:
-                    lat[k] = tr - ts
-                else:
-                    missed += 1
-                outs[k] = pn.step(i)
-                done = k + 1
-        except KeyboardInterrupt:
-            interrupted = True
-        finally:
-            interrupted = interrupted or ctrl_c.is_set()  # stopped at a period's end by Ctrl-C
-            stop.set()
-            th.join(timeout=2)
-            b_plant.shutdown()
-            b_ecu.shutdown()
-            _restore_priority(restore)
-    for m in deferred:
-        log_inner(m)
-    for w in writers:
-        w.stop()
-
-    n = done
-    hist = history(outs[:n], [Command(float("nan"))] * n, n)
-    lat, jitter = lat[:n], jitter[:n]
-    ok = lat[np.isfinite(lat)]
-    q = (lambda p: float(np.percentile(ok, p) * 1e6)) if len(ok) else (lambda p: float("nan"))  # noqa: E731
-    stats = {
-        "bus": {"interface": iface, "channel": chan, "bitrate": bitrate},
-        "timing": "real time (wall clock)",
-        "period_us": T * 1e6,
-        "periods": n,
-        "interrupted": interrupted,
-        "latency_us": {"p50": q(50), "p99": q(99), "max": float(np.max(ok) * 1e6) if len(ok) else float("nan")},
-        "missed_deadlines": missed,
-        "missed_share": missed / max(n, 1),
-        "jitter_us": {"rms": float(np.sqrt(np.mean(jitter**2)) * 1e6) if n else float("nan"),
-                      "p99": float(np.percentile(np.abs(jitter), 99) * 1e6) if n else float("nan"),
-                      "max": float(np.max(np.abs(jitter)) * 1e6) if n else float("nan")},
-        "frames_total": log_inner.total,
-        "bus_load_scheduled": load,
-        "e2e_ecu": en.outcomes,
-        "e2e_plant": pn.outcomes,
-        "process": {**setup, "priority": prio or "normal", "tuned": tuned},
-        **saturation(pn, en),
-    }
-    steal1 = cpu_steal()
-    stats["steal_share"] = (steal1[0] - steal0[0]) / max(steal1[1] - steal0[1], 1)
-    stats["load_average"] = list(os.getloadavg())
-    stats["verdict"] = realtime_verdict(stats, sc.fs)
     return HILResult(hist, stats)

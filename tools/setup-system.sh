@@ -8,6 +8,7 @@
 #     clang, libclang-rt-14-dev                    the libFuzzer target
 #     qemu-system-arm, cppcheck                    the on-target tests and cost, the MISRA check
 #     qemu-system-x86                              the SocketCAN guest (python -m mrseat.hil.guest)
+#     rt-tests                                     the real-time bench's machine baseline (oslat, cyclictest)
 #
 # Debian/Ubuntu: apt-get install --no-install-recommends --no-upgrade (nothing already installed is
 # upgraded). As root it installs; otherwise it asks before using sudo (and, without a terminal to ask
@@ -33,6 +34,7 @@ if [ "$layer" = test ]; then
   command -v qemu-system-x86_64 >/dev/null 2>&1 || need+=(qemu-system-x86)
   command -v qemu-system-arm >/dev/null 2>&1 || need+=(qemu-system-arm)
   command -v cppcheck >/dev/null 2>&1 || need+=(cppcheck)
+  command -v oslat >/dev/null 2>&1 || need+=(rt-tests)
   if ! ls /usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a >/dev/null 2>&1; then
     need+=(libclang-rt-14-dev)
   fi

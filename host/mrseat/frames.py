@@ -86,23 +86,26 @@ def raw_range(sig) -> tuple[int, int]:
             _round_half_away((sig.maximum - sig.offset) / sig.scale))
 
 
+@lru_cache(maxsize=None)
+def _fields(name: str) -> tuple:
+    """A message's data fields (not the E2E ones), once: (signal name, offset, scale, raw lo, raw hi, "FRAME.Signal")."""
+    msg = message(name)
+    return tuple((s.name, s.offset, s.scale, *raw_range(s), f"{msg.name}.{s.name}")
+                 for s in msg.signals if s.name not in E2E_SIGNALS)
+
+
 def to_raw(name: str, values: dict, clipped: dict | None = None) -> dict:
     """Physical values -> the integers the frame carries (round half away from zero, saturated to the range).
     ``clipped`` (a dict) counts each signal that reached an end of its range, by ``"FRAME.Signal"``."""
-    msg = message(name)
     raw = {}
-    for sig in msg.signals:
-        if sig.name in E2E_SIGNALS:
-            continue
-        if sig.name not in values:
-            raise InputError(f"{msg.name}: signal {sig.name} missing")
-        r = _round_half_away((float(values[sig.name]) - sig.offset) / sig.scale)
-        lo, hi = raw_range(sig)
+    for sig, offset, scale, lo, hi, key in _fields(name):
+        if sig not in values:
+            raise InputError(f"{name}: signal {sig} missing")
+        r = _round_half_away((float(values[sig]) - offset) / scale)
         v = min(max(r, lo), hi)
         if clipped is not None and v != r:
-            key = f"{msg.name}.{sig.name}"
             clipped[key] = clipped.get(key, 0) + 1
-        raw[sig.name] = v
+        raw[sig] = v
     return raw
 
 

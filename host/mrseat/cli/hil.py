@@ -45,10 +45,13 @@ def add_parser(sub) -> None:
                         "replay, short, remote, extended; e.g. silence:SENSOR:5 or drop:CURRENT:2:4:0.1")
     r.add_argument("--fault-seed", type=SEED, default=0, help="seed of the fault probabilities [0]")
     r.add_argument("--realtime", action="store_true",
-                   help="wall-clock periods (ECU in its own thread): latency, missed deadlines, jitter")
+                   help="wall-clock periods: latency, missed deadlines, jitter, stage timing")
     r.add_argument("--priority", action="store_true",
-                   help="with --realtime: ask the OS for SCHED_FIFO for both nodes' threads (root or CAP_SYS_NICE; "
+                   help="with --realtime: ask the OS for SCHED_FIFO for the loop's threads (root or CAP_SYS_NICE; "
                         "two cores or more)")
+    r.add_argument("--loop", default="one-thread", metavar="LOOP",
+                   help="with --realtime: one-thread (both nodes in one thread) or two-threads (the ECU in a thread "
+                        "of its own) [one-thread]")
     _output_options(r, "hil-results")
     r.set_defaults(func=run)
     pl = h.add_parser("plant", help="the plant node alone (lock-step with an ECU on the same bus)")
@@ -176,7 +179,8 @@ def _finish(a, stage, res, written, logs):
 def run(a) -> int:
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from mrseat.hil.faults import Fault
-    from mrseat.hil.runner import run_lockstep, run_realtime, tx_delay
+    from mrseat.hil.realtime import LOOPS, run_realtime
+    from mrseat.hil.runner import run_lockstep, tx_delay
     from ..outputs import Staged
     from .simulate import scenario_from_args
 
@@ -187,6 +191,10 @@ def run(a) -> int:
     faults = [Fault.parse(f) for f in a.fault]
     if a.realtime and faults:
         raise InputError("--fault works in lock-step only (drop --realtime)")
+    if not a.realtime and (a.priority or a.loop != "one-thread"):
+        raise InputError("--priority and --loop set up the real-time loop: give --realtime too")
+    if a.loop not in LOOPS:
+        raise InputError(f"--loop is one of {', '.join(LOOPS)}, got {a.loop!r}")
     iface, chan, kwargs = _bus(a, alone=False)
     n = int(round(sc.run_duration * sc.fs))
     with Staged(a.out) as stage:
@@ -194,7 +202,7 @@ def run(a) -> int:
         with _bar(a, n, "hil") as bar:
             if a.realtime:
                 res = run_realtime(sc, a.controller, iface, None, chan, a.bitrate, a.status_rate, logs,
-                                   bus_kwargs=kwargs, progress=bar.update, priority=a.priority)
+                                   bus_kwargs=kwargs, progress=bar.update, priority=a.priority, loop=a.loop)
             else:
                 res = run_lockstep(sc, a.controller, iface, None, chan, a.bitrate, a.status_rate, logs,
                                    faults=faults, fault_seed=a.fault_seed, bus_kwargs=kwargs, progress=bar.update)
@@ -208,7 +216,10 @@ def run(a) -> int:
                       f"max {st['latency_us']['max']:.0f} us; missed deadlines {st['missed_deadlines']} "
                       f"({100 * st['missed_share']:.3f} %); send jitter rms {st['jitter_us']['rms']:.0f} us, "
                       f"max {st['jitter_us']['max']:.0f} us; frames {st['frames_total']}; "
-                      f"priority {st['process']['priority']}\n")
+                      f"priority {st['process']['priority']}\n"
+                      f"{a.loop}: " + ", ".join(f"{k} {v['p50']:.0f}/{v['p99']:.0f}" for k, v in st['stages_us'].items())
+                      + f" us (p50/p99); late periods {st['late']['periods']} ({st['late']['off_cpu']} off the CPU), "
+                      f"by stage {st['late']['by_stage']}\n")
         else:
             header = (f"mrseat hil run: {a.controller} over {iface} {chan} at {a.bitrate / 1e3:g} kbit/s, lock-step, "
                       f"{st['periods'] / sc.fs:g} s at {sc.fs:g} Hz, seed {sc.seed}{partial}\n"
