@@ -223,6 +223,8 @@ class EcuNode:
         #: (the real-time loop's stage timing: mrseat.hil.realtime)
         self.heard_ns = 0
         self.replied_ns = 0
+        #: the current the last CURRENT frame sent commands [A] (its field, as the driver decodes it)
+        self.i_cmd = 0.0
 
     def _count(self, name, st):
         key = e2e.E2EStatus(int(st)).name
@@ -269,5 +271,5 @@ class EcuNode:
             ms = _msg("STATUS", self.ecu.status(), t + self.reply_delay)
             send_logged(self.bus, ms, self.log)
         self.k += 1
-        return Command(frames.decode("CURRENT", data)["I_cmd"], demand=o.f_demand / 2.0**16,
-                       desired=o.f_desired / 2.0**16, faults=o.faults)
+        self.i_cmd = frames.decode("CURRENT", data)["I_cmd"]
+        return Command(self.i_cmd, demand=o.f_demand / 2.0**16, desired=o.f_desired / 2.0**16, faults=o.faults)

@@ -55,8 +55,8 @@ import numpy as np
 from mrseat.controllers import Command
 from mrseat.errors import InputError
 from mrseat.hil.nodes import EcuNode, FrameLog, PlantNode
-from mrseat.hil.runner import HILResult, _open_pair, _periods, _setup, log_channel, period_interrupt, saturation, \
-    tx_delay
+from mrseat.hil.runner import HILResult, _open_pair, _periods, _setup, feed_row, log_channel, period_interrupt, \
+    saturation, tx_delay
 from mrseat.simulate import Scenario, history
 from threadpoolctl import threadpool_limits
 
@@ -257,7 +257,7 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
                  channel: str | None = None, bitrate: float = 1e6, status_rate: float = 10.0,
                  logs=None, seed: int | None = None, bus_kwargs: dict | None = None, progress=None,
                  tuned: bool = True, priority: bool = False, spin_s: float | None = None,
-                 loop: str = "one-thread") -> HILResult:
+                 loop: str = "one-thread", feed=None) -> HILResult:
     """Real-time mode (the module docstring): wall-clock periods, the ECU answering within each.
 
     Reported in ``stats``: the command latency (send -> reply) p50 / p99 / max [us], missed deadlines, the
@@ -267,7 +267,9 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     ``tuned`` (default) runs the loop as :func:`tuned_process` sets the interpreter up, the frame logs
     written after the run (a BLF writer compresses in the loop's thread otherwise); ``priority`` asks the OS
     for SCHED_FIFO for the loop's threads. ``spin_s`` [s]: how long before each period the pacing stops
-    sleeping and spins (default :data:`SPIN_S`); ``loop``: one of :data:`LOOPS`.
+    sleeping and spins (default :data:`SPIN_S`); ``loop``: one of :data:`LOOPS`; ``feed``
+    (:class:`mrseat.hil.feed.Feed`): a row every ``feed.every`` periods for the live view, after the period's
+    work (a dozen stores into shared memory: the view runs in a process of its own).
     """
     _check_loop(loop, priority)
     load, iface, chan, plant, sensors, ctrl, paths = _setup(sc, controller, bus, interface, channel, bitrate,
@@ -342,10 +344,16 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
                     row[_HEARD], row[_REPLIED] = sent, en.replied_ns
                 i = pn.receive(max(0.0, (due + T_ns - now()) * 1e-9))
                 received = now()
-                answered[k] = pn.commanded  # CURRENT in time (whatever its E2E outcome: the driver's business)
+                # CURRENT within the period (whatever its E2E outcome: the driver's business); one taken off
+                # the queue after the period's end (the thread was off the CPU) is late, a missed deadline
+                answered[k] = pn.commanded and received <= due + T_ns
                 outs[k] = pn.step(i)
                 row[_DUE], row[_WOKE], row[_SENT], row[_RECEIVED], row[_STEPPED] = due, woke, sent, received, now()
                 done = k + 1
+                if feed is not None and k % feed.every == 0:
+                    missed = done - int(np.count_nonzero(answered[:done]))  # about 5 us at 60 000 periods
+                    feed.put(feed_row(pn, en, outs[k], i, missed, (received - woke) * 1e-3 if answered[k]
+                                      else float("nan"), done))
                 if k == 0:  # the first period warms caches and compiled code up (about 16 ms here): the grid
                     t0 = now()  # starts after it, period 1 one period from now
         except KeyboardInterrupt:

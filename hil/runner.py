@@ -27,7 +27,7 @@ from pathlib import Path
 
 import can
 import numpy as np
-from mrseat import frames
+from mrseat import e2e, frames
 from mrseat.controllers import Command
 from mrseat.controllers.firmware import FW_NAMES, FirmwareController
 from mrseat.errors import BusError, InputError
@@ -303,6 +303,16 @@ def saturation(pn: PlantNode, en: EcuNode | None = None) -> dict:
     return d
 
 
+def feed_row(pn: PlantNode, en: EcuNode, s, current: float, missed: int = 0, latency_us: float = float("nan"),
+             periods: int = 0) -> tuple:
+    """One row of the live feed (:data:`mrseat.hil.feed.FIELDS`) after a period: the plant's sample ``s``, the
+    ``current`` applied [A], the deadlines ``missed`` so far, this period's ``latency_us`` [us]."""
+    bad = sum(n for name, n in pn.driver.outcomes.items() if not e2e.E2EStatus[name].usable)
+    faults, state = en.status
+    return (s.t, s.a_seat, s.a_floor, s.x_rel, en.i_cmd, current, state, faults, float(pn.applied_safe), missed,
+            latency_us, bad, pn.driver.last_status, periods)
+
+
 def _frame_name(frame_id: int) -> str:
     try:
         return frames.database().get_message_by_frame_id(frame_id).name
@@ -359,13 +369,14 @@ def _open_pair(iface, chan, bitrate, bus_kwargs, paths):
 def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", interface: str | None = None,
                  channel: str | None = None, bitrate: float = 1e6, status_rate: float = 10.0,
                  logs=None, seed: int | None = None, faults: list | None = None, fault_seed: int = 0,
-                 bus_kwargs: dict | None = None, progress=None) -> HILResult:
+                 bus_kwargs: dict | None = None, progress=None, feed=None) -> HILResult:
     """Run plant and ECU in lock-step over one bus; returns the history and the bus statistics.
 
     ``logs``: frame log paths (the format from each extension). ``faults``
     (:class:`mrseat.hil.faults.Fault`) act on the frames their sender puts on the bus: SENSOR and FORCE
     at the plant, CURRENT and STATUS at the ECU. ``progress(k)`` is called every 0.1 s of simulated time
     with the periods done since. Ctrl-C ends the run with the periods so far (``stats["interrupted"]``).
+    ``feed`` (:class:`mrseat.hil.feed.Feed`): a row every ``feed.every`` periods for the live view.
     """
     load, iface, chan, plant, sensors, ctrl, paths = _setup(sc, controller, bus, interface, channel, bitrate,
                                                             status_rate, logs, seed)
@@ -399,6 +410,8 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
                 outs[k] = pn.step(i)
                 cmds[k] = cmd
                 done = k + 1
+                if feed is not None and k % feed.every == 0:
+                    feed.put(feed_row(pn, en, outs[k], i, periods=done))
         except KeyboardInterrupt:
             interrupted = True
         finally:

@@ -9,6 +9,7 @@
 #     qemu-system-arm, cppcheck                    the on-target tests and cost, the MISRA check
 #     qemu-system-x86                              the SocketCAN guest (python -m mrseat.hil.guest)
 #     rt-tests                                     the real-time bench's machine baseline (oslat, cyclictest)
+#     chromium, chromium-driver                    the headless browser the live view's test drives
 #
 # Debian/Ubuntu: apt-get install --no-install-recommends --no-upgrade (nothing already installed is
 # upgraded). As root it installs; otherwise it asks before using sudo (and, without a terminal to ask
@@ -35,6 +36,8 @@ if [ "$layer" = test ]; then
   command -v qemu-system-arm >/dev/null 2>&1 || need+=(qemu-system-arm)
   command -v cppcheck >/dev/null 2>&1 || need+=(cppcheck)
   command -v oslat >/dev/null 2>&1 || need+=(rt-tests)
+  command -v chromium >/dev/null 2>&1 || need+=(chromium)
+  command -v chromedriver >/dev/null 2>&1 || need+=(chromium-driver)
   if ! ls /usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a >/dev/null 2>&1; then
     need+=(libclang-rt-14-dev)
   fi

@@ -36,10 +36,13 @@ class DamperDriver:
         self.missing = 0
         self.applied_safe = False
         self.outcomes: dict[str, int] = {}
+        #: the last outcome counted (mrseat.e2e.E2EStatus; what the HIL's live view shows)
+        self.last_status = int(e2e.E2EStatus.NO_NEW_DATA)
         self._got = False
         self._usable = None
 
     def _count(self, st) -> None:
+        self.last_status = int(st)
         name = e2e.E2EStatus(int(st)).name
         self.outcomes[name] = self.outcomes.get(name, 0) + 1
 

@@ -25,7 +25,7 @@ import sys
 from pathlib import Path
 
 from ..errors import InputError, Interrupted
-from .options import SEED, real
+from .options import SEED, count, real
 
 
 def add_parser(sub) -> None:
@@ -52,6 +52,11 @@ def add_parser(sub) -> None:
     r.add_argument("--loop", default="one-thread", metavar="LOOP",
                    help="with --realtime: one-thread (both nodes in one thread) or two-threads (the ECU in a thread "
                         "of its own) [one-thread]")
+    v = r.add_argument_group("live view (a local web page while the run goes: docs/hil.md)")
+    v.add_argument("--view", action="store_true", help="serve the run's live view on 127.0.0.1 (Bokeh)")
+    v.add_argument("--view-port", type=count(1024, 65535), default=5006, help="its port on 127.0.0.1 [5006]")
+    v.add_argument("--view-hold", type=real(0, 86400, unit="s"), default=0.0,
+                   help="keep serving it this long after the run [s] [0]")
     _output_options(r, "hil-results")
     r.set_defaults(func=run)
     pl = h.add_parser("plant", help="the plant node alone (lock-step with an ECU on the same bus)")
@@ -178,8 +183,11 @@ def _finish(a, stage, res, written, logs):
 
 def run(a) -> int:
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
+    from contextlib import nullcontext
+
     from mrseat.hil.faults import Fault
-    from mrseat.hil.realtime import LOOPS, run_realtime
+    from mrseat.hil.feed import live_view
+    from mrseat.hil.realtime import LOOPS, realtime_goal, run_realtime
     from mrseat.hil.runner import run_lockstep, tx_delay
     from ..outputs import Staged
     from .simulate import scenario_from_args
@@ -195,17 +203,24 @@ def run(a) -> int:
         raise InputError("--priority and --loop set up the real-time loop: give --realtime too")
     if a.loop not in LOOPS:
         raise InputError(f"--loop is one of {', '.join(LOOPS)}, got {a.loop!r}")
+    if not a.view and a.view_hold:
+        raise InputError("--view-hold keeps the live view up: give --view too")
     iface, chan, kwargs = _bus(a, alone=False)
     n = int(round(sc.run_duration * sc.fs))
-    with Staged(a.out) as stage:
+    # the view outside the stage: what the run writes is in place before the view's --view-hold
+    view = (live_view(sc.fs, a.view_port, realtime_goal(sc.fs) if a.realtime else None, a.view_hold)
+            if a.view else nullcontext())
+    with view as feed, Staged(a.out) as stage:
         asked, logs = _logs(a, stage)
         with _bar(a, n, "hil") as bar:
             if a.realtime:
                 res = run_realtime(sc, a.controller, iface, None, chan, a.bitrate, a.status_rate, logs,
-                                   bus_kwargs=kwargs, progress=bar.update, priority=a.priority, loop=a.loop)
+                                   bus_kwargs=kwargs, progress=bar.update, priority=a.priority, loop=a.loop,
+                                   feed=feed)
             else:
                 res = run_lockstep(sc, a.controller, iface, None, chan, a.bitrate, a.status_rate, logs,
-                                   faults=faults, fault_seed=a.fault_seed, bus_kwargs=kwargs, progress=bar.update)
+                                   faults=faults, fault_seed=a.fault_seed, bus_kwargs=kwargs, progress=bar.update,
+                                   feed=feed)
         st = res.stats
         sc.frames, sc.delay = True, tx_delay(a.bitrate)
         partial = " (PARTIAL: interrupted)" if res.interrupted else ""
