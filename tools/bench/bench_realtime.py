@@ -64,8 +64,9 @@ def machine(fs: float, seconds: float) -> str:
     with tempfile.TemporaryDirectory() as td:
         cpu = str((os.cpu_count() or 1) - 1)
         o, c = Path(td) / "oslat.json", Path(td) / "cyclictest.json"
-        r1 = subprocess.run(["oslat", "-q", "-D", f"{seconds:g}", "-c", cpu, f"--json={o}"], capture_output=True,
-                            text=True)
+        # 1024 buckets of 1 us: the last holds every gap of 1 ms and more (the default 32 would hide the long ones)
+        r1 = subprocess.run(["oslat", "-q", "-b", "1024", "-D", f"{seconds:g}", "-c", cpu, f"--json={o}"],
+                            capture_output=True, text=True)
         r2 = subprocess.run(["cyclictest", "-q", "-t1", "--policy=other", "-i", str(int(round(1e6 / fs))), "-D",
                              f"{seconds:g}", f"--json={c}"], capture_output=True, text=True)
         if r1.returncode or r2.returncode or not (o.exists() and c.exists()):
