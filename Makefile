@@ -12,11 +12,12 @@ FULL     = $(VENV)/.installed-test
 demo: $(CORE)
 	$(BIN)/mrseat demo
 
+# -n auto: one pytest worker a core (pytest-xdist), worksteal: a worker that is done takes the others' tests
 test: $(FULL)
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n auto --dist worksteal
 
 test-fast: $(FULL)
-	$(BIN)/python -m pytest -m "not slow"
+	$(BIN)/python -m pytest -n auto --dist worksteal -m "not slow"
 
 bench: $(FULL)
 	$(BIN)/python tools/bench/bench_loop.py

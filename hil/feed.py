@@ -14,6 +14,8 @@ takes the rows below the count it read first; a row is written before the count 
 from __future__ import annotations
 
 import importlib.util
+import math
+import os
 import subprocess
 import sys
 import tempfile
@@ -22,6 +24,7 @@ from contextlib import contextmanager
 from multiprocessing import resource_tracker, shared_memory
 
 import numpy as np
+from mrseat.e2e import E2EStatus
 from mrseat.errors import InputError
 
 #: one row of the feed: what the view shows (SI units; flags and counts as floats)
@@ -118,6 +121,11 @@ class Feed:
         """The run has ended (the view says so)."""
         self.head[_DONE] = 1.0
 
+    def last(self) -> np.ndarray | None:
+        """The last row written (a copy), None before the first."""
+        n = self.count
+        return self.rows[(n - 1) % ROWS].copy() if n else None
+
     def new_rows(self) -> np.ndarray:
         """The rows written since the last call (at most the ring's last :data:`ROWS`), oldest first."""
         n = self.count
@@ -134,16 +142,89 @@ class Feed:
             self.shm.unlink()
 
 
+#: what a status line says of a real-time run over its goal
+NOT_VALID = "NOT VALID for comfort figures"
+
+
+def status_parts(feed: Feed, last: np.ndarray) -> list[str]:
+    """The run's status from its last feed row, in parts: running or ended, the periods, the simulated time, in
+    real time the missed share against the goal (:data:`NOT_VALID` over it) and the latency, the driver's last E2E
+    outcome and the CURRENT frames it did not use, the ECU's state and faults."""
+    p = int(last[COL["periods"]])
+    missed = int(last[COL["missed"]])
+    parts = ["run ended" if feed.done else "running", f"periods {p}", f"t = {last[COL['t']]:.2f} s"]
+    goal = feed.goal
+    if goal is not None:
+        share = missed / max(p, 1)
+        parts.append(f"missed {missed} ({100 * share:.3f} %, goal ≤ {100 * goal['missed_share']:g} %)"
+                     + ("" if share <= goal["missed_share"] else f" {NOT_VALID}"))
+        lat = last[COL["latency_us"]]
+        parts.append(f"latency {lat:.0f} µs" if math.isfinite(lat) else "latency: missed")
+    try:
+        e2e = E2EStatus(int(last[COL["e2e_last"]])).name
+    except ValueError:
+        e2e = str(int(last[COL["e2e_last"]]))
+    parts.append(f"driver E2E {e2e}, {int(last[COL['e2e_bad']])} not used")
+    parts.append(f"ECU state {int(last[COL['ecu_state']])}, faults 0x{int(last[COL['ecu_faults']]):x}")
+    return parts
+
+
+class TerminalStatus:
+    """The run's status on a terminal once a second: the progress bar's postfix from the feed's last row.
+    ``__call__(k)`` is the loops' ``progress`` callback (every 0.1 s of simulated time, between periods)."""
+
+    def __init__(self, bar, feed: Feed | None, every_s: float = 1.0):
+        self.bar, self.feed, self.every_s = bar, feed, every_s
+        self.next = time.monotonic() + every_s
+
+    def __call__(self, k: int) -> None:
+        self.bar.update(k)
+        if self.feed is not None and time.monotonic() >= self.next:
+            self.next += self.every_s
+            last = self.feed.last()
+            if last is not None:
+                self.bar.set_postfix_str(terminal_status(self.feed, last), refresh=False)
+
+
+def terminal_status(feed: Feed, last: np.ndarray) -> str:
+    """The short form of :func:`status_parts` that fits beside a progress bar on an 80-column terminal."""
+    parts = [f"t {last[COL['t']]:.1f} s"]
+    goal = feed.goal
+    if goal is not None:
+        share = int(last[COL["missed"]]) / max(int(last[COL["periods"]]), 1)
+        parts.append(f"missed {100 * share:.3f} % (goal {100 * goal['missed_share']:g} %)"
+                     + ("" if share <= goal["missed_share"] else f" {NOT_VALID}"))
+    try:
+        e2e = E2EStatus(int(last[COL["e2e_last"]])).name
+    except ValueError:
+        e2e = str(int(last[COL["e2e_last"]]))
+    parts.append(f"E2E {e2e} ({int(last[COL['e2e_bad']])} unused)")
+    parts.append(f"ECU {int(last[COL['ecu_state']])}/0x{int(last[COL['ecu_faults']]):x}")
+    return ", ".join(parts)
+
+
+@contextmanager
+def run_feed(fs: float, goal: dict | None = None, rows_per_s: float = 10.0):
+    """A feed with no view (the terminal's status line): created for the run, removed after it."""
+    feed = Feed.create(fs, max(1, int(round(fs / rows_per_s))), goal)
+    try:
+        yield feed
+    finally:
+        feed.close()
+
+
 #: seconds the view process has to say it serves before the run gives up on it
 VIEW_START_S = 60.0
 
 
 @contextmanager
-def live_view(fs: float, port: int, goal: dict | None = None, hold_s: float = 0.0, rows_per_s: float = 100.0):
+def live_view(fs: float, port: int, goal: dict | None = None, hold_s: float = 0.0, rows_per_s: float = 100.0,
+              cpus: set[int] | None = None):
     """The run's side of ``--view``: a feed, the view process serving it on 127.0.0.1:``port``
     (``python -m mrseat.hil.view``), its address printed; yields the feed. After the run the view says "run
     ended" and stays up ``hold_s`` seconds, then it is stopped and the feed removed. A view that cannot start
-    (the port taken, Bokeh missing) is one :class:`InputError` before the run starts."""
+    (the port taken, Bokeh missing) is one :class:`InputError` before the run starts. ``cpus``: the CPUs the
+    view process may run on (Linux affinity; the real-time loop's ``--cpu`` left out)."""
     if importlib.util.find_spec("bokeh") is None:
         raise InputError("the live view needs Bokeh: pip install -e '.[view]'")
     feed = Feed.create(fs, max(1, int(round(fs / rows_per_s))), goal)
@@ -152,6 +233,8 @@ def live_view(fs: float, port: int, goal: dict | None = None, hold_s: float = 0.
     try:
         proc = subprocess.Popen([sys.executable, "-m", "mrseat.hil.view", feed.name, "--port", str(int(port))],
                                 stdout=subprocess.PIPE, stderr=err, text=True)
+        if cpus and hasattr(os, "sched_setaffinity"):
+            os.sched_setaffinity(proc.pid, cpus)
         line = proc.stdout.readline()  # the view prints its address once it serves, or ends with one line
         if not line.startswith("live view:"):
             proc.wait(timeout=VIEW_START_S)

@@ -215,7 +215,8 @@ def stage_timing(ts: np.ndarray, answered: np.ndarray, late: np.ndarray, two_thr
     ``_DUE`` .. ``_STEPPED`` columns), which periods had their command in time (``answered``) and which
     were late (``late``, the missed ones included): per stage p50/p99/max [us] over the answered periods, the
     loop's work a period, and what the late periods had in common (a missed period's wait for CURRENT is
-    its ``receive``, or its ``handover`` when the ECU thread took SENSOR too late)."""
+    its ``receive``, or its ``handover`` when the ECU thread took SENSOR too late), and when they came: the late
+    periods in each second of the run (``late.per_second``, from the first period's deadline)."""
     us = (ts.astype(np.float64)) * 1e-3
     st = {"pace": us[:, _WOKE] - us[:, _DUE], "send": us[:, _SENT] - us[:, _WOKE]}
     if two_threads:
@@ -237,9 +238,11 @@ def stage_timing(ts: np.ndarray, answered: np.ndarray, late: np.ndarray, two_thr
         by[worst] += 1
         if st[worst][k] > OFF_CPU_FACTOR * max(med[worst], 1.0) and excess[worst] >= OFF_CPU_US:
             off += 1
+    second = ((ts[:, _DUE] - ts[0, _DUE]) // 1_000_000_000).astype(np.int64) if len(ts) else np.zeros(0, np.int64)
+    per_second = np.bincount(second[late], minlength=int(second[-1]) + 1 if len(ts) else 0)
     return {"stages_us": out,
             "late": {"periods": int(np.count_nonzero(late)), "missed": int(np.count_nonzero(~answered)), "by_stage": by,
-                     "off_cpu": off,
+                     "off_cpu": off, "per_second": [int(c) for c in per_second],
                      "rule": f"late: missed, or latency above the goal's p99; put down to the stage longest beyond "
                              f"its median; off the CPU when that stage ran > {OFF_CPU_FACTOR:g} x its median and "
                              f">= {OFF_CPU_US:g} us longer"}}
@@ -253,11 +256,24 @@ def _check_loop(loop: str, priority: bool) -> None:
                          "the ECU thread (measured in the one-core QEMU guest: every deadline missed)")
 
 
+def check_cpu(cpu: int | None) -> set[int]:
+    """The CPUs left to everything but the loop when it runs on ``cpu`` (None: no pinning, every CPU this process
+    may use); an :class:`InputError` when this OS cannot pin or ``cpu`` is not one this process may use."""
+    allowed = os.sched_getaffinity(0) if hasattr(os, "sched_getaffinity") else set(range(os.cpu_count() or 1))
+    if cpu is None:
+        return set(allowed)
+    if not hasattr(os, "sched_setaffinity"):
+        raise InputError("--cpu needs an OS that pins threads to CPUs (Linux)")
+    if cpu not in allowed:
+        raise InputError(f"--cpu {cpu}: not a CPU this process may use ({', '.join(map(str, sorted(allowed)))})")
+    return set(allowed) - {cpu}
+
+
 def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", interface: str | None = None,
                  channel: str | None = None, bitrate: float = 1e6, status_rate: float = 10.0,
                  logs=None, seed: int | None = None, bus_kwargs: dict | None = None, progress=None,
                  tuned: bool = True, priority: bool = False, spin_s: float | None = None,
-                 loop: str = "one-thread", feed=None) -> HILResult:
+                 loop: str = "one-thread", feed=None, cpu: int | None = None) -> HILResult:
     """Real-time mode (the module docstring): wall-clock periods, the ECU answering within each.
 
     Reported in ``stats``: the command latency (send -> reply) p50 / p99 / max [us], missed deadlines, the
@@ -269,9 +285,12 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     for SCHED_FIFO for the loop's threads. ``spin_s`` [s]: how long before each period the pacing stops
     sleeping and spins (default :data:`SPIN_S`); ``loop``: one of :data:`LOOPS`; ``feed``
     (:class:`mrseat.hil.feed.Feed`): a row every ``feed.every`` periods for the live view, after the period's
-    work (a dozen stores into shared memory: the view runs in a process of its own).
+    work (a dozen stores into shared memory: the view runs in a process of its own); ``cpu``: the CPU the loop's
+    threads run on (Linux affinity, restored after the run), so that a browser or the view on the other CPUs
+    does not take the loop's (measured in docs/hil.md).
     """
     _check_loop(loop, priority)
+    check_cpu(cpu)
     load, iface, chan, plant, sensors, ctrl, paths = _setup(sc, controller, bus, interface, channel, bitrate,
                                                             status_rate, logs, seed)
     b_plant, b_ecu, writers = _open_pair(iface, chan, bitrate, bus_kwargs, paths)
@@ -313,6 +332,10 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     clock = _Clock()
     with tuned_process(tuned) as setup, period_interrupt() as ctrl_c:
         th = None
+        affinity = None
+        if cpu is not None:  # before the ECU thread starts: it inherits the mask
+            affinity = os.sched_getaffinity(0)
+            os.sched_setaffinity(0, {cpu})
         if two:
             th = threading.Thread(target=ecu_loop, name="mrseat-ecu", daemon=True)
             th.start()
@@ -366,6 +389,8 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
             b_plant.shutdown()
             b_ecu.shutdown()
             _restore_priority(restore)
+            if affinity is not None:
+                os.sched_setaffinity(0, affinity)
     for m in deferred:
         log_inner(m)
     for w in writers:
@@ -407,7 +432,7 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
         "bus_load_scheduled": load,
         "e2e_ecu": en.outcomes,
         "e2e_plant": pn.outcomes,
-        "process": {**setup, "priority": prio or "normal", "tuned": tuned},
+        "process": {**setup, "priority": prio or "normal", "tuned": tuned, "cpu": "any" if cpu is None else cpu},
         **saturation(pn, en),
     }
     steal1 = cpu_steal()

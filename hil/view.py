@@ -15,7 +15,6 @@ shows the last :data:`WINDOW_S` seconds of simulated time.
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 
 import numpy as np
@@ -25,8 +24,7 @@ from bokeh.layouts import column, gridplot
 from bokeh.models import ColumnDataSource, Div
 from bokeh.plotting import figure
 from bokeh.server.server import Server
-from mrseat.e2e import E2EStatus
-from mrseat.hil.feed import COL, FIELDS, Feed
+from mrseat.hil.feed import COL, FIELDS, NOT_VALID, Feed, status_parts
 
 #: simulated seconds the plots show
 WINDOW_S = 10.0
@@ -55,27 +53,14 @@ def _columns(rows: np.ndarray) -> dict:
 
 
 def status_line(feed: Feed, last: np.ndarray | None) -> str:
-    """The line above the plots (HTML), from the last row read."""
+    """The line above the plots (HTML), from the last row read (:func:`mrseat.hil.feed.status_parts`)."""
     if last is None:
         return "<b>waiting for the run's first period</b>"
-    p = int(last[COL["periods"]])
-    missed = int(last[COL["missed"]])
-    parts = [f"<b>{'run ended' if feed.done else 'running'}</b>", f"periods <span id='periods'>{p}</span>",
-             f"t = {last[COL['t']]:.2f} s"]
-    goal = feed.goal
-    if goal is not None:
-        share = missed / max(p, 1)
-        ok = share <= goal["missed_share"]
-        parts.append(f"missed {missed} ({100 * share:.3f} %, goal ≤ {100 * goal['missed_share']:g} %)"
-                     + ("" if ok else " <b style='color:#d62728'>NOT VALID for comfort figures</b>"))
-        lat = last[COL["latency_us"]]
-        parts.append(f"latency {lat:.0f} µs" if math.isfinite(lat) else "latency: missed")
-    try:
-        e2e = E2EStatus(int(last[COL["e2e_last"]])).name
-    except ValueError:
-        e2e = str(int(last[COL["e2e_last"]]))
-    parts.append(f"driver E2E {e2e}, {int(last[COL['e2e_bad']])} not used")
-    parts.append(f"ECU state {int(last[COL['ecu_state']])}, faults 0x{int(last[COL['ecu_faults']]):x}")
+    parts = status_parts(feed, last)
+    parts[0] = f"<b>{parts[0]}</b>"
+    parts[1] = f"periods <span id='periods'>{int(last[COL['periods']])}</span>"
+    if parts[3].endswith(NOT_VALID):
+        parts[3] = parts[3][:-len(NOT_VALID)] + f"<b style='color:#d62728'>{NOT_VALID}</b>"
     return " · ".join(parts)
 
 

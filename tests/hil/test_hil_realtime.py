@@ -2,6 +2,7 @@
 both loops end to end, the frames the nodes send copied as python-can copies them."""
 import copy
 import json
+import os
 import subprocess
 import sys
 
@@ -57,6 +58,33 @@ def test_stage_timing_of_one_thread_has_no_handover_and_a_slow_loop_is_not_off_t
     out = stage_timing(ts, np.ones(n, bool), lat > 500, two_threads=False)
     assert "handover" not in out["stages_us"] and out["stages_us"]["ecu"]["p50"] == pytest.approx(260, abs=60)
     assert out["late"]["periods"] == n // 2 and out["late"]["off_cpu"] == 0
+
+
+def test_late_periods_are_counted_in_the_second_they_came():
+    n = 2500  # 2.5 s of 1 ms periods
+    ts = _stamps(n)
+    late = np.zeros(n, bool)
+    late[[7, 1500, 1501, 2499]] = True
+    out = stage_timing(ts, np.ones(n, bool), late, two_threads=True)
+    assert out["late"]["per_second"] == [1, 2, 1] and out["late"]["periods"] == 4
+
+
+@pytest.mark.skipif(not hasattr(os, "sched_setaffinity"), reason="CPU affinity is Linux's")
+def test_the_loop_runs_on_the_cpu_asked_and_gives_the_others_back():
+    before = os.sched_getaffinity(0)
+    cpu = min(before)
+    seen = []
+
+    def progress(k):  # called from the loop's thread, between periods
+        seen.append(os.sched_getaffinity(0))
+
+    st = run_realtime(Scenario(duration=0.3, fs=1000, seed=1).validate(), "fw-sky-adapt", bus="virtual", cpu=cpu,
+                      progress=progress).stats
+    assert seen and all(s == {cpu} for s in seen) and st["process"]["cpu"] == cpu
+    assert os.sched_getaffinity(0) == before
+    assert realtime.check_cpu(cpu) == before - {cpu} and realtime.check_cpu(None) == before
+    with pytest.raises(InputError, match="--cpu 4095"):
+        realtime.check_cpu(4095)
 
 
 @pytest.mark.parametrize("loop", LOOPS)

@@ -1,10 +1,14 @@
 """The live view (mrseat.hil.feed, mrseat.hil.view): the feed in shared memory, and the page in a real headless
 browser (the distribution's Chromium driven by Selenium) while a real-time run goes."""
+import fcntl
 import json
+import os
 import re
 import socket
+import struct
 import subprocess
 import sys
+import termios
 import time
 
 import numpy as np
@@ -78,7 +82,7 @@ def test_the_live_view_shows_a_real_time_run_in_a_headless_browser(tmp_path):
 
     port = _free_port()
     run = subprocess.Popen([sys.executable, "-m", "mrseat", "hil", "run", "--bus", "virtual", "--realtime", "--fs",
-                            "1000", "--duration", "12", "--view", "--view-port", str(port), "--no-progress",
+                            "1000", "--duration", "20", "--view", "--view-port", str(port), "--no-progress",
                             "--out", str(tmp_path / "out")], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         line = run.stdout.readline()
@@ -102,17 +106,18 @@ def test_the_live_view_shows_a_real_time_run_in_a_headless_browser(tmp_path):
             t_end = time.monotonic() + 30
             while time.monotonic() < t_end and periods() is None:
                 time.sleep(0.1)
-            # the values move: sample the period count for 2 s. The view pushes every UPDATE_MS (100 ms); how many
-            # arrive depends on the machine's load (the browser shares it), so this asks for a live view, not a rate
-            seen, t_end = [], time.monotonic() + 2.0
-            while time.monotonic() < t_end:
+            # the values move: sample the period count until it has changed 3 times (10 s at most). The view pushes
+            # every UPDATE_MS (100 ms); how many arrive depends on the machine's load (the browser, the run and the
+            # other tests share two cores), so this asks for a live view, not a rate (docs/benchmarks.md has it)
+            seen, t_end = [], time.monotonic() + 10.0
+            while time.monotonic() < t_end and sum(1 for a, b in zip(seen, seen[1:]) if b != a) < 3:
                 p = periods()
                 if p is not None:
                     seen.append(p)
-                time.sleep(0.01)
+                time.sleep(0.02)
             changes = sum(1 for a, b in zip(seen, seen[1:]) if b != a)
-            assert seen and seen[-1] > seen[0] and all(b >= a for a, b in zip(seen, seen[1:])), seen[:5]
-            assert changes >= 4, f"{changes} updates in 2 s"
+            assert seen and all(b >= a for a, b in zip(seen, seen[1:])), seen[:5]
+            assert changes >= 3, f"{changes} updates in 10 s"
             # nothing fetched from outside the machine: every script the page loads is the server's
             srcs = [s.get_attribute("src") for s in drv.find_elements(By.TAG_NAME, "script")]
             assert all(not s or s.startswith(f"http://127.0.0.1:{port}/") for s in srcs), srcs
@@ -132,7 +137,7 @@ def test_the_live_view_shows_a_real_time_run_in_a_headless_browser(tmp_path):
             run.kill()
     assert run.returncode == 0, err
     st = json.loads((tmp_path / "out" / "hil.json").read_text())
-    assert st["periods"] == 12000 and "verdict" in st
+    assert st["periods"] == 20000 and "verdict" in st
     assert not re.search(r"Traceback", err)
 
 
@@ -143,7 +148,8 @@ def test_view_options_are_checked_before_anything_is_written(tmp_path):
     base = [sys.executable, "-m", "mrseat", "hil", "run", "--bus", "virtual", "--duration", "0.2", "--no-progress",
             "--out", str(out)]
     for extra, says in ((["--view-hold", "5"], "--view"), (["--view", "--view-port", "80"], "--view-port"),
-                        (["--view", "--view-port", "x"], "--view-port")):
+                        (["--view", "--view-port", "x"], "--view-port"), (["--cpu", "0"], "--realtime"),
+                        (["--realtime", "--cpu", "4095"], "--cpu 4095"), (["--realtime", "--cpu", "-1"], "--cpu")):
         r = subprocess.run(base + extra, capture_output=True, text=True, timeout=60)
         assert r.returncode != 0 and len(r.stderr.strip().splitlines()) == 1 and says in r.stderr, (extra, r.stderr)
     assert sorted(p.name for p in out.iterdir()) == ["mine.txt"]
@@ -162,3 +168,34 @@ def test_a_view_that_cannot_serve_stops_the_run_with_one_line(tmp_path):
     assert r.returncode != 0 and "Traceback" not in r.stderr, r.stderr
     assert len(r.stderr.strip().splitlines()) == 1 and "live view did not start" in r.stderr, r.stderr
     assert str(port) in r.stderr and not out.exists()
+
+
+def test_a_run_on_a_terminal_shows_its_status_once_a_second(tmp_path):
+    """On a terminal (a pseudo-terminal here) the progress bar carries the run's status: periods, time, the
+    missed share against the goal, the driver's E2E outcome, the ECU's state."""
+    master, slave = os.openpty()
+    # a new pseudo-terminal is 0 columns wide, where tqdm draws nothing: give it a terminal's size
+    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 40, 200, 0, 0))
+    try:
+        p = subprocess.Popen([sys.executable, "-m", "mrseat", "hil", "run", "--bus", "virtual", "--realtime", "--fs",
+                              "1000", "--duration", "3", "--no-plots", "--out", str(tmp_path / "o")],
+                             stdout=subprocess.DEVNULL, stderr=slave, stdin=subprocess.DEVNULL)
+        os.close(slave)
+        seen = b""
+        while True:
+            try:
+                chunk = os.read(master, 4096)
+            except OSError:  # the terminal's other side has gone: the run has ended
+                break
+            if not chunk:
+                break
+            seen += chunk
+        assert p.wait(timeout=60) == 0
+    finally:
+        os.close(master)
+    text = seen.decode("utf-8", "replace")
+    lines = [ln for ln in text.replace("\r", "\n").splitlines() if "E2E OK" in ln]
+    assert lines, text[-2000:]
+    assert re.search(r"t \d+\.\d s, missed \d+\.\d{3} % \(goal 0\.1 %\)", lines[-1]), lines[-1]
+    assert "ECU 1/0x" in lines[-1], lines[-1]
+    assert len(lines[-1].rstrip()) <= 200

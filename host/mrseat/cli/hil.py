@@ -52,6 +52,8 @@ def add_parser(sub) -> None:
     r.add_argument("--loop", default="one-thread", metavar="LOOP",
                    help="with --realtime: one-thread (both nodes in one thread) or two-threads (the ECU in a thread "
                         "of its own) [one-thread]")
+    r.add_argument("--cpu", type=count(0, 4095), default=None, metavar="N",
+                   help="with --realtime: run the loop on CPU N, the live view on the others (Linux)")
     v = r.add_argument_group("live view (a local web page while the run goes: docs/hil.md)")
     v.add_argument("--view", action="store_true", help="serve the run's live view on 127.0.0.1 (Bokeh)")
     v.add_argument("--view-port", type=count(1024, 65535), default=5006, help="its port on 127.0.0.1 [5006]")
@@ -137,12 +139,17 @@ def _logs(a, stage) -> tuple[list[Path], list[Path]]:
     return asked, [stage.file(p) for p in asked]
 
 
+def _shows_progress(a) -> bool:
+    """A progress bar (and the status line) only on a terminal, unless --no-progress."""
+    return not a.no_progress and sys.stderr.isatty()
+
+
 def _bar(a, total: int, desc: str):
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from tqdm import tqdm
 
     return tqdm(total=total, desc=desc, unit="period", unit_scale=True, leave=False,
-                disable=a.no_progress or not sys.stderr.isatty() or None)
+                disable=not _shows_progress(a))
 
 
 def _write(a, stage, sc, name: str, res, header: str, info: dict) -> list[str]:
@@ -186,8 +193,8 @@ def run(a) -> int:
     from contextlib import nullcontext
 
     from mrseat.hil.faults import Fault
-    from mrseat.hil.feed import live_view
-    from mrseat.hil.realtime import LOOPS, realtime_goal, run_realtime
+    from mrseat.hil.feed import TerminalStatus, live_view, run_feed
+    from mrseat.hil.realtime import LOOPS, check_cpu, realtime_goal, run_realtime
     from mrseat.hil.runner import run_lockstep, tx_delay
     from ..outputs import Staged
     from .simulate import scenario_from_args
@@ -199,8 +206,11 @@ def run(a) -> int:
     faults = [Fault.parse(f) for f in a.fault]
     if a.realtime and faults:
         raise InputError("--fault works in lock-step only (drop --realtime)")
-    if not a.realtime and (a.priority or a.loop != "one-thread"):
-        raise InputError("--priority and --loop set up the real-time loop: give --realtime too")
+    if not a.realtime and (a.priority or a.loop != "one-thread" or a.cpu is not None):
+        raise InputError("--priority, --loop and --cpu set up the real-time loop: give --realtime too")
+    others = check_cpu(a.cpu)
+    if a.cpu is not None and a.view and not others:
+        raise InputError(f"--cpu {a.cpu} leaves no CPU for the live view: this process may use only that one")
     if a.loop not in LOOPS:
         raise InputError(f"--loop is one of {', '.join(LOOPS)}, got {a.loop!r}")
     if not a.view and a.view_hold:
@@ -208,18 +218,22 @@ def run(a) -> int:
     iface, chan, kwargs = _bus(a, alone=False)
     n = int(round(sc.run_duration * sc.fs))
     # the view outside the stage: what the run writes is in place before the view's --view-hold
-    view = (live_view(sc.fs, a.view_port, realtime_goal(sc.fs) if a.realtime else None, a.view_hold)
-            if a.view else nullcontext())
+    goal = realtime_goal(sc.fs) if a.realtime else None
+    if a.view:
+        view = live_view(sc.fs, a.view_port, goal, a.view_hold, cpus=others if a.cpu is not None else None)
+    else:  # the terminal's status line reads a feed too (when there is a terminal to show it on)
+        view = run_feed(sc.fs, goal) if _shows_progress(a) else nullcontext()
     with view as feed, Staged(a.out) as stage:
         asked, logs = _logs(a, stage)
         with _bar(a, n, "hil") as bar:
+            status = TerminalStatus(bar, feed if _shows_progress(a) else None)
             if a.realtime:
                 res = run_realtime(sc, a.controller, iface, None, chan, a.bitrate, a.status_rate, logs,
-                                   bus_kwargs=kwargs, progress=bar.update, priority=a.priority, loop=a.loop,
-                                   feed=feed)
+                                   bus_kwargs=kwargs, progress=status, priority=a.priority, loop=a.loop,
+                                   feed=feed, cpu=a.cpu)
             else:
                 res = run_lockstep(sc, a.controller, iface, None, chan, a.bitrate, a.status_rate, logs,
-                                   faults=faults, fault_seed=a.fault_seed, bus_kwargs=kwargs, progress=bar.update,
+                                   faults=faults, fault_seed=a.fault_seed, bus_kwargs=kwargs, progress=status,
                                    feed=feed)
         st = res.stats
         sc.frames, sc.delay = True, tx_delay(a.bitrate)
