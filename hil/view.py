@@ -4,7 +4,8 @@
 
 Why Bokeh: a server that pushes new points to the page over its websocket (ColumnDataSource.stream), serves
 BokehJS from itself (nothing is fetched from outside the machine at run time), and runs in a process of its
-own beside the run, reading the feed's shared memory ten times a second; the run's loop never waits for it.
+own beside the run, reading the feed's shared memory every UPDATE_MS (90 ms: a little over ten times a second,
+so that a page whose updates come a little late still gets ten); the run's loop never waits for it.
 
 The page: seat and floor acceleration, suspension travel, commanded and applied current, the ECU's state and
 fault flags with the driver's safe-current periods, the CURRENT frames the driver did not use (E2E) and its
@@ -15,6 +16,7 @@ shows the last :data:`WINDOW_S` seconds of simulated time.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 import numpy as np
@@ -25,11 +27,14 @@ from bokeh.models import ColumnDataSource, Div
 from bokeh.plotting import figure
 from bokeh.server.server import Server
 from mrseat.hil.feed import COL, FIELDS, NOT_VALID, Feed, status_parts
+from tornado.ioloop import PeriodicCallback
 
 #: simulated seconds the plots show
 WINDOW_S = 10.0
-#: how often the page is brought up to date [ms] (the goal: at least 10 Hz)
-UPDATE_MS = 100
+#: how often the page is brought up to date [ms] (the goal: at least 10 Hz; callbacks come a little late)
+UPDATE_MS = 90
+#: how often the view checks that the run that started it is still there [ms]
+ORPHAN_CHECK_MS = 500
 #: the plots: (title, y label, [(field, legend, colour)])
 PLOTS = (
     ("Acceleration", "m/s²", [("a_floor", "floor", "#7f7f7f"), ("a_seat", "seat (operator)", "#1f77b4")]),
@@ -104,12 +109,20 @@ def make_document(feed: Feed):
 
 
 def serve(feed_name: str, port: int) -> None:
-    """Serve the view of ``feed_name`` on 127.0.0.1:``port`` until the process is stopped."""
+    """Serve the view of ``feed_name`` on 127.0.0.1:``port`` until the process is stopped, or until the run that
+    started it has gone (killed: it could not stop its view), checked every :data:`ORPHAN_CHECK_MS`."""
+    parent = os.getppid()
     feed = Feed.attach(feed_name)
     origins = [f"127.0.0.1:{port}", f"localhost:{port}"]
     server = Server({"/": Application(FunctionHandler(make_document(feed)))}, port=port, address="127.0.0.1",
                     allow_websocket_origin=origins)
     server.start()
+
+    def orphaned():
+        if os.getppid() != parent:
+            server.io_loop.stop()
+
+    PeriodicCallback(orphaned, ORPHAN_CHECK_MS).start()
     print(f"live view: http://127.0.0.1:{port}/", flush=True)
     server.io_loop.start()
 

@@ -10,6 +10,7 @@ import subprocess
 import sys
 import termios
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -107,7 +108,7 @@ def test_the_live_view_shows_a_real_time_run_in_a_headless_browser(tmp_path):
             while time.monotonic() < t_end and periods() is None:
                 time.sleep(0.1)
             # the values move: sample the period count until it has changed 3 times (10 s at most). The view pushes
-            # every UPDATE_MS (100 ms); how many arrive depends on the machine's load (the browser, the run and the
+            # every UPDATE_MS (90 ms); how many arrive depends on the machine's load (the browser, the run and the
             # other tests share two cores), so this asks for a live view, not a rate (docs/benchmarks.md has it)
             seen, t_end = [], time.monotonic() + 10.0
             while time.monotonic() < t_end and sum(1 for a, b in zip(seen, seen[1:]) if b != a) < 3:
@@ -199,3 +200,32 @@ def test_a_run_on_a_terminal_shows_its_status_once_a_second(tmp_path):
     assert re.search(r"t \d+\.\d s, missed \d+\.\d{3} % \(goal 0\.1 %\)", lines[-1]), lines[-1]
     assert "ECU 1/0x" in lines[-1], lines[-1]
     assert len(lines[-1].rstrip()) <= 200
+
+
+def test_a_killed_run_takes_its_view_down(tmp_path):
+    """kill -9 of a run cannot stop its view: the view sees its run gone and ends, so the port is free again."""
+    need(modules=["bokeh"])
+    port = _free_port()
+    run = subprocess.Popen([sys.executable, "-m", "mrseat", "hil", "run", "--bus", "virtual", "--duration", "300",
+                            "--view", "--view-port", str(port), "--no-progress", "--out", str(tmp_path / "o")],
+                           stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    try:
+        assert run.stdout.readline().startswith("live view:")
+        kids = [int(c) for t in Path(f"/proc/{run.pid}/task").glob("*") for c in (t / "children").read_text().split()]
+        views = [k for k in kids if b"mrseat.hil.view" in Path(f"/proc/{k}/cmdline").read_bytes()]
+        assert len(views) == 1
+    finally:
+        run.kill()
+        run.wait()
+    def alive(pid):
+        try:
+            return b"zombie" not in Path(f"/proc/{pid}/status").read_bytes().lower()
+        except FileNotFoundError:
+            return False
+
+    t_end = time.monotonic() + 10
+    while time.monotonic() < t_end and alive(views[0]):
+        time.sleep(0.1)
+    assert not alive(views[0])
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", port))  # free again

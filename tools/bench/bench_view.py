@@ -13,7 +13,10 @@ Prints, in one invocation, for each way of running one row per run, then the med
 - ``view + Chromium, nice 19``: the same browser started under ``nice -n 19`` (docs/hil.md recommends it when
   the page must be watched on the machine that runs the loop);
 - ``view + Chromium, CPU split``: the run's loop on CPU 0 (``--cpu 0``: the view server then runs on the other
-  CPUs) and the browser started under ``taskset -c 1-`` (the way a bench PC keeps a core for its loop).
+  CPUs) and the browser started under ``taskset -c 1-`` (the way a bench PC keeps a core for its loop);
+- ``no view, CPU hog split``: the control for the row above: no view, the loop on CPU 0, and a busy loop (one
+  process spinning) on the other CPUs; what it costs is the machine's (virtual CPUs that are not independent),
+  not the view's.
 
 Each row gives the load average at its start, the run's missed share, p99 command latency and the hypervisor's
 steal (hil.json). A browser on the machine that runs the loop competes for its CPUs: on a 2-core VM that is the
@@ -34,7 +37,10 @@ import tempfile
 import time
 from pathlib import Path
 
-MODES = ("no view", "view, no page", "view + Chromium here", "view + Chromium, nice 19", "view + Chromium, CPU split")
+#: the modes by their --modes key
+MODES = {"none": "no view", "served": "view, no page", "browser": "view + Chromium here",
+         "browser-nice": "view + Chromium, nice 19", "browser-split": "view + Chromium, CPU split",
+         "hog-split": "no view, CPU hog split"}
 COUNT_JS = ("const d = window.Bokeh && Bokeh.documents[0]; const m = d && d.get_model_by_name('status');"
             "if (!m) return false; if (window.__n === undefined) { window.__n = 0; let last = m.text;"
             "setInterval(() => { if (m.text !== last) { last = m.text; const now = performance.now();"
@@ -79,9 +85,13 @@ def one_run(mode: str, args, out: Path) -> dict:
     port = _port()
     if mode != "no view":
         cmd += ["--view", "--view-port", str(port)]
-    split = "CPU split" in mode
+    split = "split" in mode
     if split:
         cmd += ["--cpu", "0"]
+    hog = None
+    if "hog" in mode:  # a process that spins on the other CPUs for the run's length
+        hog = subprocess.Popen([sys.executable, "-c", "while True: pass"])
+        os.sched_setaffinity(hog.pid, os.sched_getaffinity(0) - {0})
     row = {"load": os.getloadavg()[0], "rate_hz": None}
     drv = None
     if mode.startswith("view + Chromium"):
@@ -89,6 +99,9 @@ def one_run(mode: str, args, out: Path) -> dict:
         if drv is None:
             return {**row, "skipped": why}
     run = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    mine = os.sched_getaffinity(0) if split else None
+    if split:  # this process (Selenium's client) off the loop's CPU too, as a browser on another machine would be
+        os.sched_setaffinity(0, mine - {0})
     try:
         if drv is not None:
             run.stdout.readline()  # "live view: URL" once the server listens
@@ -104,6 +117,11 @@ def one_run(mode: str, args, out: Path) -> dict:
                 row["rate_hz"] = (n - 1) / (t * 1e-3)
         _, err = run.communicate(timeout=args.duration + 120)
     finally:
+        if hog is not None:
+            hog.kill()
+            hog.wait()
+        if mine is not None:
+            os.sched_setaffinity(0, mine)
         if drv is not None:
             drv.quit()
         if run.poll() is None:
@@ -121,19 +139,24 @@ def main(argv=None) -> int:
     ap.add_argument("--duration", type=float, default=20.0, help="[s] per run")
     ap.add_argument("--fs", type=float, default=1000.0, help="[Hz] the control rate")
     ap.add_argument("--controller", default="fw-sky-adapt")
+    ap.add_argument("--modes", default=",".join(MODES), help=f"which modes, comma-separated: {', '.join(MODES)} [all]")
     args = ap.parse_args(argv)
     if args.runs < 1 or not args.duration > 0:
         ap.error("--runs >= 1 and --duration > 0")
+    keys = [m.strip() for m in args.modes.split(",")]
+    if any(m not in MODES for m in keys):
+        ap.error(f"--modes: each one of {', '.join(MODES)}")
+    modes = [MODES[m] for m in keys]
     print(f"live view cost: {args.runs} runs x {args.duration:g} s at {args.fs:g} Hz, {args.controller}, "
           f"{os.cpu_count()} CPUs")
     print(f"{'mode':<24} {'run':>3} {'load':>5} {'missed':>8} {'p99 [us]':>9} {'steal':>6} {'page [Hz]':>9}  "
           f"late periods in each second")
     summary = {}
     with tempfile.TemporaryDirectory() as tmp:
-        for mode in MODES:  # interleaved would mix the modes' warm-up; a mode's runs back to back
+        for mode in modes:  # interleaved would mix the modes' warm-up; a mode's runs back to back
             rows = []
             for k in range(args.runs):
-                r = one_run(mode, args, Path(tmp) / f"{MODES.index(mode)}-{k}")
+                r = one_run(mode, args, Path(tmp) / f"{modes.index(mode)}-{k}")
                 if "skipped" in r:
                     print(f"{mode:<24} {k:>3}  skipped: {r['skipped']}")
                     break
@@ -150,7 +173,7 @@ def main(argv=None) -> int:
             continue
         missed = [r["missed"] for r in rows]
         rates = [r["rate_hz"] for r in rows if r["rate_hz"]]
-        added = f", +{100 * (statistics.median(missed) - base):.3f} points" if base is not None and \
+        added = f", {100 * (statistics.median(missed) - base):+.3f} points" if base is not None and \
             mode != "no view" else ""
         page = f"{statistics.median(rates):.1f} Hz ({min(rates):.1f} Hz)" if rates else "-"
         print(f"{mode:<24} {100 * statistics.median(missed):.3f} % ({100 * max(missed):.3f} %){added:<18} {page}")

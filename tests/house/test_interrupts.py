@@ -1,0 +1,89 @@
+"""Every long command stopped at a random point, by Ctrl-C (SIGINT) and by kill -9 (SIGKILL), into a folder that
+holds an earlier run: the folder then holds one run, never a mix (mrseat.outputs), and the next run cleans up.
+
+After SIGKILL the earlier run is there byte for byte (a killed run commits nothing); after SIGINT the command
+ends with one line and exit 130, and the folder holds either the earlier run byte for byte or the interrupted run
+alone (every file its manifest lists written after it started, nothing of the earlier run beside it). Then a
+complete run into the same folder leaves exactly what its manifest lists and no staging folder. The points are
+drawn from a seeded generator: a failure names its command, signal and delay, so it can be repeated.
+"""
+import random
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from mrseat.outputs import MANIFEST
+
+#: command: (a short complete run, a long one to interrupt); OUT is the output folder
+COMMANDS = {
+    "simulate": (["simulate", "--controllers", "passive", "--seeds", "1", "--duration", "3", "--jobs", "1"],
+                 ["simulate", "--controllers", "passive,fw-sky-adapt", "--seeds", "4", "--duration", "600",
+                  "--jobs", "1"]),
+    "hil run": (["hil", "run", "--bus", "virtual", "--duration", "0.5", "--no-plots"],
+                ["hil", "run", "--bus", "virtual", "--duration", "300"]),
+    "seat-test": (["seat-test", "--class", "2", "--runs", "1", "--duration", "3", "--freqs", "1,2", "--jobs", "1"],
+                  ["seat-test", "--class", "2", "--runs", "8", "--duration", "120", "--jobs", "1"]),
+    "design": (["design", "--config", "realistic", "--off", "1", "--spring", "1", "--trials", "0",
+                "--design-duration", "3", "--design-seeds", "1", "--jobs", "1"],
+               ["design", "--config", "floors", "--trials", "0", "--design-duration", "60", "--jobs", "1"]),
+}
+SIGNALS = {"SIGINT": signal.SIGINT, "SIGKILL": signal.SIGKILL}
+
+
+def _run(args, out: Path, timeout=300):
+    return subprocess.run([sys.executable, "-m", "mrseat", *args, "--no-progress", "--out", str(out)],
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def _files(out: Path) -> dict:
+    return {p.relative_to(out).as_posix(): p.read_bytes() for p in out.rglob("*")
+            if p.is_file() and not p.relative_to(out).as_posix().startswith(".partial-")}
+
+
+def _one_run(out: Path, t0: float | None = None) -> list[str]:
+    """The folder holds exactly the files of its manifest (and the manifest); those written after ``t0`` when
+    given. Returns the manifest's files."""
+    listed = [ln for ln in (out / MANIFEST).read_text().splitlines() if ln]
+    assert sorted(_files(out)) == sorted([*listed, MANIFEST]), sorted(set(_files(out)) ^ {*listed, MANIFEST})
+    if t0 is not None:
+        old = [f for f in listed if (out / f).stat().st_mtime < t0]
+        assert not old, f"files of the earlier run beside the interrupted one: {old}"
+    return listed
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig", SIGNALS)
+@pytest.mark.parametrize("cmd", COMMANDS)
+def test_a_long_command_stopped_anywhere_leaves_one_run(tmp_path, cmd, sig):
+    short, long_ = COMMANDS[cmd]
+    rng = random.Random(f"{cmd}/{sig}")
+    delay = rng.uniform(1.0, 8.0)  # past the imports (about 1.5 s): in the set-up, the run or its first case
+    out = tmp_path / "o"
+    r = _run(short, out)
+    assert r.returncode == 0, r.stderr
+    _one_run(out)
+    before = _files(out)
+    t0 = time.time()
+    p = subprocess.Popen([sys.executable, "-m", "mrseat", *long_, "--no-progress", "--out", str(out)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(delay)
+    assert p.poll() is None, f"{cmd} ended before {sig} at {delay:.2f} s: make its long run longer"
+    p.send_signal(SIGNALS[sig])
+    _, err = p.communicate(timeout=120)
+    why = f"{cmd}, {sig} after {delay:.2f} s"
+    if sig == "SIGKILL":
+        assert _files(out) == before, why
+    else:
+        assert p.returncode == 130, (why, p.returncode, err)
+        lines = err.strip().splitlines()
+        assert len(lines) == 1 and "Traceback" not in err, (why, err)
+        if _files(out) != before:
+            _one_run(out, t0)
+    # the next complete run: one run, no staging folder left (a killed run's is removed)
+    r = _run(short, out)
+    assert r.returncode == 0, (why, r.stderr)
+    _one_run(out)
+    assert not list(out.glob(".partial-*")), why
