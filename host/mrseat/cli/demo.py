@@ -15,11 +15,18 @@
    analytic and the exact inverse, PID and the tuned ADRC, and the paper's
    chains in C: fw-adrc and fw-adrc-anfis.
 
-Both reports go to the folder it names (``hil/`` and ``comparison/`` inside).
-``--preset paper`` runs it on the paper's scenario instead.
+3. One report, ``report.md`` in the folder: links to both, the offline loop run on the HIL's seed and duration
+   over the same frames (equal to the HIL bit for bit, or it says which figure is not), why the HIL's a_w and
+   the comparison's differ, and every row name defined (mrseat.controllers.glossary).
+
+Both runs' folders are inside the one it names (``hil/`` and ``comparison/``). ``--preset paper`` runs it on
+the paper's scenario instead; ``--quick`` shortens it to about half a minute (5 s HIL, one 20 s seed: figures
+to see it work, not to compare laws by).
 """
 from __future__ import annotations
 
+import json
+import os
 import sys
 from pathlib import Path
 
@@ -27,6 +34,15 @@ from .options import count, real
 
 #: the shipped chain first, then what it is read against and the paper's laws
 DEMO_CONTROLLERS = "fw-sky-adapt,sky-adapt,fw-lqg,lqg,fw-hybrid,skyhook,skyhook-exact,pid,adrc-tuned,fw-adrc,fw-adrc-anfis"
+
+
+#: what --quick sets
+QUICK = {"hil_duration": 5.0, "duration": 20.0, "seeds": 1}
+#: the metrics the report's equality check and tables show: key (results.json, SI units), label, format, scale
+SHOWN = (("aw_operator", "a_w operator [m/s²]", ".3f", 1.0), ("vdv_operator", "VDV [m/s^1.75]", ".2f", 1.0),
+         ("seat_factor_surface", "SEAT", ".2f", 1.0), ("seat_factor", "SEAT frame", ".2f", 1.0),
+         ("travel_rms", "travel rms [mm]", ".1f", 1e3), ("stop_hits", "stop hits", ".1f", 1.0),
+         ("current_mean", "I mean [A]", ".3f", 1.0))
 
 
 def add_parser(sub) -> None:
@@ -44,6 +60,9 @@ def add_parser(sub) -> None:
     p.add_argument("--seeds", type=count(1, 100), default=3, help="offline seeds [3]")
     add_worker_options(p)
     p.add_argument("--no-compare", action="store_true", help="only the HIL run")
+    p.add_argument("--quick", action="store_true",
+                   help=f"a short demo: {QUICK['hil_duration']:g} s HIL, {QUICK['seeds']} seed of "
+                        f"{QUICK['duration']:g} s offline (overrides those options)")
     p.set_defaults(func=run)
 
 
@@ -54,6 +73,8 @@ def run(a) -> int:
     from . import hil
     from .simulate import parse_controllers, run_study
 
+    if a.quick:
+        a.hil_duration, a.duration, a.seeds = QUICK["hil_duration"], QUICK["duration"], QUICK["seeds"]
     # everything checked before anything runs
     build({}, "demo", overrides={"preset": a.preset, "duration": a.hil_duration}, controllers=[SHIPPED],
           references=False)
@@ -77,4 +98,108 @@ def run(a) -> int:
     print(f"\n== 2. offline comparison, {a.seeds} seeds x {a.duration:g} s", flush=True)
     run_study(study, a.out / "comparison", a.jobs, 500.0, True, progress=sys.stderr.isatty(), title="mrseat demo",
               command=sys.argv, scheduler=a.scheduler)
+    print("\n== 3. the offline loop on the HIL's seed and duration, and the report", flush=True)
+    write_report(a, h)
+    print(f"wrote {out / 'report.md'}")
     return 0
+
+
+def offline_twin(h) -> dict:
+    """The offline loop on the HIL run ``h``'s scenario, seed and duration, over the same frames and command delay
+    (``simulate --frames --delay``): its metrics, as the HIL's results.json holds them."""
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
+    from ..controllers import SHIPPED
+    from ..hil.runner import tx_delay
+    from ..simulate import compare
+    from .simulate import scenario_from_args
+
+    sc = scenario_from_args(h)
+    sc.frames, sc.delay = True, tx_delay(h.bitrate)
+    results, _, _ = compare(sc, [SHIPPED], jobs=1, progress=False)
+    return {k: v["mean"] for k, v in results[SHIPPED].items()}
+
+
+def _cell(v, fmt: str, scale: float = 1.0) -> str:
+    return format(v * scale, fmt) if isinstance(v, (int, float)) else "–"
+
+
+def report_text(a, h, hil_res: dict, hil_stats: dict, comp: dict, twin: dict, command: list[str]) -> str:
+    """report.md from the two runs' results.json (``hil_res``, ``comp``), the HIL's hil.json (``hil_stats``) and
+    the offline twin's metrics (``twin``)."""
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
+    from .. import __version__
+    from ..controllers import SHIPPED
+    from ..controllers.glossary import describe
+
+    hcase = hil_res["cases"][0]
+    hm = {k: v["mean"] for k, v in hcase["results"][SHIPPED].items()}
+    same = [k for k, *_ in SHOWN if hm.get(k) == twin.get(k)]
+    every = sorted(k for k in hm if hm[k] == twin.get(k) or (hm[k] != hm[k] and twin.get(k) != twin.get(k)))
+    equal = len(every) == len(hm)
+    L = [f"# mrseat demo on the `{a.preset}` preset", "",
+         f"`{' '.join(['mrseat', *command])}` (mrseat {__version__}). Two runs of the shipped chain `{SHIPPED}` "
+         f"({describe(SHIPPED)}), then what they are read against.", "",
+         "## 1. CAN HIL, lock-step", "",
+         f"The C firmware as the ECU node, the plant as the damper driver's node, over python-can's "
+         f"`{hil_stats['bus']['interface']}` bus at {hil_stats['bus']['bitrate'] / 1e3:g} kbit/s: "
+         f"{h.duration:g} s, seed {h.seed if h.seed is not None else 0}, {hil_stats['frames_total']} frames "
+         f"(log `hil/frames.blf`). E2E outcomes at the ECU: "
+         + ", ".join(f"{f} {dict(o)}" for f, o in hil_stats["e2e_ecu"].items() if f != "other" and o)
+         + f"; at the damper driver: {dict(hil_stats['e2e_plant'])}.", "",
+         f"Table: [hil/table.txt](hil/table.txt); results: [hil/results.json](hil/results.json); bus statistics: "
+         f"[hil/hil.json](hil/hil.json); plots in [hil/plots/](hil/plots/).", "",
+         "### The offline loop on the HIL's seed and duration", "",
+         f"`mrseat simulate --controllers {SHIPPED} --frames --delay {h_delay(h) * 1e6:.0f}e-6 --duration "
+         f"{h.duration:g} --seed {h.seed if h.seed is not None else 0}` in this process: the same scenario, its "
+         "frames' limits and the command delay of one CURRENT frame on the bus.", "",
+         "| figure | HIL | offline | equal |", "|---|---:|---:|---|"]
+    for k, label, fmt, scale in SHOWN:
+        L.append(f"| {label} | {_cell(hm.get(k), fmt, scale)} | {_cell(twin.get(k), fmt, scale)} | "
+                 f"{'bit for bit' if k in same else '**no**'} |")
+    L += ["", (f"All {len(hm)} figures of results.json are equal bit for bit: the HIL is the offline loop run over "
+               "CAN." if equal else f"**{len(hm) - len(every)} of {len(hm)} figures differ** "
+               f"({', '.join(sorted(set(hm) - set(every)))}): the HIL and the offline loop are not the same run; "
+               "report it."), ""]
+    ccase = comp["cases"][0]
+    L += ["## 2. Offline comparison", "",
+          f"Every row on {a.seeds} seed(s) × {a.duration:g} s of the same scenario (mean ± sd over the seeds; "
+          "references tuned on seeds 1000 and 1001, never on these). Table: [comparison/table.txt]"
+          "(comparison/table.txt); results: [comparison/results.json](comparison/results.json); plots in "
+          "[comparison/plots/](comparison/plots/).", "",
+          f"Why the HIL's a_w ({_cell(hm.get('aw_operator'), '.3f')} m/s²) is not the comparison's "
+          f"`{SHIPPED}` row: the HIL is one seed of {h.duration:g} s, the comparison the mean of {a.seeds} "
+          f"seed(s) of {a.duration:g} s, each after its settling time; a floor's a_w itself varies from seed to "
+          "seed and over a short run. The HIL equals the offline loop where both run the same seed and duration "
+          "(above)." + (" `--quick` runs are too short to rank laws by." if a.quick else ""), "",
+          "| row | " + " | ".join(label for _, label, *_ in SHOWN) + " |",
+          "|---|" + "---:|" * len(SHOWN)]
+    for name, r in ccase["results"].items():
+        cells = [f"{_cell(r[k]['mean'], f, sc)} ± {_cell(r[k]['sd'], f, sc)}" if k in r else "–"
+                 for k, _, f, sc in SHOWN]
+        L.append(f"| `{name}` | " + " | ".join(cells) + " |")
+    L += ["", "SEAT = a_w at the seat surface / a_w of the floor (ISO 10326-1's pad, on the cushion; below 1 the seat "
+          "isolates, above 1 it amplifies the floor); SEAT frame: the same on the suspended frame.", "",
+          "## Row names", ""]
+    for name in dict.fromkeys([*hcase["results"], *ccase["results"]]):
+        L.append(f"- `{name}`: {describe(name)}")
+    return "\n".join(L) + "\n"
+
+
+def h_delay(h) -> float:
+    """The command delay [s] the HIL run ``h`` had: one CURRENT frame on the bus at its bit rate."""
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
+    from ..hil.runner import tx_delay
+
+    return tx_delay(h.bitrate)
+
+
+def write_report(a, h) -> None:
+    """OUT/report.md (module docstring), written whole or not at all."""
+    out = Path(a.out)
+    hil_res = json.loads((out / "hil" / "results.json").read_text())
+    hil_stats = json.loads((out / "hil" / "hil.json").read_text())
+    comp = json.loads((out / "comparison" / "results.json").read_text())
+    text = report_text(a, h, hil_res, hil_stats, comp, offline_twin(h), sys.argv[1:])
+    tmp = out / f".partial-{os.getpid()}-report.md"
+    tmp.write_text(text)
+    os.replace(tmp, out / "report.md")

@@ -2,43 +2,7 @@
 
 Names accepted by :func:`make` (and ``mrseat simulate --controllers``):
 
-=========================  ===========================================================
-``passive``                constant 0 A (the damper's off state)
-``passive-<I>``            constant current I [A], e.g. ``passive-0.5``
-``passive-max``            constant I_max
-``passive-best``           the best constant current that keeps the seat a suspension
-                           (resolved by :mod:`mrseat.simulate`: a sweep on tuning seeds)
-``passive-ref``            the seat a user would pick instead: the same seat with a linear spring
-                           and viscous damper, both tuned per case (:mod:`mrseat.simulate`)
-``pid``                    PID, Table 3 gains, on the estimated absolute seat displacement
-``adrc``                   linear ADRC, Table 3 preset (b0 125, w0 8.5, wc 42.5)
-``adrc-tuned``             linear ADRC, this project's tuned preset
-``skyhook``                clipped continuous skyhook, c_sky 2000 N s/m
-``groundhook``             clipped groundhook, c_gnd 2000 N s/m
-``hybrid``                 50/50 skyhook-groundhook
-``onoff-skyhook``          on-off skyhook (0 or I_max)
-``active-skyhook``         ideal active skyhook, no force limits
-``clipped-lqr``            clipped-optimal LQR on Wk comfort, true state, exact inverse
-                           (:mod:`.optimal`; weights tuned per case): a good law, not a bound
-                           (the old name ``bound``: carried to another seat, the shipped law beat it)
-``active-lqr``             the same LQR with an ideal force actuator (the old ``bound-active``)
-``preview-limit``          the limit of a semi-active damper that knows the floor ahead: the current
-                           profile optimised over windows of the floor (:mod:`mrseat.preview`;
-                           resolved by :mod:`mrseat.simulate`)
-``fw-adrc``                the C firmware chain (fixed point), ADRC tuned preset
-``fw-adrc-table3``         the C firmware chain, ADRC Table 3 preset
-``fw-pid``                 the C firmware chain, PID Table 3
-``fw-passive``             the C firmware chain at a constant 0 A (supervisor and limits only)
-``fw-adrc-anfis``          the paper's full chain in C: ADRC (tuned) -> limiter -> compiled ANFIS
-``fw-adrc-table3-anfis``   the same with the Table 3 ADRC
-``lqg``                    the comfort LQG law (:mod:`.comfort`): LQR gains on the seat state
-                           rebuilt from x_rel, v_rel, the seat and floor accelerometers and
-                           the damper's model force; driver-lag inverse and deflection play
-``skyhook-lc``             skyhook with the driver-lag inverse and the deflection play
-``hybrid-lc``              skyhook/groundhook hybrid, likewise
-``adrc-sky``               ADRC with a comfort target: the extended state observer's velocity
-                           driven toward a skyhook reference, likewise
-=========================  ===========================================================
+{names}
 
 The comfort laws' defaults are their shipped, tuned presets (``mrseat/data/law_<name>.json``,
 format ``mrseat-law/1``, written by ``mrseat tune``); ``preset = FILE`` in a controller's
@@ -66,10 +30,14 @@ from ..errors import InputError
 from .base import Command, ControlContext, Controller
 from .chain import ActiveSkyhook, OnOffSkyhook, Passive, SemiActiveChain
 from .comfort import ADAPT_DEFAULTS, DEFAULT_PLAY, Adaptation, ComfortLaw, lqg_law, sky_adapt_gains, skyhook_gains
-from .firmware import FirmwareController
+from .firmware import FW_TWINS, FirmwareController
+from .glossary import table as _names_table
 from .inverse import INVERSES
 from .laws import ADRC_PRESETS, ADRCLaw, GroundhookLaw, PIDLaw, SkyhookLaw
 from .optimal import ClippedOptimal
+
+if __doc__:  # (none under python -OO) one line a name, written once: controllers.glossary
+    __doc__ = __doc__.replace("{names}", _names_table())
 
 __all__ = ["SHIPPED", "Command", "ControlContext", "Controller", "ControllerSpec", "make", "build", "names",
            "law_parameters", "UnknownControllerError"]
@@ -154,8 +122,6 @@ SHIPPED = "fw-sky-adapt"
 RENAMED = {"bound": "clipped-lqr", "bound-active": "active-lqr"}
 FW_CONTROLLERS = ("fw-adrc", "fw-adrc-table3", "fw-pid", "fw-passive", "fw-adrc-anfis", "fw-adrc-table3-anfis",
                   "fw-lqg", "fw-skyhook", "fw-hybrid", "fw-adrc-sky", "fw-lqg-anfis", "fw-sky-adapt")
-_FW_TWINS = {"fw-lqg": "lqg", "fw-skyhook": "skyhook-lc", "fw-hybrid": "hybrid-lc", "fw-adrc-sky": "adrc-sky",
-             "fw-lqg-anfis": "lqg", "fw-sky-adapt": "sky-adapt"}
 _LQR_DEFAULTS = {"r": 1e-6, "q_travel": 100.0, "floor_hz": 0.0, "floor_zeta": 0.3, "weighting": "wk"}
 #: parameters that take a word, with their choices
 _WORD_PARAMS = {"sensing": ("measured", "ideal"), "inverse": tuple(INVERSES), "weighting": ("wk", "none")}
@@ -203,8 +169,8 @@ def law_parameters(law: str) -> dict[str, object]:
     base, _ = _split_inverse(law)
     if base == "preview-limit":
         return dict(PREVIEW_DEFAULTS)
-    if base in _FW_TWINS:
-        return {k: v for k, v in _comfort_defaults(_FW_TWINS[base]).items()} | {"preset": ""}
+    if base in FW_TWINS:
+        return {k: v for k, v in _comfort_defaults(FW_TWINS[base]).items()} | {"preset": ""}
     if base in _COMFORT:
         return {**_comfort_defaults(base), "sensing": "measured", "inverse": "analytic", "preset": ""}
     if base in _LAWS:
@@ -274,17 +240,17 @@ def build(spec: ControllerSpec, sensing: str = "measured", current_max: float = 
             raise UnknownControllerError(f"{name}: current must be in [0, {current_max:g}] A")
         return Passive(i, name=name)
     if law in FW_CONTROLLERS:
-        if params and law not in _FW_TWINS:
+        if params and law not in FW_TWINS:
             raise UnknownControllerError(f"controller {name!r}: {law} takes no parameters (the comfort laws "
-                                         f"{', '.join(_FW_TWINS)} do)")
+                                         f"{', '.join(FW_TWINS)} do)")
         if params.get("preset"):
             try:
                 lp = law_preset(params.pop("preset"))
             except presets.PresetError as exc:
                 raise UnknownControllerError(f"controller {name!r}: {exc}") from None
-            if lp["law"] != _FW_TWINS[law]:
+            if lp["law"] != FW_TWINS[law]:
                 raise UnknownControllerError(f"controller {name!r}: the preset is for {lp['law']}, not "
-                                             f"{_FW_TWINS[law]}")
+                                             f"{FW_TWINS[law]}")
             params = {**lp["params"], **params}
         params.pop("preset", None)
         c = FirmwareController(law, params)
