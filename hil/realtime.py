@@ -326,6 +326,9 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     T_ns = int(round(1e9 / sc.fs))
     outs = [None] * n
     answered = np.zeros(n, bool)
+    # what the HIL's figure shows of each period (hil/plots.py): a few scalar stores after the period's work
+    ecu_state, ecu_faults, plant_safe, driver_e2e = (np.zeros(n, np.int64) for _ in range(4))
+    ecu_current = np.zeros(n)
     done, interrupted = 0, False
     chunk = max(1, int(sc.fs // 10))
     steal0 = cpu_steal()
@@ -372,6 +375,8 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
                 answered[k] = pn.commanded and received <= due + T_ns
                 outs[k] = pn.step(i)
                 row[_DUE], row[_WOKE], row[_SENT], row[_RECEIVED], row[_STEPPED] = due, woke, sent, received, now()
+                ecu_faults[k], ecu_state[k] = en.status
+                plant_safe[k], driver_e2e[k], ecu_current[k] = pn.applied_safe, pn.driver.last_status, en.i_cmd
                 done = k + 1
                 if feed is not None and k % feed.every == 0:
                     missed = done - int(np.count_nonzero(answered[:done]))  # about 5 us at 60 000 periods
@@ -412,6 +417,9 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     ok = lat[answered]
     jitter = (ts[:, _WOKE] - ts[:, _DUE]) * 1e-3
     hist = history(outs[:n], [Command(float("nan"))] * n, n)
+    hist["latency_us"] = np.where(answered, lat, np.nan)  # per period; NaN where the deadline was missed
+    hist["ecu_state"], hist["ecu_faults"], hist["plant_safe"] = ecu_state[:n], ecu_faults[:n], plant_safe[:n]
+    hist["driver_e2e"], hist["ecu_current"] = driver_e2e[:n], ecu_current[:n]
     goal = realtime_goal(sc.fs)
     stats = {
         "bus": {"interface": iface, "channel": chan, "bitrate": bitrate},

@@ -250,7 +250,7 @@ def run_plant(sc: Scenario, interface: str, channel: str, bitrate: float = 1e6, 
     pn = PlantNode(bus, plant, sc, tx_delay(bitrate), log, log_received=True, sensors=sc.sensor_chain(seed))
     n = min(int(round(sc.run_duration * sc.fs)), int(np.floor(plant.t_end * sc.fs + 1e-6)))
     outs = [None] * n
-    plant_safe = np.zeros(n, np.int64)
+    plant_safe, driver_e2e = np.zeros(n, np.int64), np.zeros(n, np.int64)
     silent, done, interrupted = 0, 0, False
     chunk = max(1, int(sc.fs // 10))
     t0 = time.perf_counter()
@@ -266,7 +266,7 @@ def run_plant(sc: Scenario, interface: str, channel: str, bitrate: float = 1e6, 
                 if silent >= SILENT_PERIODS:
                     raise BusError(f"the ECU stopped answering on {interface} {channel} at t = {plant.t:.3f} s "
                                    f"({SILENT_PERIODS} periods without a frame)")
-                plant_safe[k] = pn.applied_safe
+                plant_safe[k], driver_e2e[k] = pn.applied_safe, pn.driver.last_status
                 outs[k] = pn.step(i)
                 done = k + 1
             # the ECU's last STATUS/CURRENT frames may still be on their way: take them into the log
@@ -284,7 +284,7 @@ def run_plant(sc: Scenario, interface: str, channel: str, bitrate: float = 1e6, 
                 w.stop()
 
     hist = history(outs[:done], [Command(float("nan"))] * done, done)
-    hist["plant_safe"] = plant_safe[:done]
+    hist["plant_safe"], hist["driver_e2e"] = plant_safe[:done], driver_e2e[:done]
     stats = {"bus": {"interface": interface, "channel": channel, "bitrate": bitrate},
              "frames_logged": log.total,
              "frames_logged_by_id": {_frame_name(k): v for k, v in sorted(log.sent.items())},
@@ -393,7 +393,7 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     en = EcuNode(tx_ecu, ctrl, sc, log, status_every=int(round(sc.fs / status_rate)), reply_delay=delay)
     n = min(int(round(sc.run_duration * sc.fs)), int(np.floor(plant.t_end * sc.fs + 1e-6)))
     outs, cmds = [None] * n, [None] * n
-    ecu_state, ecu_faults, plant_safe = (np.zeros(n, np.int64) for _ in range(3))
+    ecu_state, ecu_faults, plant_safe, driver_e2e = (np.zeros(n, np.int64) for _ in range(4))
     wait = 0.0 if iface == "virtual" else 0.5
     chunk = max(1, int(sc.fs // 10))
     done, interrupted = 0, False
@@ -406,7 +406,7 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
                 cmd = en.poll(wait, t)
                 ecu_faults[k], ecu_state[k] = en.status
                 i = pn.receive(wait)
-                plant_safe[k] = pn.applied_safe
+                plant_safe[k], driver_e2e[k] = pn.applied_safe, pn.driver.last_status
                 outs[k] = pn.step(i)
                 cmds[k] = cmd
                 done = k + 1
@@ -425,6 +425,7 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     n = done
     hist = history(outs[:n], cmds[:n], n)
     hist["ecu_state"], hist["ecu_faults"], hist["plant_safe"] = ecu_state[:n], ecu_faults[:n], plant_safe[:n]
+    hist["driver_e2e"] = driver_e2e[:n]  # the damper driver's E2E outcome of the period's CURRENT
     hist["ecu_current"] = np.array([c.current for c in cmds[:n]])
     dur = max(n, 1) / sc.fs
     measured = sum(c * busload.frame_bits(8) for c in log.sent.values()) / dur / bitrate

@@ -158,6 +158,7 @@ def _write(a, stage, sc, name: str, res, header: str, info: dict) -> list[str]:
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from .. import report
     from ..simulate import evaluate_run
+    from mrseat.hil.plots import write_hil_plots
     from .simulate import write_outputs
 
     (stage.root / "hil.json").write_text(json.dumps(res.stats, indent=2) + "\n")
@@ -172,6 +173,9 @@ def _write(a, stage, sc, name: str, res, header: str, info: dict) -> list[str]:
                 "histories": {name: res.history}}
         source = {"hil": vars(a).get("hil_command"), "command_line": sys.argv[1:], "partial": res.interrupted}
         written += write_outputs(stage.root, [case], source, sys.argv, a.csv_rate, not a.no_plots, a.mat)
+        if not a.no_plots:  # the bus's own figure beside the comfort plots
+            written += [p.relative_to(stage.root).as_posix() for p in
+                        write_hil_plots(stage.root / "plots", res.history, res.stats, sc.fs, title=name)]
         text = header + "\n" + report.format_table(results) + "\n"
     print(text)
     (stage.root / "table.txt").write_text(text)
