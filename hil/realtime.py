@@ -55,8 +55,8 @@ import numpy as np
 from mrseat.controllers import Command
 from mrseat.errors import InputError
 from mrseat.hil.nodes import EcuNode, FrameLog, PlantNode
-from mrseat.hil.runner import HILResult, _open_pair, _periods, _setup, feed_row, log_channel, period_interrupt, \
-    saturation, tx_delay
+from mrseat.hil.runner import HILResult, feed_row, log_channel, open_pair, period_interrupt, run_periods, saturation, \
+    setup_run, tx_delay
 from mrseat.simulate import Scenario, history
 from threadpoolctl import threadpool_limits
 
@@ -291,9 +291,9 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     """
     _check_loop(loop, priority)
     check_cpu(cpu)
-    load, iface, chan, plant, sensors, ctrl, paths = _setup(sc, controller, bus, interface, channel, bitrate,
+    load, iface, chan, plant, sensors, ctrl, paths = setup_run(sc, controller, bus, interface, channel, bitrate,
                                                             status_rate, logs, seed)
-    b_plant, b_ecu, writers = _open_pair(iface, chan, bitrate, bus_kwargs, paths)
+    b_plant, b_ecu, writers = open_pair(iface, chan, bitrate, bus_kwargs, paths)
     lock = threading.Lock()
     log_inner = FrameLog(writers, channel=log_channel(iface, chan))
     deferred: list = []
@@ -351,7 +351,7 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
         spin_ns = int(spin * 1e9) if np.isfinite(spin) else None
         t0 = now() + 20_000_000
         try:
-            for k in _periods(n, ctrl_c, progress, chunk):
+            for k in run_periods(n, ctrl_c, progress, chunk):
                 due = t0 + k * T_ns
                 row = ts[k]
                 if spin_ns is not None and due - now() > spin_ns:

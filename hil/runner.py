@@ -176,7 +176,7 @@ def period_interrupt():
         signal.signal(signal.SIGINT, before)
 
 
-def _periods(n: int, ctrl_c: threading.Event, progress=None, chunk: int = 1):
+def run_periods(n: int, ctrl_c: threading.Event, progress=None, chunk: int = 1):
     """The period indices 0..n-1 of a run, ending early at the first period after Ctrl-C
     (:func:`period_interrupt`); ``progress(chunk)`` after every ``chunk`` periods run."""
     for k in range(n):
@@ -256,7 +256,7 @@ def run_plant(sc: Scenario, interface: str, channel: str, bitrate: float = 1e6, 
     t0 = time.perf_counter()
     with period_interrupt() as ctrl_c:
         try:
-            for k in _periods(n, ctrl_c, progress, chunk):
+            for k in run_periods(n, ctrl_c, progress, chunk):
                 pn.send()
                 i = pn.receive(reply_timeout if silent == 0 else 0.05 * reply_timeout)
                 silent = silent + 1 if pn.heard == 0 else 0
@@ -330,8 +330,8 @@ class HILResult:
         return bool(self.stats.get("interrupted"))
 
 
-def _setup(sc, controller, bus, interface, channel, bitrate, status_rate, logs, seed):
-    """What both in-process modes need, everything checked before anything is opened: the schedule, the bus
+def setup_run(sc, controller, bus, interface, channel, bitrate, status_rate, logs, seed):
+    """What both in-process modes (lock-step here, real time in :mod:`mrseat.hil.realtime`) need, everything checked before anything is opened: the schedule, the bus
     names, the log paths; then plant, sensors, controller."""
     sc.validate()
     _check_controller(controller)
@@ -349,8 +349,9 @@ def _setup(sc, controller, bus, interface, channel, bitrate, status_rate, logs, 
     return load, iface, chan, plant, sensors, ctrl, paths
 
 
-def _open_pair(iface, chan, bitrate, bus_kwargs, paths):
-    """The plant's and the ECU's bus, then the logs; what was opened is closed again if a later one fails."""
+def open_pair(iface, chan, bitrate, bus_kwargs, paths):
+    """The plant's and the ECU's bus (``iface``, ``chan`` at ``bitrate`` [bit/s], python-can's ``bus_kwargs``),
+    then the logs at ``paths``; what was opened is closed again if a later one fails."""
     b_plant = open_bus(iface, chan, bitrate, bus_kwargs=bus_kwargs)
     try:
         b_ecu = open_bus(iface, chan, bitrate, bus_kwargs=bus_kwargs)
@@ -378,9 +379,9 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     with the periods done since. Ctrl-C ends the run with the periods so far (``stats["interrupted"]``).
     ``feed`` (:class:`mrseat.hil.feed.Feed`): a row every ``feed.every`` periods for the live view.
     """
-    load, iface, chan, plant, sensors, ctrl, paths = _setup(sc, controller, bus, interface, channel, bitrate,
+    load, iface, chan, plant, sensors, ctrl, paths = setup_run(sc, controller, bus, interface, channel, bitrate,
                                                             status_rate, logs, seed)
-    b_plant, b_ecu, writers = _open_pair(iface, chan, bitrate, bus_kwargs, paths)
+    b_plant, b_ecu, writers = open_pair(iface, chan, bitrate, bus_kwargs, paths)
     log = FrameLog(writers, channel=log_channel(iface, chan))
     delay = tx_delay(bitrate)
     tx_plant, tx_ecu = b_plant, b_ecu
@@ -400,7 +401,7 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     t0 = time.perf_counter()
     with period_interrupt() as ctrl_c:
         try:
-            for k in _periods(n, ctrl_c, progress, chunk):
+            for k in run_periods(n, ctrl_c, progress, chunk):
                 t = plant.t
                 pn.send()
                 cmd = en.poll(wait, t)
