@@ -53,8 +53,9 @@ A8_ACTION, A8_LIMIT = 0.5, 1.15  # m/s^2
 VDV_ACTION, VDV_LIMIT = 9.1, 21.0  # m/s^1.75
 
 
-def _wk_stages(f1=_F1, f2=_F2, f3=_F3, f4=_F4, f5=_F5, f6=_F6):
-    """The four Wk stages as (numerator, denominator) polynomials in s."""
+def wk_stages(f1=_F1, f2=_F2, f3=_F3, f4=_F4, f5=_F5, f6=_F6):
+    """The four Wk stages as (numerator, denominator) polynomials in s; ``f1`` .. ``f6`` [Hz] the filters' corner
+    frequencies (ISO 2631-1's for Wk by default)."""
     w1, w2, w3, w4, w5, w6 = (2 * math.pi * f for f in (f1, f2, f3, f4, f5, f6))
     hp = ([1.0, 0.0, 0.0], [1.0, w1 / _Q1, w1**2])
     lp = ([w2**2], [1.0, w2 / _Q2, w2**2])
@@ -71,7 +72,7 @@ def wk_weighting(f_hz) -> np.ndarray:
     f = np.atleast_1d(np.asarray(f_hz, dtype=float))
     s = 2j * math.pi * f
     h = np.ones_like(s)
-    for b, a in _wk_stages():
+    for b, a in wk_stages():
         h = h * np.polyval(b, s) / np.polyval(a, s)
     return np.abs(h)
 
@@ -79,7 +80,7 @@ def wk_weighting(f_hz) -> np.ndarray:
 def _wk_zpk(f1=_F1, f2=_F2, f3=_F3, f4=_F4, f5=_F5, f6=_F6):
     """Analog zeros, poles and gain of Wk, stage by stage (well conditioned)."""
     zeros, poles, gain = [], [], 1.0
-    for b, a in _wk_stages(f1, f2, f3, f4, f5, f6):
+    for b, a in wk_stages(f1, f2, f3, f4, f5, f6):
         z, p, k = signal.tf2zpk(b, a)
         zeros.extend(z)
         poles.extend(p)

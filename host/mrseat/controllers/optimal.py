@@ -63,7 +63,7 @@ def wk_state_space() -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     B = np.zeros((0, 1))
     C = np.zeros((1, 0))
     D = 1.0
-    for num, den in metrics._wk_stages():
+    for num, den in metrics.wk_stages():
         a2, b2, c2, d2 = signal.tf2ss(num, den)
         # series: stage input = previous output (C x + D u)
         n1, n2 = A.shape[0], a2.shape[0]
