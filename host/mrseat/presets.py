@@ -34,22 +34,27 @@ def available(prefix: str) -> list[str]:
     return sorted(out)
 
 
-def load(prefix: str, name_or_path: str | Path, fmt: str | tuple[str, ...]) -> dict[str, Any]:
-    """Read a preset by shipped name or path and check its ``format`` tag (one, or any of a tuple)."""
+def source(prefix: str, name_or_path: str | Path) -> tuple[str, bytes]:
+    """A preset's origin (its path, or ``PREFIX_NAME.json`` for a shipped one) and its bytes, by shipped name or
+    path (what :func:`load` reads, and what a report hashes to say which file it ran)."""
     p = Path(name_or_path)
     if p.suffix == ".json" or p.exists():
         if not p.is_file():
             raise PresetError(f"preset file not found: {p}")
-        text = p.read_text()
-        origin = str(p)
-    else:
-        entry = _data_dir() / f"{prefix}_{name_or_path}.json"
-        if not entry.is_file():
-            raise PresetError(
-                f"unknown {prefix} preset {name_or_path!r}; shipped: {', '.join(available(prefix))}"
-            )
-        text = entry.read_text()
-        origin = f"{prefix}_{name_or_path}.json"
+        return str(p), p.read_bytes()
+    entry = _data_dir() / f"{prefix}_{name_or_path}.json"
+    if not entry.is_file():
+        raise PresetError(f"unknown {prefix} preset {name_or_path!r}; shipped: {', '.join(available(prefix))}")
+    return f"{prefix}_{name_or_path}.json", entry.read_bytes()
+
+
+def load(prefix: str, name_or_path: str | Path, fmt: str | tuple[str, ...]) -> dict[str, Any]:
+    """Read a preset by shipped name or path and check its ``format`` tag (one, or any of a tuple)."""
+    origin, raw = source(prefix, name_or_path)
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise PresetError(f"{origin}: not a UTF-8 text file") from None
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:

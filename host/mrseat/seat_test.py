@@ -40,6 +40,7 @@ class boundaries and the clause titles are public; the PSDs are DOMAIN.md sectio
 """
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 from dataclasses import asdict, dataclass, field
@@ -48,8 +49,15 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__
+from scipy.integrate import trapezoid
+from scipy.signal import welch
+
+from . import __version__, presets
+from .bouc_wen import BoucWenParams
+from .design import damper_spec
 from .errors import InputError
+from .metrics import wk_weighting
+from .road import iso5007_psd
 from .scenario import Scenario
 from .simulate import CasePlan, run_plans
 from .workers import Workers, auto_jobs
@@ -58,6 +66,7 @@ OPERATORS = {"light": 55.0, "heavy": 98.0}  # test persons [kg] (DOMAIN.md secti
 REFERENCE = "passive"  # the same seat with the coil off (0 A)
 PASSIVE_REF = "passive-ref"  # the best linear passive seat of the same stroke, tuned per class and person
 NO_PEAK = 1.05  # a largest transmissibility at or below this is reported as "no resonance peak"
+REFINE = 6  # frequencies the damping test adds between the peak's neighbours
 METRICS = ("seat_factor_surface", "aw_surface", "seat_factor", "aw_seat", "aw_floor", "aw_operator", "vdv_operator",
            "travel_rms", "travel_peak",
            "stop_hits", "current_mean")
@@ -113,12 +122,18 @@ class SeatTestSpec:
 @dataclass
 class SeatTestResult:
     """The two tests' results: ``random[(class, operator)][row][metric] = {mean, sd, values}``;
-    ``damping[row] = {"freqs": [...], "transmissibility": [...], "f_res": Hz, "t_res": -}``."""
+    ``damping[row] = {"freqs": [...], "transmissibility": [...], "stop_hits": [...], "f_res": Hz, "t_res": -}``;
+    the input check and the damper's identity."""
 
     spec: SeatTestSpec
     random: dict = field(default_factory=dict)
     damping: dict = field(default_factory=dict)
     info: dict = field(default_factory=dict)
+    #: the input check per class: ``{"f": Hz, "psd": achieved (first run), "target": the class PSD
+    #: [(m/s^2)^2/Hz], "aw_target", "aw_achieved" [m/s^2] (mean over runs)}``
+    inputs: dict = field(default_factory=dict)
+    #: the damper tested: name, file, SHA-256, current range [A], force at 0 A and at I_max (design.damper_spec)
+    damper: dict = field(default_factory=dict)
 
 
 def fundamental_ratio(out, inp, fs: float, freq: float) -> float:
@@ -137,11 +152,11 @@ def _sine_scenario(spec: SeatTestSpec, f: float) -> Scenario:
                          duration=dur, mass=OPERATORS["heavy"], seeds=1, settle=settle)
 
 
-def _damping(spec: SeatTestSpec, rows: list[str], hists: dict) -> dict:
-    """The stepped-sine resonance test on the heavy operator from its runs (``hists[f][row]``):
-    transmissibility per row and frequency."""
-    out = {r: {"freqs": [], "transmissibility": []} for r in rows}
-    for f in spec.freqs:
+def _damping(spec: SeatTestSpec, rows: list[str], hists: dict, hits: dict | None = None) -> dict:
+    """The stepped-sine resonance test on the heavy operator from its runs (``hists[f][row]``, every frequency
+    run, the refinement's included; ``hits[f][row]`` the end-stop hits): transmissibility per row and frequency."""
+    out = {r: {"freqs": [], "transmissibility": [], "stop_hits": []} for r in rows}
+    for f in sorted(hists):
         sc = _sine_scenario(spec, f)
         T = 1.0 / f
         n = int(round(spec.periods * T * sc.fs))
@@ -151,6 +166,7 @@ def _damping(spec: SeatTestSpec, rows: list[str], hists: dict) -> dict:
             out[r]["freqs"].append(f)
             out[r]["transmissibility"].append(fundamental_ratio(h["a_surface"][k0:k0 + n],
                                                                 h["a_floor"][k0:k0 + n], sc.fs, f))
+            out[r]["stop_hits"].append(float((hits or {}).get(f, {}).get(r, float("nan"))))
     for r in rows:
         tr = out[r]["transmissibility"]
         k = int(np.nanargmax(tr))
@@ -160,12 +176,46 @@ def _damping(spec: SeatTestSpec, rows: list[str], hists: dict) -> dict:
     return out
 
 
+def refined(freqs, tr, points: int = REFINE) -> list[float]:
+    """Frequencies [Hz] that resolve the peak of ``tr`` over ``freqs``: ``points`` between the peak's neighbours
+    (geometric), those not yet run; none when the peak is at an end of the range."""
+    k = int(np.nanargmax(tr))
+    if k in (0, len(freqs) - 1):
+        return []
+    new = np.round(np.geomspace(freqs[k - 1], freqs[k + 1], points + 2)[1:-1], 4)
+    return [float(f) for f in new if min(abs(f - g) for g in freqs) > 1e-3]
+
+
+def _sweep(spec: SeatTestSpec, rows: list[str], pool, on_step=None) -> dict:
+    """The damping test on ``pool``: the spec's frequencies, then :func:`refined` around each row's peak."""
+    hists, hits = {}, {}
+
+    def step(freqs):
+        plans = [CasePlan(_sine_scenario(spec, f), rows, keep_history_seed=0) for f in freqs]
+        for idx, (r, hist, _) in run_plans(plans, pool):
+            hists[freqs[idx]] = hist
+            hits[freqs[idx]] = {row: r[row]["stop_hits"]["mean"] for row in rows}
+            if on_step is not None:
+                on_step(1)
+
+    step(list(spec.freqs))
+    coarse = _damping(spec, rows, hists, hits)
+    more = sorted({f for r in rows if not coarse[r]["no_peak"]
+                   for f in refined(coarse[r]["freqs"], coarse[r]["transmissibility"])})
+    if more:
+        step(more)
+    out = _damping(spec, rows, hists, hits)
+    for r in rows:
+        out[r]["refined"] = [f for f in more if f in out[r]["freqs"]]
+    return out
+
+
 def damping_test(spec: SeatTestSpec, rows: list[str], jobs: int = 1, scheduler: str | None = None) -> dict:
-    """The stepped-sine resonance test alone (:func:`run` runs it with the random test on one pool)."""
+    """The stepped-sine resonance test alone (:func:`run` runs it with the random test on one pool), refined at
+    the resonance."""
     plans = [CasePlan(sc, rows, keep_history_seed=sc.seed) for sc in (_sine_scenario(spec, f) for f in spec.freqs)]
     with Workers(jobs or auto_jobs(sum(p.work() for p in plans)), scheduler) as pool:
-        hists = {spec.freqs[idx]: hist for idx, (_, hist, _) in run_plans(plans, pool)}
-    return _damping(spec, rows, hists)
+        return _sweep(spec, rows, pool)
 
 
 def run(spec: SeatTestSpec, jobs: int = 1, on_step=None, scheduler: str | None = None) -> SeatTestResult:
@@ -178,30 +228,53 @@ def run(spec: SeatTestSpec, jobs: int = 1, on_step=None, scheduler: str | None =
     res = SeatTestResult(spec)
     cases = [(c, op, spec.scenario(input="iso5007", floor_class=c, mass=mass, duration=spec.duration,
                                    seeds=spec.runs)) for c in spec.classes for op, mass in OPERATORS.items()]
-    plans = [CasePlan(sc, rows_random) for _, _, sc in cases]
-    plans += [CasePlan(sc, rows, keep_history_seed=sc.seed) for sc in (_sine_scenario(spec, f) for f in spec.freqs)]
-    hists = {}
-    with Workers(jobs or auto_jobs(sum(p.work() for p in plans)), scheduler) as pool:
+    plans = [CasePlan(sc, rows_random, keep_history_seed=sc.seed) for _, _, sc in cases]
+    sine = [CasePlan(sc, rows, keep_history_seed=sc.seed) for sc in (_sine_scenario(spec, f) for f in spec.freqs)]
+    with Workers(jobs or auto_jobs(sum(p.work() for p in plans + sine)), scheduler) as pool:
         for idx, (r, hist, info) in run_plans(plans, pool):
-            if idx < len(cases):
-                c, op, _ = cases[idx]
-                res.random[(c, op)] = {row: {m: r[row][m] for m in METRICS} for row in rows_random}
-                res.info.update({row: {k: v for k, v in info.get(row, {}).items() if k != "tuning"} for row in rows})
-                if "tuning" in info.get(PASSIVE_REF, {}):
-                    t = info[PASSIVE_REF]["tuning"]
-                    res.info.setdefault(PASSIVE_REF, {})[f"class {c}, {op}"] = {
-                        k: t[k] for k in ("frequency", "damping_ratio", "spring_rate", "viscous_damper")}
-            else:
-                hists[spec.freqs[idx - len(cases)]] = hist
+            c, op, sc = cases[idx]
+            res.random[(c, op)] = {row: {m: r[row][m] for m in METRICS} for row in rows_random}
+            res.info.update({row: {k: v for k, v in info.get(row, {}).items() if k != "tuning"} for row in rows})
+            if "tuning" in info.get(PASSIVE_REF, {}):
+                t = info[PASSIVE_REF]["tuning"]
+                res.info.setdefault(PASSIVE_REF, {})[f"class {c}, {op}"] = {
+                    k: t[k] for k in ("frequency", "damping_ratio", "spring_rate", "viscous_damper")}
+            if c not in res.inputs:  # the floor does not depend on the operator: the first case of a class
+                res.inputs[c] = input_check(c, hist[REFERENCE]["a_floor"], sc.fs, r[REFERENCE]["aw_floor"]["mean"])
             if on_step is not None:
                 on_step(1)
+        res.damping = _sweep(spec, rows, pool, on_step)
     res.random = {k: res.random[k] for k in ((c, op) for c, op, _ in cases)}
-    res.damping = _damping(spec, rows, hists)
+    res.damper = damper_identity(spec.damper)
     return res
 
 
+def input_check(floor_class: int, a_floor, fs: float, aw_achieved: float) -> dict:
+    """The achieved floor against the class's target: the target's a_w [m/s^2] (its PSD weighted by Wk and
+    integrated), the achieved a_w (given: the mean over runs), and the achieved PSD of one run (Welch, 8 s
+    segments) beside the target PSD [(m/s^2)^2/Hz]."""
+    f_t = np.linspace(0.05, 100.0, 40_000)
+    target = iso5007_psd(f_t, floor_class)
+    aw_target = float(np.sqrt(trapezoid(target * wk_weighting(f_t) ** 2, f_t)))
+    a = np.asarray(a_floor, float)
+    f, p = welch(a - a.mean(), fs=fs, nperseg=min(len(a), int(8 * fs)))
+    keep = (f >= 0.5) & (f <= 10.0)
+    return {"f": f[keep].tolist(), "psd": p[keep].tolist(), "target": iso5007_psd(f[keep], floor_class).tolist(),
+            "aw_target": aw_target, "aw_achieved": float(aw_achieved)}
+
+
+def damper_identity(damper: str) -> dict:
+    """Which damper was tested: its name, the file it was read from and that file's SHA-256, its current range
+    [A], and its force [N] at 0 A and at I_max over a stroke's velocities (:func:`mrseat.design.damper_spec`)."""
+    origin, raw = presets.source("damper", damper)
+    dp = BoucWenParams.preset(damper)
+    return {"name": Path(str(damper)).stem, "file": origin, "sha256": hashlib.sha256(raw).hexdigest(),
+            "current_range_A": [0.0, dp.current_max], **damper_spec(dp)}
+
+
 def steps(spec: SeatTestSpec) -> int:
-    """How many ``on_step`` calls :func:`run` makes (for a progress bar)."""
+    """How many ``on_step`` calls :func:`run` makes before the damping test's refinement (for a progress bar;
+    the refinement adds up to :data:`REFINE` a row)."""
     return len(spec.classes) * len(OPERATORS) + len(spec.freqs)
 
 
@@ -227,7 +300,7 @@ def write_report(res: SeatTestResult, out: Path, command: list[str] | None = Non
             "operators_kg": OPERATORS, "controllers": res.info,
             "random": [{"class": c, "operator": op, "mass_kg": OPERATORS[op], "row": row, **vals}
                        for (c, op), by_row in res.random.items() for row, vals in by_row.items()],
-            "damping": res.damping}
+            "damping": res.damping, "inputs": {str(c): d for c, d in res.inputs.items()}, "damper": res.damper}
     (out / "results.json").write_text(json.dumps(data, indent=2) + "\n")
     with open(out / "seat_test.csv", "w") as fh:
         fh.write("test,class,operator,mass [kg],controller,metric,unit,mean,sd,runs\n")
@@ -253,6 +326,7 @@ def write_report(res: SeatTestResult, out: Path, command: list[str] | None = Non
          f"| controller | `{ctrl}` (references: the same seat passive at 0 A; `passive-ref`, the best linear "
          "passive seat of the same stroke, tuned per class and person) |",
          f"| damper, seat, person | `{spec.damper}`, `{spec.seat}`, `{spec.person}` |",
+         *_damper_rows(res.damper),
          f"| driver lag | {'scenario default' if spec.tau is None else f'{spec.tau * 1e3:g} ms'} |",
          f"| test persons | light {OPERATORS['light']:g} kg, heavy {OPERATORS['heavy']:g} kg (person model "
          f"`{spec.person}`) |",
@@ -260,6 +334,7 @@ def write_report(res: SeatTestResult, out: Path, command: list[str] | None = Non
          f"| runs | {spec.runs} per class and person, {spec.duration:g} s each, sampled at {spec.fs:g} Hz |",
          f"| damping test | heavy operator, sine {spec.amplitude * 1e3:g} mm amplitude at {len(spec.freqs)} "
          f"frequencies {min(spec.freqs):g}-{max(spec.freqs):g} Hz |", "",
+         *_input_section(res),
          "## 1. Simulated input vibration: SEAT factor", "",
          "SEAT = a_w,seat / a_w,floor (ISO 2631-1 Wk) at the seat surface (SEAT frame: on the suspended frame), "
          "mean ± sd over the runs; a_w and VDV of the operator; "
@@ -282,22 +357,53 @@ def write_report(res: SeatTestResult, out: Path, command: list[str] | None = Non
           "Seat-surface over platform acceleration at the excitation frequency (fundamental); acceptance: "
           + (f"peak transmissibility ≤ {spec.transmissibility_limit:g}." if spec.transmissibility_limit
              else "no limit given (--transmissibility-limit)."), "",
-          "| seat | resonance [Hz] | transmissibility at resonance | verdict |", "|---|---:|---:|---|"]
+          "| seat | resonance [Hz] | transmissibility at resonance | end-stop hits at resonance | frequencies run "
+          "| verdict |", "|---|---:|---:|---:|---|---|"]
     for row, d in res.damping.items():
         edge = " (at the end of the range)" if d["at_edge"] else ""
         if d["no_peak"]:
             edge = f" (no resonance peak: at most {NO_PEAK:g} throughout)"
         verdict = _verdict(d["t_res"], spec.transmissibility_limit) if row == ctrl else ""
-        L.append(f"| `{row}` | {d['f_res']:g}{edge} | {d['t_res']:.3f} | {verdict} |")
+        k = d["freqs"].index(d["f_res"])
+        hits = d.get("stop_hits", [float("nan")] * len(d["freqs"]))[k]
+        ran = f"{len(d['freqs'])}" + (f" ({len(d['refined'])} added around the peaks)" if d.get("refined") else "")
+        L.append(f"| `{row}` | {d['f_res']:g}{edge} | {d['t_res']:.3f} | {hits:.1f} | {ran} | {verdict} |")
     L += ["", "![Transmissibility](transmissibility.png)", "",
           "## What of ISO 5007 this follows, and what is assumed", ""]
     doc = __doc__.split("What could be verified and what is assumed")[1]
     body = doc.split(":\n", 1)[1].strip()
     L += [ln[2:] if ln.startswith("  ") else ln for ln in body.splitlines()]
     L += ["", "Files: `results.json` (every figure with its runs), `seat_test.csv` (one row per metric), "
-          "`seat_factor.png`, `transmissibility.png`.", ""]
+          "`input_psd.png`, `seat_factor.png`, `transmissibility.png`.", ""]
     (out / "report.md").write_text("\n".join(L))
-    return [out / n for n in ("report.md", "results.json", "seat_test.csv", "seat_factor.png", "transmissibility.png")]
+    return [out / n for n in ("report.md", "results.json", "seat_test.csv", "input_psd.png", "seat_factor.png",
+                              "transmissibility.png")]
+
+
+def _damper_rows(d: dict) -> list[str]:
+    """The test conditions' rows that say which damper was tested."""
+    if not d:
+        return []
+    forces = ", ".join(f"{r['velocity_m_s']:g} m/s: {r['force_0A_N']:g} / {r['force_Imax_N']:g} N"
+                       for r in d["stroke_velocity_forces"])
+    return [f"| damper file | `{d['file']}`, SHA-256 `{d['sha256'][:16]}…` (in full in results.json) |",
+            f"| damper current range | {d['current_range_A'][0]:g}–{d['current_range_A'][1]:g} A |",
+            f"| damper force at 0 A / at I_max | {forces} |"]
+
+
+def _input_section(res: SeatTestResult) -> list[str]:
+    """Section 0: the floor each class was run on against the class's target."""
+    if not res.inputs:
+        return []
+    L = ["## 0. Input check: the simulated floor against the class target", "",
+         "The target is the class's floor PSD (DOMAIN.md section 2); its a_w is that PSD weighted by Wk and "
+         "integrated. The achieved a_w is the mean over the runs, the achieved PSD one run's (Welch, 8 s segments). "
+         "No tolerance is applied: the standard's tolerance band could not be checked here.", "",
+         "| class | target a_w [m/s²] | achieved a_w [m/s²] | deviation |", "|---|---:|---:|---:|"]
+    for c, d in res.inputs.items():
+        L.append(f"| {c} | {d['aw_target']:.3f} | {d['aw_achieved']:.3f} | "
+                 f"{100 * (d['aw_achieved'] / d['aw_target'] - 1):+.1f} % |")
+    return L + ["", "![Input PSD against the class targets](input_psd.png)", ""]
 
 
 def _plots(res: SeatTestResult, out: Path) -> None:
@@ -306,6 +412,22 @@ def _plots(res: SeatTestResult, out: Path) -> None:
     matplotlib.use("Agg")
     # matplotlib only when a figure is drawn (about 0.5 s to import)
     import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7.5, 4.5))
+    for j, (c, d) in enumerate(res.inputs.items()):
+        col = ("#1f77b4", "#ff7f0e", "#2ca02c")[j % 3]
+        ax.semilogy(d["f"], d["psd"], color=col, lw=0.9, label=f"class {c}, achieved (one run)")
+        ax.semilogy(d["f"], d["target"], color=col, lw=1.6, ls="--", label=f"class {c}, target")
+    ax.set(xlabel="frequency [Hz]", ylabel="floor acceleration PSD [(m/s²)²/Hz]",
+           title="ISO 5007 input: achieved floor PSD against the class target")
+    if res.inputs:
+        peak = max(max(d["target"]) for d in res.inputs.values())
+        ax.set_ylim(peak * 1e-4, peak * 5)
+        ax.legend(fontsize=8)
+    ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out / "input_psd.png", dpi=110)
+    plt.close(fig)
 
     rows = list(next(iter(res.random.values()))) if res.random else list(res.damping)
     cases = list(res.random)

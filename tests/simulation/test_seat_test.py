@@ -1,7 +1,9 @@
 """`mrseat seat-test` (mrseat.seat_test): the simulated ISO 5007 test, its report and its bad input."""
+import hashlib
 import json
 import subprocess
 import sys
+from importlib import resources
 
 import numpy as np
 import pytest
@@ -38,7 +40,8 @@ def test_cli_writes_one_report_with_figures_and_judges_only_given_limits(tmp_pat
     r = _cli("--class", "2", "--runs", "2", "--duration", "4", "--freqs", "1,2,3", "--seat-limit", "1.2",
              "--jobs", "1", "-o", out)
     assert r.returncode == 0, r.stderr
-    for name in ("report.md", "results.json", "seat_test.csv", "seat_factor.png", "transmissibility.png"):
+    for name in ("report.md", "results.json", "seat_test.csv", "input_psd.png", "seat_factor.png",
+                 "transmissibility.png"):
         assert (out / name).is_file() and (out / name).stat().st_size > 0, name
     rep = (out / "report.md").read_text()
     assert "# ISO 5007 seat test (simulated): `fw-sky-adapt` on damper `mr`, seat `mr`" in rep
@@ -52,6 +55,21 @@ def test_cli_writes_one_report_with_figures_and_judges_only_given_limits(tmp_pat
     assert all(len(x["values"]) == 2 and np.isfinite(x["mean"]) and x["mean"] > 0 for x in sf)
     head = (out / "seat_test.csv").read_text().splitlines()[0]
     assert head == "test,class,operator,mass [kg],controller,metric,unit,mean,sd,runs"
+    # the damper by name, file and hash; its current range and forces
+    d = res["damper"]
+    shipped = resources.files("mrseat") / "data" / "damper_mr.json"
+    assert d["name"] == "mr" and d["sha256"] == hashlib.sha256(shipped.read_bytes()).hexdigest()
+    assert d["current_range_A"][1] > 0 and all(r["force_Imax_N"] > r["force_0A_N"] for r in d["stroke_velocity_forces"])
+    assert d["sha256"][:16] in rep
+    # the input against the class target: close for the synthesised floor (a random-phase synthesis of the PSD)
+    inp = res["inputs"]["2"]
+    assert abs(inp["aw_achieved"] / inp["aw_target"] - 1) < 0.1 and "## 0. Input check" in rep
+    assert len(inp["f"]) == len(inp["psd"]) == len(inp["target"]) > 10
+
+
+def test_the_damping_test_is_refined_around_the_peak():
+    assert st.refined([1.0, 2.0, 3.0], [0.5, 2.0, 0.7], points=3) == [1.3161, 1.7321, 2.2795]  # geometric between 1 and 3 Hz
+    assert st.refined([1.0, 2.0, 3.0], [2.5, 2.0, 0.7]) == []  # at the edge: the resonance may lie outside
 
 
 @pytest.mark.parametrize("args, message", [

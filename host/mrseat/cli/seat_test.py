@@ -4,7 +4,7 @@
                      [--duration 60] [--amplitude 0.02] [--seat-limit X] [--transmissibility-limit Y] [-o OUT]
 
 Writes OUT/report.md (the report to file, with its figures), OUT/results.json, OUT/seat_test.csv,
-OUT/seat_factor.png and OUT/transmissibility.png. What of the standard is followed and what is assumed:
+OUT/input_psd.png, OUT/seat_factor.png and OUT/transmissibility.png. What of the standard is followed and what is assumed:
 :mod:`mrseat.seat_test` and docs/seat-test.md.
 """
 from __future__ import annotations
@@ -91,7 +91,7 @@ def run(a) -> int:
         res = run_test(spec, jobs=a.jobs, on_step=bar.update if bar else None, scheduler=a.scheduler)
         if bar:
             bar.close()
-        write_report(res, stage.root, ["mrseat", *sys.argv[1:]] if sys.argv[1:2] == ["seat-test"] else None)
+        written = write_report(res, stage.root, ["mrseat", *sys.argv[1:]] if sys.argv[1:2] == ["seat-test"] else None)
         stage.commit()
     print(f"{'class':5s} {'person':14s} {'seat':16s} {'SEAT surface':>15s} {'a_w operator':>15s}")
     for (c, op), by_row in res.random.items():
@@ -101,5 +101,5 @@ def run(a) -> int:
     for row, d in res.damping.items():
         what = " (no resonance peak)" if d["no_peak"] else ""
         print(f"damping test, {row}: largest transmissibility {d['t_res']:.3f} at {d['f_res']:g} Hz{what}")
-    print(f"wrote {a.out}/report.md, results.json, seat_test.csv, seat_factor.png, transmissibility.png")
+    print(f"wrote {a.out}/" + ", ".join(p.name for p in written))
     return 0
