@@ -12,7 +12,10 @@ and removes the files the previous run recorded that this run did not write: an 
 only hil.json and its frame log does not leave the previous run's results.json beside them. Files the user put
 in the folder are never touched (they are in no run's list). **Leftovers**: a staging folder
 ``.partial-<pid>`` whose process no longer runs (killed with SIGKILL, or the machine stopped) is removed by
-the next run into the folder.
+the next run into the folder. **A commit cut short** (the process killed during its moves, which take
+milliseconds) is finished by the next run: before the first move the commit writes what it will move and
+from where (``OUT/.mrseat-run.next``), so the next :class:`Staged` on the folder moves the rest, removes the
+files of the run before, and only then cleans up; the folder never holds two runs' files.
 
     with Staged(out) as st:            # creates OUT (and checks it is writable) before the run
         st.path("results.json").write_text(...)
@@ -28,6 +31,9 @@ from .errors import OutputError
 
 #: the list of the files the folder's last run wrote (relative paths, one a line)
 MANIFEST = ".mrseat-run"
+#: a commit in progress: its stage's name on the first line, then the files it moves (a commit cut short is
+#: finished from it by the next run, :func:`finish_commit`)
+PENDING = ".mrseat-run.next"
 
 
 def _alive(pid: int) -> bool:
@@ -56,6 +62,50 @@ def remove_stale_stages(folder: Path) -> list[str]:
     return gone
 
 
+def finish_commit(folder: Path) -> list[str]:
+    """Finish a commit into ``folder`` that was cut short (:data:`PENDING` there): move what its stage still
+    holds, remove the previous run's files it did not write, write its manifest. Returns the files of the run
+    (none when there was no commit to finish)."""
+    folder = Path(folder)
+    try:
+        lines = (folder / PENDING).read_text().splitlines()
+    except (OSError, UnicodeDecodeError):
+        return []
+    if not lines or not lines[0].startswith(".partial-") or "/" in lines[0]:
+        (folder / PENDING).unlink(missing_ok=True)
+        return []
+    pid = lines[0][len(".partial-"):]
+    if pid.isdigit() and int(pid) != os.getpid() and _alive(int(pid)):
+        return []  # its run is still committing
+    stage, files = folder / lines[0], [ln for ln in lines[1:] if ln and ".." not in Path(ln).parts]
+    for rel in files:
+        src = stage / rel
+        if src.is_file():
+            (folder / rel).parent.mkdir(parents=True, exist_ok=True)
+            os.replace(src, folder / rel)
+    _replace_manifest(folder, files)
+    shutil.rmtree(stage, ignore_errors=True)
+    (folder / PENDING).unlink(missing_ok=True)
+    return files
+
+
+def _previous_run(folder: Path) -> set[str]:
+    try:
+        text = (folder / MANIFEST).read_text()
+    except (OSError, UnicodeDecodeError):
+        return set()
+    return {ln for ln in text.splitlines() if ln and ".." not in Path(ln).parts and not Path(ln).is_absolute()}
+
+
+def _replace_manifest(folder: Path, files: list[str]) -> None:
+    """The previous run's files that are not in ``files`` removed, then ``files`` the folder's manifest."""
+    for rel in sorted(_previous_run(folder) - set(files)):
+        (folder / rel).unlink(missing_ok=True)
+    man = folder / f"{MANIFEST}.part"
+    man.write_text("".join(f"{m}\n" for m in files))
+    os.replace(man, folder / MANIFEST)
+
+
 class Staged:
     """A run's files, staged beside ``folder`` and moved into it together."""
 
@@ -63,6 +113,7 @@ class Staged:
         self.folder = Path(folder)
         try:
             self.folder.mkdir(parents=True, exist_ok=True)
+            finish_commit(self.folder)  # a commit that was cut short first: its stage is one of the stale ones
             remove_stale_stages(self.folder)
             self.stage = self.folder / f".partial-{os.getpid()}"
             if self.stage.exists():
@@ -104,30 +155,21 @@ class Staged:
         p.parent.mkdir(parents=True, exist_ok=True)
         return p
 
-    def _previous_run(self) -> set[str]:
-        try:
-            text = (self.folder / MANIFEST).read_text()
-        except (OSError, UnicodeDecodeError):
-            return set()
-        return {ln for ln in text.splitlines() if ln and ".." not in Path(ln).parts and not Path(ln).is_absolute()}
-
     def commit(self) -> list[str]:
         """Move every staged file into place, remove the previous run's files this run did not write (module
         docstring); returns the moved files' paths relative to the folder."""
-        previous = self._previous_run()
-        moved = []
-        for src in sorted(p for p in self.stage.rglob("*") if p.is_file()):
-            rel = src.relative_to(self.stage)
+        files = sorted(p.relative_to(self.stage).as_posix() for p in self.stage.rglob("*") if p.is_file())
+        pending = self.folder / PENDING
+        part = self.folder / f"{PENDING}.part"
+        part.write_text("".join(f"{m}\n" for m in [self.stage.name, *files]))
+        os.replace(part, pending)  # from here on a kill leaves a commit the next run finishes
+        for rel in files:
             dst = self.folder / rel
             dst.parent.mkdir(parents=True, exist_ok=True)
-            os.replace(src, dst)
-            moved.append(str(rel))
-        inside = set(moved)
-        for rel in sorted(previous - inside):
-            (self.folder / rel).unlink(missing_ok=True)
-        man = self.folder / f"{MANIFEST}.part"
-        man.write_text("".join(f"{m}\n" for m in moved))
-        os.replace(man, self.folder / MANIFEST)
+            os.replace(self.stage / rel, dst)
+        _replace_manifest(self.folder, files)
+        pending.unlink(missing_ok=True)
+        moved = list(files)
         for dst, tmp in self.outside.items():
             if tmp.exists():
                 os.replace(tmp, dst)

@@ -135,7 +135,8 @@ def test_ctrl_c_ends_simulate_within_seconds_and_keeps_the_last_results(tmp_path
     p.send_signal(signal.SIGINT)
     _, err = p.communicate(timeout=30)
     took = time.monotonic() - t
-    assert took < 4.0 and p.returncode == 130, (took, p.returncode, err)
+    # "within seconds", not a speed figure: about 2 s alone, more when the other tests load the machine
+    assert took < 10.0 and p.returncode == 130, (took, p.returncode, err)
     lines = err.strip().splitlines()
     assert len(lines) == 1 and "interrupted" in lines[0] and "keeps what it had" in lines[0], repr(err)
     assert (out / "results.json").read_text() == "previous" and not list(out.glob(".partial-*"))
