@@ -54,8 +54,8 @@ VDV_ACTION, VDV_LIMIT = 9.1, 21.0  # m/s^1.75
 
 
 def wk_stages(f1=_F1, f2=_F2, f3=_F3, f4=_F4, f5=_F5, f6=_F6):
-    """The four Wk stages as (numerator, denominator) polynomials in s; ``f1`` .. ``f6`` [Hz] the filters' corner
-    frequencies (ISO 2631-1's for Wk by default)."""
+    """The four Wk stages as (numerator, denominator) polynomials in s; ``f1``, ``f2``, ``f3``, ``f4``, ``f5``,
+    ``f6`` [Hz] the filters' corner frequencies (ISO 2631-1's for Wk by default)."""
     w1, w2, w3, w4, w5, w6 = (2 * math.pi * f for f in (f1, f2, f3, f4, f5, f6))
     hp = ([1.0, 0.0, 0.0], [1.0, w1 / _Q1, w1**2])
     lp = ([w2**2], [1.0, w2 / _Q2, w2**2])

@@ -35,8 +35,9 @@ def available(prefix: str) -> list[str]:
 
 
 def source(prefix: str, name_or_path: str | Path) -> tuple[str, bytes]:
-    """A preset's origin (its path, or ``PREFIX_NAME.json`` for a shipped one) and its bytes, by shipped name or
-    path (what :func:`load` reads, and what a report hashes to say which file it ran)."""
+    """A preset's origin (its path, or ``PREFIX_NAME.json`` for a shipped one) and its bytes: ``prefix`` the kind
+    (``damper``, ``seat``, ...), ``name_or_path`` a shipped name or a path (what :func:`load` reads, and what a
+    report hashes to say which file it ran)."""
     p = Path(name_or_path)
     if p.suffix == ".json" or p.exists():
         if not p.is_file():

@@ -250,9 +250,10 @@ def run(spec: SeatTestSpec, jobs: int = 1, on_step=None, scheduler: str | None =
 
 
 def input_check(floor_class: int, a_floor, fs: float, aw_achieved: float) -> dict:
-    """The achieved floor against the class's target: the target's a_w [m/s^2] (its PSD weighted by Wk and
-    integrated), the achieved a_w (given: the mean over runs), and the achieved PSD of one run (Welch, 8 s
-    segments) beside the target PSD [(m/s^2)^2/Hz]."""
+    """The achieved floor against the target of ``floor_class``: the target's a_w [m/s^2] (its PSD weighted by Wk
+    and integrated), the achieved a_w (``aw_achieved``, the mean over runs), and the PSD of one run's floor
+    acceleration ``a_floor`` [m/s^2] sampled at ``fs`` [Hz] (Welch, 8 s segments) beside the target PSD
+    [(m/s^2)^2/Hz]."""
     f_t = np.linspace(0.05, 100.0, 40_000)
     target = iso5007_psd(f_t, floor_class)
     aw_target = float(np.sqrt(trapezoid(target * wk_weighting(f_t) ** 2, f_t)))
