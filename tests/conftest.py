@@ -4,9 +4,15 @@ that decides what a test does when a tool it needs is missing.
 ``need("qemu-system-arm", modules=["can_remote"])`` skips the test with the command that installs what
 is missing; with ``MRS_REQUIRE=1`` (what ``.ci/run`` sets) it fails instead, so CI can never pass by
 skipping. Tests import it: ``from conftest import need``.
+
+A test that needs an external tool is also marked for it (:data:`TOOL_MARKERS`, from the tools its ``need``
+calls name), so ``pytest -m qemu`` (or ``-m "not guest"``) selects by tool.
 """
 import importlib.util
+import inspect
+import json
 import os
+import re
 import shutil
 from pathlib import Path
 
@@ -37,6 +43,35 @@ INSTALL = {
     "optuna": "pip install -e '.[tune]'",
     "distributed": "pip install -e '.[tune]'",
 }
+
+
+#: the marker of each external tool (registered in pyproject.toml): a test whose ``need`` names the tool gets it
+TOOL_MARKERS = {"arm-none-eabi-gcc": "cross", "qemu-system-arm": "qemu", "qemu-system-x86_64": "guest",
+                "cppcheck": "misra", "clang": "clang", "chromium": "browser"}
+_NEED = re.compile(r"\b_?need\(([^)]*)\)")
+
+
+def _tools_named(src: str) -> set[str]:
+    return {t for args in _NEED.findall(src) for t in re.findall(r"[\"']([^\"']+)[\"']", args)}
+
+
+def pytest_collection_modifyitems(items):
+    """Mark each test with the tools its ``need`` calls name (:data:`TOOL_MARKERS`)."""
+    for item in items:
+        fn = getattr(item, "function", None)
+        try:
+            src = inspect.getsource(fn) if fn is not None else ""
+        except (OSError, TypeError):
+            continue
+        named = _tools_named(src)
+        for hname, helper in vars(inspect.getmodule(fn)).items():  # the module's own _need_* helpers it calls
+            if hname.startswith("_need") and callable(helper) and re.search(rf"\b{hname}\(", src):
+                named |= _tools_named(inspect.getsource(helper))
+        for tool in sorted(named & set(TOOL_MARKERS)):
+            item.add_marker(TOOL_MARKERS[tool])
+    if os.environ.get("MRS_MARKERS_OUT"):  # tests/house/test_markers.py reads what was marked
+        Path(os.environ["MRS_MARKERS_OUT"]).write_text(json.dumps(
+            {i.nodeid: sorted({m.name for m in i.iter_markers()} & set(TOOL_MARKERS.values())) for i in items}))
 
 
 def required() -> bool:
