@@ -12,7 +12,7 @@ gen_tables             firmware/generated/mrs_tables.[ch]           :mod:`mrseat
 dbc_codegen            firmware/generated/mrs_frames.[ch]           mrseat/data/mrseat.dbc
 anfis (rules)          firmware/generated/mrs_anfis_model.[ch]      mrseat/data/anfis_paper.npz
 anfis (lookup)         firmware/generated/mrs_anfis_lookup.[ch]     mrseat/data/anfis_loop.npz
-config_codegen         firmware/generated/mrs_config_default.[ch]   the shipped chain (fw-lqg) and presets
+config_codegen         firmware/generated/mrs_config_default.[ch]   the shipped chain (fw-sky-adapt), presets
 vectors                tests/vectors/*.csv                          the bit-exact twins (mrseat.fxcontrol)
 dbc_docs               docs/hil.md (its frames block)               mrseat/data/mrseat.dbc
 =====================  ===========================================  ====================================
