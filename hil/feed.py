@@ -146,26 +146,39 @@ class Feed:
 NOT_VALID = "NOT VALID for comfort figures"
 
 
-def status_parts(feed: Feed, last: np.ndarray) -> list[str]:
-    """The run's status from its last feed row, in parts: running or ended, the periods, the simulated time, in
-    real time the missed share against the goal (:data:`NOT_VALID` over it) and the latency, the driver's last E2E
-    outcome and the CURRENT frames it did not use, the ECU's state and faults."""
-    p = int(last[COL["periods"]])
-    missed = int(last[COL["missed"]])
-    parts = ["run ended" if feed.done else "running", f"periods {p}", f"t = {last[COL['t']]:.2f} s"]
+def run_state(feed: Feed, last: np.ndarray) -> dict:
+    """The run's state from its last feed row: ``periods``, ``t`` [s], ``missed`` and its ``share`` of the
+    periods, ``valid`` (None in lock-step, else whether the share is within the goal), ``latency_us``,
+    the driver's last E2E outcome's name and the CURRENT frames it did not use, the ECU's state and faults."""
+    p, missed = int(last[COL["periods"]]), int(last[COL["missed"]])
     goal = feed.goal
-    if goal is not None:
-        share = missed / max(p, 1)
-        parts.append(f"missed {missed} ({100 * share:.3f} %, goal ≤ {100 * goal['missed_share']:g} %)"
-                     + ("" if share <= goal["missed_share"] else f" {NOT_VALID}"))
-        lat = last[COL["latency_us"]]
+    share = missed / max(p, 1)
+    return {"periods": p, "t": float(last[COL["t"]]), "missed": missed, "share": share,
+            "goal": goal["missed_share"] if goal else None,
+            "valid": None if goal is None else share <= goal["missed_share"],
+            "latency_us": float(last[COL["latency_us"]]), "e2e": E2EStatus.name_of(last[COL["e2e_last"]]),
+            "e2e_bad": int(last[COL["e2e_bad"]]), "ecu_state": int(last[COL["ecu_state"]]),
+            "ecu_faults": int(last[COL["ecu_faults"]])}
+
+
+def status_parts(feed: Feed, last: np.ndarray, html: bool = False) -> list[str]:
+    """The run's status (:func:`run_state`) in parts: running or ended, the periods, the simulated time, in
+    real time the missed share against the goal (:data:`NOT_VALID` over it) and the latency, the driver's last
+    E2E outcome and the CURRENT frames it did not use, the ECU's state and faults. ``html``: the live view's
+    markup (the state in bold, the periods in ``<span id='periods'>``, NOT VALID in red)."""
+    s = run_state(feed, last)
+    ended = "run ended" if feed.done else "running"
+    parts = [f"<b>{ended}</b>" if html else ended,
+             f"periods <span id='periods'>{s['periods']}</span>" if html else f"periods {s['periods']}",
+             f"t = {s['t']:.2f} s"]
+    if s["valid"] is not None:
+        bad = f"<b style='color:#d62728'>{NOT_VALID}</b>" if html else NOT_VALID
+        parts.append(f"missed {s['missed']} ({100 * s['share']:.3f} %, goal ≤ {100 * s['goal']:g} %)"
+                     + ("" if s["valid"] else f" {bad}"))
+        lat = s["latency_us"]
         parts.append(f"latency {lat:.0f} µs" if math.isfinite(lat) else "latency: missed")
-    try:
-        e2e = E2EStatus(int(last[COL["e2e_last"]])).name
-    except ValueError:
-        e2e = str(int(last[COL["e2e_last"]]))
-    parts.append(f"driver E2E {e2e}, {int(last[COL['e2e_bad']])} not used")
-    parts.append(f"ECU state {int(last[COL['ecu_state']])}, faults 0x{int(last[COL['ecu_faults']]):x}")
+    parts.append(f"driver E2E {s['e2e']}, {s['e2e_bad']} not used")
+    parts.append(f"ECU state {s['ecu_state']}, faults 0x{s['ecu_faults']:x}")
     return parts
 
 
@@ -188,18 +201,12 @@ class TerminalStatus:
 
 def terminal_status(feed: Feed, last: np.ndarray) -> str:
     """The short form of :func:`status_parts` that fits beside a progress bar on an 80-column terminal."""
-    parts = [f"t {last[COL['t']]:.1f} s"]
-    goal = feed.goal
-    if goal is not None:
-        share = int(last[COL["missed"]]) / max(int(last[COL["periods"]]), 1)
-        parts.append(f"missed {100 * share:.3f} % (goal {100 * goal['missed_share']:g} %)"
-                     + ("" if share <= goal["missed_share"] else f" {NOT_VALID}"))
-    try:
-        e2e = E2EStatus(int(last[COL["e2e_last"]])).name
-    except ValueError:
-        e2e = str(int(last[COL["e2e_last"]]))
-    parts.append(f"E2E {e2e} ({int(last[COL['e2e_bad']])} unused)")
-    parts.append(f"ECU {int(last[COL['ecu_state']])}/0x{int(last[COL['ecu_faults']]):x}")
+    s = run_state(feed, last)
+    parts = [f"t {s['t']:.1f} s"]
+    if s["valid"] is not None:
+        parts.append(f"missed {100 * s['share']:.3f} % (goal {100 * s['goal']:g} %)"
+                     + ("" if s["valid"] else f" {NOT_VALID}"))
+    parts += [f"E2E {s['e2e']} ({s['e2e_bad']} unused)", f"ECU {s['ecu_state']}/0x{s['ecu_faults']:x}"]
     return ", ".join(parts)
 
 

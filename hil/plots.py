@@ -60,7 +60,7 @@ def write_hil_plots(folder: Path, hist: dict, stats: dict, fs: float, title: str
         seen = sorted(set(codes.tolist()))
         level = {c: j for j, c in enumerate(seen)}
         ax[2].step(t, [level[c] for c in codes], where="post", lw=1.0, color="#17becf")
-        ax[2].set_yticks(range(len(seen)), [_name(c) for c in seen], fontsize=8)
+        ax[2].set_yticks(range(len(seen)), [E2EStatus.name_of(c) for c in seen], fontsize=8)
         ax[2].set_ylim(-0.5, len(seen) - 0.5)
     else:
         ax[2].text(0.5, 0.5, "no E2E outcome recorded a period", ha="center", va="center", transform=ax[2].transAxes)
@@ -103,9 +103,3 @@ def write_hil_plots(folder: Path, hist: dict, stats: dict, fs: float, title: str
     plt.close(fig)
     return [path]
 
-
-def _name(code: int) -> str:
-    try:
-        return E2EStatus(int(code)).name
-    except ValueError:
-        return str(int(code))

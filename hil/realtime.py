@@ -329,7 +329,7 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     # what the HIL's figure shows of each period (hil/plots.py): a few scalar stores after the period's work
     ecu_state, ecu_faults, plant_safe, driver_e2e = (np.zeros(n, np.int64) for _ in range(4))
     ecu_current = np.zeros(n)
-    done, interrupted = 0, False
+    done, interrupted, missed = 0, False, 0
     chunk = max(1, int(sc.fs // 10))
     steal0 = cpu_steal()
     clock = _Clock()
@@ -372,16 +372,16 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
                 received = now()
                 # CURRENT within the period (whatever its E2E outcome: the driver's business); one taken off
                 # the queue after the period's end (the thread was off the CPU) is late, a missed deadline
-                answered[k] = pn.commanded and received <= due + T_ns
+                ok = answered[k] = pn.commanded and received <= due + T_ns
+                missed += not ok  # so far (the feed's; the stats count them again from answered)
                 outs[k] = pn.step(i)
                 row[_DUE], row[_WOKE], row[_SENT], row[_RECEIVED], row[_STEPPED] = due, woke, sent, received, now()
                 ecu_faults[k], ecu_state[k] = en.status
                 plant_safe[k], driver_e2e[k], ecu_current[k] = pn.applied_safe, pn.driver.last_status, en.i_cmd
                 done = k + 1
                 if feed is not None and k % feed.every == 0:
-                    missed = done - int(np.count_nonzero(answered[:done]))  # about 5 us at 60 000 periods
-                    feed.put(feed_row(pn, en, outs[k], i, missed, (received - woke) * 1e-3 if answered[k]
-                                      else float("nan"), done))
+                    feed.put(feed_row(pn, en, outs[k], i, missed, (received - woke) * 1e-3 if ok else float("nan"),
+                                      done))
                 if k == 0:  # the first period warms caches and compiled code up (about 16 ms here): the grid
                     t0 = now()  # starts after it, period 1 one period from now
         except KeyboardInterrupt:

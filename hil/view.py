@@ -26,7 +26,7 @@ from bokeh.layouts import column, gridplot
 from bokeh.models import ColumnDataSource, Div
 from bokeh.plotting import figure
 from bokeh.server.server import Server
-from mrseat.hil.feed import COL, FIELDS, NOT_VALID, Feed, status_parts
+from mrseat.hil.feed import COL, FIELDS, Feed, status_parts
 from tornado.ioloop import PeriodicCallback
 
 #: simulated seconds the plots show
@@ -61,12 +61,7 @@ def status_line(feed: Feed, last: np.ndarray | None) -> str:
     """The line above the plots (HTML), from the last row read (:func:`mrseat.hil.feed.status_parts`)."""
     if last is None:
         return "<b>waiting for the run's first period</b>"
-    parts = status_parts(feed, last)
-    parts[0] = f"<b>{parts[0]}</b>"
-    parts[1] = f"periods <span id='periods'>{int(last[COL['periods']])}</span>"
-    if parts[3].endswith(NOT_VALID):
-        parts[3] = parts[3][:-len(NOT_VALID)] + f"<b style='color:#d62728'>{NOT_VALID}</b>"
-    return " · ".join(parts)
+    return " · ".join(status_parts(feed, last, html=True))
 
 
 def make_document(feed: Feed):

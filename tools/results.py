@@ -15,20 +15,16 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import subprocess
 import sys
 from pathlib import Path
 
+from mrseat import report
 from mrseat.controllers import SHIPPED  # the row each case's verdict reads
 
 ROOT = Path(__file__).resolve().parent.parent
 STUDIES = ("realistic", "paper", "floors")
 README_STUDIES = ("realistic", "paper")
-ROWS = (("aw_operator", "a_w [m/s²]", 1.0, 3), ("vdv_operator", "VDV [m/s^1.75]", 1.0, 2),
-        ("seat_factor_surface", "SEAT", 1.0, 2), ("seat_factor", "SEAT frame", 1.0, 2),
-        ("travel_rms", "travel rms [mm]", 1e3, 1), ("stop_hits", "stop hits", 1.0, 1),
-        ("damper_power", "P damper [W]", 1.0, 1), ("current_mean", "I mean [A]", 1.0, 2))
 #: rows that are no seat one could build: limits, ideal actuators and the LQR tuned per case on the true state
 #: with the exact inverse (never "the winner")
 NOT_A_SEAT = ("preview-limit", "active-lqr", "active-skyhook", "clipped-lqr")
@@ -37,35 +33,6 @@ NOT_A_SEAT = ("preview-limit", "active-lqr", "active-skyhook", "clipped-lqr")
 def command(name: str, jobs: int) -> list[str]:
     return [sys.executable, "-m", "mrseat", "simulate", "--config", name, "--out", f"results/{name}", "--jobs",
             str(jobs), "--no-progress"]
-
-
-def _pm(v: dict, k: float, nd: int) -> str:
-    return f"{v['mean'] * k:.{nd}f} ± {v['sd'] * k:.{nd}f}"
-
-
-def _vs(aw: float, ref: dict | None) -> str:
-    r = None if ref is None else ref.get("aw_operator", {}).get("mean")
-    return f"{100 * (aw / r - 1):+.1f} %" if r else "–"
-
-
-def case_markdown(case: dict) -> str:
-    """A case's table in Markdown: the columns of :data:`ROWS`, a_w against passive, passive-best and passive-ref,
-    and the share of the preview limit's a_w gain over passive."""
-    res = case["results"]
-    ref = res.get("passive", {}).get("aw_operator", {}).get("mean")
-    lim = res.get("preview-limit", {}).get("aw_operator", {}).get("mean")
-    refs = [r for r in ("passive", "passive-best", "passive-ref") if r in res]
-    head = ["controller"] + [h for _, h, _, _ in ROWS] + [f"a_w vs {r}" for r in refs] + (["of limit"] if lim else [])
-    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    for name, r in res.items():
-        cells = [f"`{name}`"] + [_pm(r[m], k, nd) if m in r else "–" for m, _, k, nd in ROWS]
-        aw = r["aw_operator"]["mean"]
-        cells += [_vs(aw, res[x]) for x in refs]
-        if lim:
-            share = 100 * (ref - aw) / (ref - lim) if ref and ref - lim > 1e-12 else math.nan
-            cells.append("–" if not math.isfinite(share) else f"{share:.0f} %")
-        lines.append("| " + " | ".join(cells) + " |")
-    return "\n".join(lines)
 
 
 def verdict(case: dict) -> str | None:
@@ -128,7 +95,7 @@ def study_markdown(name: str, doc: dict, level: str = "##") -> str:
         out.append(f"**{case['name']}**: {sc['preset']} preset, {sc['run_duration']:g} s × {sc['seeds']} seeds "
                    f"at {sc['fs']:g} Hz, {sc['mass']:g} kg operator, damper {sc['damper']}, driver lag "
                    f"{1e3 * sc['driver_tau_effective']:g} ms; floor a_w "
-                   f"{_pm(next(iter(case['results'].values()))['aw_floor'], 1.0, 3)} m/s².")
+                   f"{report.pm(next(iter(case['results'].values()))['aw_floor'], 1.0, 3)} m/s².")
         for n in case["notes"]:
             out.append(f"Note: {n}.")
         for cname, info in case["controllers"].items():
@@ -149,7 +116,7 @@ def study_markdown(name: str, doc: dict, level: str = "##") -> str:
         v = verdict(case)
         if v:
             out.append(v)
-        out += ["", case_markdown(case), ""]
+        out += ["", report.markdown_table(case["results"]), ""]
     return "\n".join(out)
 
 

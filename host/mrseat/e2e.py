@@ -34,6 +34,14 @@ class E2EStatus(enum.IntEnum):
     REMOTE = 10
     UNKNOWN_ID = 11
 
+    @classmethod
+    def name_of(cls, code: int) -> str:
+        """The outcome's name for ``code``, or the number itself for a code no receiver gives."""
+        try:
+            return cls(int(code)).name
+        except ValueError:
+            return str(int(code))
+
     @property
     def usable(self) -> bool:
         """Only OK and OK_SOME_LOST frames carry data the receiver may use."""

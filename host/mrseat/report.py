@@ -68,6 +68,42 @@ def limit_share(results: dict, name: str, limit: str = LIMIT, ref: str = "passiv
     return 100.0 * (a0 - results[name]["aw_operator"]["mean"]) / (a0 - ab)
 
 
+#: the Markdown table's columns (docs/results.md, the demo's report): (metric, header, scale, decimals)
+MARKDOWN_COLUMNS = (("aw_operator", "a_w [m/s²]", 1.0, 3), ("vdv_operator", "VDV [m/s^1.75]", 1.0, 2),
+                    ("seat_factor_surface", "SEAT", 1.0, 2), ("seat_factor", "SEAT frame", 1.0, 2),
+                    ("travel_rms", "travel rms [mm]", 1e3, 1), ("stop_hits", "stop hits", 1.0, 1),
+                    ("damper_power", "P damper [W]", 1.0, 1), ("current_mean", "I mean [A]", 1.0, 2))
+
+
+def pm(v: dict, scale: float, decimals: int) -> str:
+    """``mean ± sd`` of a result ``v`` (``{"mean", "sd"}``) times ``scale``, with ``decimals`` digits."""
+    return f"{v['mean'] * scale:.{decimals}f} ± {v['sd'] * scale:.{decimals}f}"
+
+
+def _vs(aw: float, ref: dict | None) -> str:
+    r = None if ref is None else ref.get("aw_operator", {}).get("mean")
+    return f"{100 * (aw / r - 1):+.1f} %" if r else "–"
+
+
+def markdown_table(results: dict) -> str:
+    """A case's ``results`` as a Markdown table: the columns of :data:`MARKDOWN_COLUMNS`, a_w against passive,
+    passive-best and passive-ref, and the share of the preview limit's a_w gain over passive
+    (:func:`limit_share`)."""
+    lim = results.get(LIMIT, {}).get("aw_operator", {}).get("mean")
+    refs = [r for r in ("passive", "passive-best", "passive-ref") if r in results]
+    head = (["controller"] + [h for _, h, _, _ in MARKDOWN_COLUMNS] + [f"a_w vs {r}" for r in refs]
+            + (["of limit"] if lim else []))
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for name, r in results.items():
+        cells = [f"`{name}`"] + [pm(r[m], k, nd) if m in r else "–" for m, _, k, nd in MARKDOWN_COLUMNS]
+        cells += [_vs(r["aw_operator"]["mean"], results[x]) for x in refs]
+        if lim:
+            share = limit_share(results, name)
+            cells.append("–" if not math.isfinite(share) else f"{share:.0f} %")
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def format_table(results: dict, reference_names=REFERENCE_ROWS) -> str:
     """Controllers as rows, mean ± sd over seeds, a_w against the references and as a share of the limit's gain."""
     names = list(results)

@@ -186,12 +186,17 @@ def refined(freqs, tr, points: int = REFINE) -> list[float]:
     return [float(f) for f in new if min(abs(f - g) for g in freqs) > 1e-3]
 
 
+def _sine_plans(spec: SeatTestSpec, rows: list[str], freqs) -> list[CasePlan]:
+    """One plan per damping-test frequency [Hz], its history kept (the transmissibility is read from it)."""
+    return [CasePlan(sc, rows, keep_history_seed=sc.seed) for sc in (_sine_scenario(spec, f) for f in freqs)]
+
+
 def _sweep(spec: SeatTestSpec, rows: list[str], pool, on_step=None) -> dict:
     """The damping test on ``pool``: the spec's frequencies, then :func:`refined` around each row's peak."""
     hists, hits = {}, {}
 
     def step(freqs):
-        plans = [CasePlan(_sine_scenario(spec, f), rows, keep_history_seed=0) for f in freqs]
+        plans = _sine_plans(spec, rows, freqs)
         for idx, (r, hist, _) in run_plans(plans, pool):
             hists[freqs[idx]] = hist
             hits[freqs[idx]] = {row: r[row]["stop_hits"]["mean"] for row in rows}
@@ -213,8 +218,8 @@ def _sweep(spec: SeatTestSpec, rows: list[str], pool, on_step=None) -> dict:
 def damping_test(spec: SeatTestSpec, rows: list[str], jobs: int = 1, scheduler: str | None = None) -> dict:
     """The stepped-sine resonance test alone (:func:`run` runs it with the random test on one pool), refined at
     the resonance."""
-    plans = [CasePlan(sc, rows, keep_history_seed=sc.seed) for sc in (_sine_scenario(spec, f) for f in spec.freqs)]
-    with Workers(jobs or auto_jobs(sum(p.work() for p in plans)), scheduler) as pool:
+    work = sum(p.work() for p in _sine_plans(spec, rows, spec.freqs))
+    with Workers(jobs or auto_jobs(work), scheduler) as pool:
         return _sweep(spec, rows, pool)
 
 
@@ -229,7 +234,7 @@ def run(spec: SeatTestSpec, jobs: int = 1, on_step=None, scheduler: str | None =
     cases = [(c, op, spec.scenario(input="iso5007", floor_class=c, mass=mass, duration=spec.duration,
                                    seeds=spec.runs)) for c in spec.classes for op, mass in OPERATORS.items()]
     plans = [CasePlan(sc, rows_random, keep_history_seed=sc.seed) for _, _, sc in cases]
-    sine = [CasePlan(sc, rows, keep_history_seed=sc.seed) for sc in (_sine_scenario(spec, f) for f in spec.freqs)]
+    sine = _sine_plans(spec, rows, spec.freqs)  # run by _sweep; here for the pool's size
     with Workers(jobs or auto_jobs(sum(p.work() for p in plans + sine)), scheduler) as pool:
         for idx, (r, hist, info) in run_plans(plans, pool):
             c, op, sc = cases[idx]

@@ -38,13 +38,6 @@ DEMO_CONTROLLERS = "fw-sky-adapt,sky-adapt,fw-lqg,lqg,fw-hybrid,skyhook,skyhook-
 
 #: what --quick sets
 QUICK = {"hil_duration": 5.0, "duration": 20.0, "seeds": 1}
-#: the metrics the report's equality check and tables show: key (results.json, SI units), label, format, scale
-SHOWN = (("aw_operator", "a_w operator [m/s²]", ".3f", 1.0), ("vdv_operator", "VDV [m/s^1.75]", ".2f", 1.0),
-         ("seat_factor_surface", "SEAT", ".2f", 1.0), ("seat_factor", "SEAT frame", ".2f", 1.0),
-         ("travel_rms", "travel rms [mm]", ".1f", 1e3), ("stop_hits", "stop hits", ".1f", 1.0),
-         ("current_mean", "I mean [A]", ".3f", 1.0))
-
-
 def add_parser(sub) -> None:
     from .simulate import add_worker_options  # a sibling subcommand's options: the same words everywhere
 
@@ -104,23 +97,19 @@ def run(a) -> int:
     return 0
 
 
-def offline_twin(h) -> dict:
-    """The offline loop on the HIL run ``h``'s scenario, seed and duration, over the same frames and command delay
-    (``simulate --frames --delay``): its metrics, as the HIL's results.json holds them."""
+def offline_twin(h, delay: float) -> dict:
+    """The offline loop on the HIL run ``h``'s scenario, seed and duration, over the same frames and the command
+    ``delay`` [s] the HIL had (hil.json's ``tx_delay_s``; ``simulate --frames --delay``): its metrics, as the
+    HIL's results.json holds them."""
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..controllers import SHIPPED
-    from ..hil.runner import tx_delay
     from ..simulate import compare
     from .simulate import scenario_from_args
 
     sc = scenario_from_args(h)
-    sc.frames, sc.delay = True, tx_delay(h.bitrate)
+    sc.frames, sc.delay = True, delay
     results, _, _ = compare(sc, [SHIPPED], jobs=1, progress=False)
     return {k: v["mean"] for k, v in results[SHIPPED].items()}
-
-
-def _cell(v, fmt: str, scale: float = 1.0) -> str:
-    return format(v * scale, fmt) if isinstance(v, (int, float)) else "–"
 
 
 def report_text(a, h, hil_res: dict, hil_stats: dict, comp: dict, twin: dict, command: list[str]) -> str:
@@ -130,12 +119,11 @@ def report_text(a, h, hil_res: dict, hil_stats: dict, comp: dict, twin: dict, co
     from .. import __version__
     from ..controllers import SHIPPED
     from ..controllers.glossary import describe
+    from ..report import MARKDOWN_COLUMNS, markdown_table
 
     hcase = hil_res["cases"][0]
     hm = {k: v["mean"] for k, v in hcase["results"][SHIPPED].items()}
-    same = [k for k, *_ in SHOWN if hm.get(k) == twin.get(k)]
-    every = sorted(k for k in hm if hm[k] == twin.get(k) or (hm[k] != hm[k] and twin.get(k) != twin.get(k)))
-    equal = len(every) == len(hm)
+    differ = sorted(k for k in hm if not _same(hm[k], twin.get(k)))
     L = [f"# mrseat demo on the `{a.preset}` preset", "",
          f"`{' '.join(['mrseat', *command])}` (mrseat {__version__}). Two runs of the shipped chain `{SHIPPED}` "
          f"({describe(SHIPPED)}), then what they are read against.", "",
@@ -149,16 +137,16 @@ def report_text(a, h, hil_res: dict, hil_stats: dict, comp: dict, twin: dict, co
          f"Table: [hil/table.txt](hil/table.txt); results: [hil/results.json](hil/results.json); bus statistics: "
          f"[hil/hil.json](hil/hil.json); plots in [hil/plots/](hil/plots/).", "",
          "### The offline loop on the HIL's seed and duration", "",
-         f"`mrseat simulate --controllers {SHIPPED} --frames --delay {h_delay(h) * 1e6:.0f}e-6 --duration "
+         f"`mrseat simulate --controllers {SHIPPED} --frames --delay {hil_stats['tx_delay_s'] * 1e6:.0f}e-6 --duration "
          f"{h.duration:g} --seed {h.seed if h.seed is not None else 0}` in this process: the same scenario, its "
          "frames' limits and the command delay of one CURRENT frame on the bus.", "",
          "| figure | HIL | offline | equal |", "|---|---:|---:|---|"]
-    for k, label, fmt, scale in SHOWN:
-        L.append(f"| {label} | {_cell(hm.get(k), fmt, scale)} | {_cell(twin.get(k), fmt, scale)} | "
-                 f"{'bit for bit' if k in same else '**no**'} |")
+    for k, label, scale, nd in MARKDOWN_COLUMNS:
+        cells = [f"{v * scale:.{nd}f}" if isinstance(v, (int, float)) else "–" for v in (hm.get(k), twin.get(k))]
+        L.append(f"| {label} | {cells[0]} | {cells[1]} | {'**no**' if k in differ else 'bit for bit'} |")
     L += ["", (f"All {len(hm)} figures of results.json are equal bit for bit: the HIL is the offline loop run over "
-               "CAN." if equal else f"**{len(hm) - len(every)} of {len(hm)} figures differ** "
-               f"({', '.join(sorted(set(hm) - set(every)))}): the HIL and the offline loop are not the same run; "
+               "CAN." if not differ else f"**{len(differ)} of {len(hm)} figures differ** "
+               f"({', '.join(differ)}): the HIL and the offline loop are not the same run; "
                "report it."), ""]
     ccase = comp["cases"][0]
     L += ["## 2. Offline comparison", "",
@@ -166,17 +154,12 @@ def report_text(a, h, hil_res: dict, hil_stats: dict, comp: dict, twin: dict, co
           "references tuned on seeds 1000 and 1001, never on these). Table: [comparison/table.txt]"
           "(comparison/table.txt); results: [comparison/results.json](comparison/results.json); plots in "
           "[comparison/plots/](comparison/plots/).", "",
-          f"Why the HIL's a_w ({_cell(hm.get('aw_operator'), '.3f')} m/s²) is not the comparison's "
+          f"Why the HIL's a_w ({hm['aw_operator']:.3f} m/s²) is not the comparison's "
           f"`{SHIPPED}` row: the HIL is one seed of {h.duration:g} s, the comparison the mean of {a.seeds} "
           f"seed(s) of {a.duration:g} s, each after its settling time; a floor's a_w itself varies from seed to "
           "seed and over a short run. The HIL equals the offline loop where both run the same seed and duration "
           "(above)." + (" `--quick` runs are too short to rank laws by." if a.quick else ""), "",
-          "| row | " + " | ".join(label for _, label, *_ in SHOWN) + " |",
-          "|---|" + "---:|" * len(SHOWN)]
-    for name, r in ccase["results"].items():
-        cells = [f"{_cell(r[k]['mean'], f, sc)} ± {_cell(r[k]['sd'], f, sc)}" if k in r else "–"
-                 for k, _, f, sc in SHOWN]
-        L.append(f"| `{name}` | " + " | ".join(cells) + " |")
+          markdown_table(ccase["results"])]
     L += ["", "SEAT = a_w at the seat surface / a_w of the floor (ISO 10326-1's pad, on the cushion; below 1 the seat "
           "isolates, above 1 it amplifies the floor); SEAT frame: the same on the suspended frame.", "",
           "## Row names", ""]
@@ -185,12 +168,9 @@ def report_text(a, h, hil_res: dict, hil_stats: dict, comp: dict, twin: dict, co
     return "\n".join(L) + "\n"
 
 
-def h_delay(h) -> float:
-    """The command delay [s] the HIL run ``h`` had: one CURRENT frame on the bus at its bit rate."""
-    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
-    from ..hil.runner import tx_delay
-
-    return tx_delay(h.bitrate)
+def _same(a, b) -> bool:
+    """Equal bit for bit, NaN equal to NaN (a figure a short run cannot give is NaN in both)."""
+    return a == b or (isinstance(a, float) and isinstance(b, float) and a != a and b != b)
 
 
 def write_report(a, h) -> None:
@@ -199,7 +179,7 @@ def write_report(a, h) -> None:
     hil_res = json.loads((out / "hil" / "results.json").read_text())
     hil_stats = json.loads((out / "hil" / "hil.json").read_text())
     comp = json.loads((out / "comparison" / "results.json").read_text())
-    text = report_text(a, h, hil_res, hil_stats, comp, offline_twin(h), sys.argv[1:])
+    text = report_text(a, h, hil_res, hil_stats, comp, offline_twin(h, hil_stats["tx_delay_s"]), sys.argv[1:])
     tmp = out / f".partial-{os.getpid()}-report.md"
     tmp.write_text(text)
     os.replace(tmp, out / "report.md")
