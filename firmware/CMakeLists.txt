@@ -17,8 +17,9 @@ target_compile_options(mrs_firmware PRIVATE ${MRS_FIRMWARE_C_FLAGS})
 option(MRS_UNITY_BUILD "Cross builds: compile the firmware core as one translation unit" ON)
 if(CMAKE_CROSSCOMPILING AND MRS_UNITY_BUILD)
   set_target_properties(mrs_firmware PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE BATCH UNITY_BUILD_BATCH_SIZE 0)
-  # app.c calls the port's HAL: its own object, linked only where a port uses mrs_app_*
-  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/app.c PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  # app.c and service.c call the port's HAL: their own objects, linked only where a port uses them
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/app.c ${CMAKE_CURRENT_SOURCE_DIR}/src/service.c
+                              PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()
 if(NOT CMAKE_CROSSCOMPILING)
   # the cffi extension links it into a shared object; the target build stays position-dependent

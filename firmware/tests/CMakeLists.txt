@@ -56,6 +56,13 @@ if(CMAKE_CROSSCOMPILING)
   return() # test_app exercises the host port (port/host); the board image is tested by board_image_systick
 endif()
 
+# the same ECU rows through mrs_ecu_service (service.h) and the host port's HAL: the port kit's period
+mrs_add_c_test(test_service SOURCE test_controllers.c)
+target_compile_definitions(test_service PRIVATE MRS_TEST_SERVICE)
+target_link_libraries(test_service PRIVATE mrs::port_host)
+add_test(NAME ecu_service_vectors COMMAND test_service ecu-service ${MRS_VECTOR_DIR}/ecu_frames.csv)
+add_test(NAME ecu_service_lookup_vectors COMMAND test_service ecu-service ${MRS_VECTOR_DIR}/ecu_frames_lookup.csv)
+
 add_executable(test_app test_app.c)
 target_link_libraries(test_app PRIVATE mrs::port_host mrs::firmware)
 target_compile_options(test_app PRIVATE ${MRS_FIRMWARE_C_FLAGS})

@@ -29,6 +29,10 @@
 #include "mrs_anfis_model.h"
 #include "mrs_frames.h"
 #include "mrs/pid.h"
+#ifdef MRS_TEST_SERVICE
+#include "hal_host.h"
+#include "mrs/service.h"
+#endif
 
 #define MAX_COEFS 112 /* 40 bytes each: 4.4 KiB of the M0+'s 16 KiB */
 #define MAX_COLS 16
@@ -566,7 +570,40 @@ static int fill_ecu_config(mrs_ecu_cfg_t *c)
 }
 
 /* What the cost markers go around in run_ecu. */
-enum { MARK_PERIOD, MARK_STATUS, MARK_FORCE, MARK_RX, MARK_CONTROL };
+enum { MARK_PERIOD, MARK_STATUS, MARK_FORCE, MARK_RX, MARK_CONTROL, SERVICE };
+
+#ifdef MRS_TEST_SERVICE
+/* One row through mrs_ecu_service and the host HAL (ecu-service): the frames into the controller's FIFO in
+ * the order they came, the period, the CURRENT and STATUS frames out of it. */
+static mrs_status_t serve_row(mrs_ecu_t *e, const mrs_can_frame_t *ff, int nf, const mrs_can_frame_t *fs, int ns,
+                              mrs_ecu_tx_t *tx, uint8_t status[8])
+{
+    static mrs_service_t sv;
+    for (int k = 0; k < nf; k++) {
+        (void)mrs_host_put_can(&ff[k]);
+    }
+    for (int k = 0; k < ns; k++) {
+        (void)mrs_host_put_can(&fs[k]);
+    }
+    const uint32_t kicks = mrs_host_watchdog_kicks();
+    const mrs_status_t st = mrs_ecu_service(e, &sv);
+    check(0, "watchdog kicked once", mrs_host_watchdog_kicks() - kicks, 1);
+    mrs_can_frame_t out;
+    tx->status_due = false;
+    (void)memset(tx->current, 0, sizeof tx->current);
+    while (mrs_host_take_can(&out)) {
+        if (out.id == MRS_FRAME_CURRENT_ID) {
+            (void)memcpy(tx->current, out.data, 8u);
+        } else if (out.id == MRS_FRAME_STATUS_ID) {
+            tx->status_due = true;
+            (void)memcpy(status, out.data, 8u);
+        } else {
+            check(0, "frame identifier", (long)out.id, MRS_FRAME_CURRENT_ID);
+        }
+    }
+    return st;
+}
+#endif
 
 /* Per row: the FORCE frame (it came after the previous period's CURRENT), then the SENSOR frame and the
  * period, then the STATUS frame when due. */
@@ -605,6 +642,23 @@ static int run_ecu(FILE *f, int mark)
             fprintf(stderr, "row %ld: a malformed frame cell\n", row);
             return -1;
         }
+#ifdef MRS_TEST_SERVICE
+        if (mark == SERVICE) {
+            uint8_t got[8] = {0};
+            check(row, "mrs_ecu_service", serve_row(&e, ff, has_f, fs, has_s, &tx, got), MRS_OK);
+            check_frame(row, "CURRENT byte", tx.current, current);
+            check(row, "status due", tx.status_due, has_st);
+            if (tx.status_due) {
+                check_frame(row, "STATUS byte", got, status);
+            }
+            check(row, "state", e.out.state, strtol(tok[4], NULL, 10));
+            check(row, "faults", e.out.faults, strtol(tok[5], NULL, 10));
+            if (g_fail == before) {
+                g_pass++;
+            }
+            continue;
+        }
+#endif
         const int mark_force = (mark == MARK_FORCE) && (has_f > 0);
         if (mark_force) {
             mrs_mark_begin();
@@ -690,6 +744,11 @@ int main(int argc, char **argv)
         r = run_ecu(f, MARK_RX);
     } else if (strcmp(argv[1], "ecu-control") == 0 && ncols == 6) {
         r = run_ecu(f, MARK_CONTROL);
+#ifdef MRS_TEST_SERVICE
+    } else if (strcmp(argv[1], "ecu-service") == 0 && ncols == 6) {
+        mrs_hal_init();
+        r = run_ecu(f, SERVICE);
+#endif
     } else {
         fprintf(stderr, "%s: unknown kind '%s' or wrong column count %d\n", argv[2], argv[1], ncols);
         fclose(f);

@@ -41,6 +41,9 @@ extern "C" {
 #define MRS_FAULT_STALE 0x0020u       /**< sensor sample older than stale_limit periods */
 #define MRS_FAULT_CMD_TIMEOUT 0x0040u /**< no enable command for cmd_timeout periods */
 #define MRS_FAULT_MONITOR_STALE 0x0080u /**< no monitor readings (force) for monitor_limit periods */
+/* Not the supervisor's: mrs_ecu_service() (service.h) adds the CAN controller's state to the STATUS frame. */
+#define MRS_FAULT_BUS_PASSIVE 0x0100u /**< the CAN controller was error passive (or warning) this period */
+#define MRS_FAULT_BUS_OFF 0x0200u     /**< the CAN controller was bus-off this period (recovering) */
 /** Faults that make the sensor values unusable for the control law. */
 #define MRS_FAULT_SENSOR_MASK 0x003Fu
 

@@ -16,11 +16,41 @@ static mrs_monitor_t g_monitor;
 static bool g_monitor_new;
 static int32_t g_current;
 static uint32_t g_writes;
-static mrs_can_frame_t g_rx;
-static bool g_rx_full;
-static mrs_can_frame_t g_tx;
-static bool g_tx_full;
+#define HOST_CAN_DEPTH 8u /* frames each mailbox FIFO holds: the C tests deliver up to 8 a period */
+
+typedef struct {
+    mrs_can_frame_t f[HOST_CAN_DEPTH];
+    uint32_t head; /* next to take */
+    uint32_t n;    /* frames held */
+} host_fifo_t;
+
+static host_fifo_t g_rx;
+static host_fifo_t g_tx;
 static uint32_t g_cycles;
+static uint32_t g_kicks;
+static uint32_t g_irq_masked;
+static mrs_bus_state_t g_bus;
+
+static bool fifo_put(host_fifo_t *q, const mrs_can_frame_t *f)
+{
+    if (q->n >= HOST_CAN_DEPTH) {
+        return false;
+    }
+    q->f[(q->head + q->n) % HOST_CAN_DEPTH] = *f;
+    q->n++;
+    return true;
+}
+
+static bool fifo_get(host_fifo_t *q, mrs_can_frame_t *f)
+{
+    if (q->n == 0u) {
+        return false;
+    }
+    *f = q->f[q->head];
+    q->head = (q->head + 1u) % HOST_CAN_DEPTH;
+    q->n--;
+    return true;
+}
 
 void mrs_host_assert_abort(const char *file, uint32_t line)
 {
@@ -37,9 +67,12 @@ void mrs_hal_init(void)
     g_monitor_new = false;
     g_current = 0;
     g_writes = 0u;
-    g_rx_full = false;
-    g_tx_full = false;
+    (void)memset(&g_rx, 0, sizeof g_rx);
+    (void)memset(&g_tx, 0, sizeof g_tx);
     g_cycles = 0u;
+    g_kicks = 0u;
+    g_irq_masked = 0u;
+    g_bus = MRS_BUS_ACTIVE;
 }
 
 bool mrs_hal_read_sensors(mrs_sensors_t *s)
@@ -75,19 +108,34 @@ void mrs_hal_start_tick(uint32_t period_us)
 
 bool mrs_hal_can_receive(mrs_can_frame_t *f)
 {
-    if (!g_rx_full) {
-        return false;
-    }
-    *f = g_rx;
-    g_rx_full = false;
-    return true;
+    return fifo_get(&g_rx, f);
 }
 
 bool mrs_hal_can_transmit(const mrs_can_frame_t *f)
 {
-    g_tx = *f;
-    g_tx_full = true;
-    return true;
+    return fifo_put(&g_tx, f);
+}
+
+uint32_t mrs_hal_irq_save(void)
+{
+    const uint32_t was = g_irq_masked;
+    g_irq_masked = 1u;
+    return was;
+}
+
+void mrs_hal_irq_restore(uint32_t saved)
+{
+    g_irq_masked = saved;
+}
+
+void mrs_hal_watchdog_kick(void)
+{
+    g_kicks++;
+}
+
+mrs_bus_state_t mrs_hal_can_state(void)
+{
+    return g_bus;
 }
 
 uint32_t mrs_hal_cycles(void)
@@ -119,20 +167,20 @@ uint32_t mrs_host_current_writes(void)
 
 bool mrs_host_put_can(const mrs_can_frame_t *f)
 {
-    if (g_rx_full) {
-        return false;
-    }
-    g_rx = *f;
-    g_rx_full = true;
-    return true;
+    return fifo_put(&g_rx, f);
 }
 
 bool mrs_host_take_can(mrs_can_frame_t *f)
 {
-    if (!g_tx_full) {
-        return false;
-    }
-    *f = g_tx;
-    g_tx_full = false;
-    return true;
+    return fifo_get(&g_tx, f);
+}
+
+uint32_t mrs_host_watchdog_kicks(void)
+{
+    return g_kicks;
+}
+
+void mrs_host_set_bus_state(mrs_bus_state_t state)
+{
+    g_bus = state;
 }

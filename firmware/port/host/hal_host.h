@@ -26,10 +26,14 @@ void mrs_host_put_monitor(const mrs_monitor_t *m);
 int32_t mrs_host_current(void);
 /** Number of mrs_hal_set_current() calls since mrs_hal_init(). */
 uint32_t mrs_host_current_writes(void);
-/** Offer a received CAN frame (one-deep mailbox; false if full). */
+/** Offer a received CAN frame (an 8-deep FIFO, like a controller's; false if full: the frame is lost). */
 bool mrs_host_put_can(const mrs_can_frame_t *f);
-/** The last transmitted CAN frame; false if none since the last call. */
+/** The oldest transmitted CAN frame not yet taken (an 8-deep FIFO); false if none. */
 bool mrs_host_take_can(mrs_can_frame_t *f);
+/** mrs_hal_watchdog_kick() calls since mrs_hal_init(). */
+uint32_t mrs_host_watchdog_kicks(void);
+/** The state the next mrs_hal_can_state() reports (MRS_BUS_ACTIVE after mrs_hal_init()). */
+void mrs_host_set_bus_state(mrs_bus_state_t state);
 
 #ifdef __cplusplus
 }

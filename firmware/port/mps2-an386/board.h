@@ -31,6 +31,9 @@ bool mrs_board_can_take(mrs_can_frame_t *f);
 /** The last coil-current reference written by mrs_hal_set_current, Q15.16 A. */
 int32_t mrs_board_current(void);
 
+/** mrs_hal_watchdog_kick() calls since mrs_hal_init() (the emulated boards have no watchdog). */
+uint32_t mrs_board_watchdog_kicks(void);
+
 /** Called from the SysTick handler at the rate mrs_hal_start_tick set; the application defines it. */
 void mrs_board_on_tick(void);
 

@@ -35,6 +35,7 @@ static fifo_t g_board_tx;
 static volatile int32_t g_current_ref; /* the driver's reference register, Q15.16 A */
 static volatile uint32_t g_ticks;      /* SysTick periods since mrs_hal_start_tick */
 static uint32_t g_reload;              /* SysTick reload + 1, processor cycles per period */
+static uint32_t g_kicks;               /* mrs_hal_watchdog_kick calls */
 
 static bool fifo_put(fifo_t *q, const mrs_can_frame_t *f)
 {
@@ -79,6 +80,7 @@ void mrs_hal_init(void)
     g_board_tx.n = 0u;
     g_current_ref = 0;
     g_ticks = 0u;
+    g_kicks = 0u;
 }
 
 bool mrs_hal_read_sensors(mrs_sensors_t *s)
@@ -124,6 +126,33 @@ uint32_t mrs_hal_cycles(void)
 {
     /* SysTick counts down from the reload value within each period */
     return (g_ticks * g_reload) + (g_reload - 1u - SYST_CVR);
+}
+
+uint32_t mrs_hal_irq_save(void)
+{
+    uint32_t primask;
+    __asm__ volatile("mrs %0, primask\n\tcpsid i" : "=r"(primask)::"memory");
+    return primask;
+}
+
+void mrs_hal_irq_restore(uint32_t saved)
+{
+    __asm__ volatile("msr primask, %0" ::"r"(saved) : "memory");
+}
+
+void mrs_hal_watchdog_kick(void)
+{
+    g_kicks++; /* the emulated boards have no watchdog: the count is the image's report */
+}
+
+mrs_bus_state_t mrs_hal_can_state(void)
+{
+    return MRS_BUS_ACTIVE; /* software FIFOs: no bus, no errors */
+}
+
+uint32_t mrs_board_watchdog_kicks(void)
+{
+    return g_kicks;
 }
 
 bool mrs_board_can_inject(const mrs_can_frame_t *f)

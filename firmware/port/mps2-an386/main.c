@@ -13,9 +13,8 @@
  * The emulated board has no CAN bus and no plant, so the "bus" delivers, at
  * the start of every period, the SENSOR frame of a seat at rest, and every
  * MRS_CONFIG_DEFAULT_MONITOR_EVERY periods its FORCE frame (all values 0,
- * E2E-protected, counters running). The FORCE frame is taken after the
- * period's current is out (ecu.h), like the STATUS frame, off the
- * sample-to-current path. After MRS_RUN_PERIODS
+ * E2E-protected, counters running), FORCE first as on the bus (it follows
+ * the last period's CURRENT). After MRS_RUN_PERIODS
  * periods the image prints a summary over semihosting and exits with status
  * 0 if every period ran, every CURRENT frame was queued and the controller
  * is in MRS_STATE_RUN; 1 otherwise. It also reports the stack's high-water
@@ -31,6 +30,7 @@
 #include "mrs/e2e.h"
 #include "mrs/ecu.h"
 #include "mrs/hal.h"
+#include "mrs/service.h"
 #include "mrs/supervisor.h"
 #include "mrs_config_default.h"
 #include "mrs_frames.h"
@@ -46,10 +46,10 @@
 extern uint32_t __stack_top[]; /* linker script */
 
 static mrs_ecu_t g_ecu;
+static mrs_service_t g_service;
 static volatile uint32_t g_periods;
 static uint32_t g_current_frames;
 static uint32_t g_status_frames;
-static uint32_t g_force_frames;
 static uint32_t g_errors;
 static uint8_t g_ctr_sensor;
 static uint8_t g_ctr_force;
@@ -62,11 +62,7 @@ static void deliver_rest_frames(void)
     const mrs_frame_sensor_t s = {0u, 0u, 0, 0, 0, 0};
     const mrs_frame_force_t fo = {0u, 0u, 0, 0u, 0u};
     f.dlc = 8u;
-    f.id = MRS_FRAME_SENSOR_ID;
-    mrs_frame_sensor_pack(f.data, &s);
-    mrs_e2e_p01_protect(f.data, 8u, (uint16_t)MRS_FRAME_SENSOR_ID, &g_ctr_sensor);
-    g_errors += mrs_board_can_inject(&f) ? 0u : 1u;
-    if (g_force_countdown == 0u) {
+    if (g_force_countdown == 0u) { /* the plant sends it after the last period's CURRENT */
         g_force_countdown = MRS_CONFIG_DEFAULT_MONITOR_EVERY;
         f.id = MRS_FRAME_FORCE_ID;
         mrs_frame_force_pack(f.data, &fo);
@@ -74,6 +70,10 @@ static void deliver_rest_frames(void)
         g_errors += mrs_board_can_inject(&f) ? 0u : 1u;
     }
     g_force_countdown--;
+    f.id = MRS_FRAME_SENSOR_ID;
+    mrs_frame_sensor_pack(f.data, &s);
+    mrs_e2e_p01_protect(f.data, 8u, (uint16_t)MRS_FRAME_SENSOR_ID, &g_ctr_sensor);
+    g_errors += mrs_board_can_inject(&f) ? 0u : 1u;
 }
 
 void mrs_board_on_tick(void)
@@ -82,37 +82,10 @@ void mrs_board_on_tick(void)
         return;
     }
     deliver_rest_frames();
-    mrs_can_frame_t f;
-    mrs_can_frame_t monitor;
-    bool have_monitor = false;
-    while (mrs_hal_can_receive(&f)) {
-        if (f.id == MRS_FRAME_FORCE_ID) { /* plausibility only: after the current is out */
-            monitor = f;
-            have_monitor = true;
-        } else {
-            (void)mrs_ecu_rx(&g_ecu, &f);
-        }
-    }
-    mrs_ecu_tx_t tx;
-    if (mrs_ecu_period(&g_ecu, &tx) != MRS_OK) {
+    if (mrs_ecu_service(&g_ecu, &g_service) != MRS_OK) {
         g_errors++;
     }
-    mrs_hal_set_current(g_ecu.out.current);
-    f.dlc = 8u;
-    f.id = MRS_FRAME_CURRENT_ID;
-    (void)memcpy(f.data, tx.current, 8u);
-    g_errors += mrs_hal_can_transmit(&f) ? 0u : 1u;
-    if (have_monitor) {
-        g_force_frames++;
-        (void)mrs_ecu_rx(&g_ecu, &monitor);
-    }
-    if (tx.status_due) { /* the 10 Hz diagnostic, after the current is out */
-        f.id = MRS_FRAME_STATUS_ID;
-        if (mrs_ecu_status(&g_ecu, f.data) != MRS_OK) {
-            g_errors++;
-        }
-        g_errors += mrs_hal_can_transmit(&f) ? 0u : 1u;
-    }
+    mrs_can_frame_t f;
     while (mrs_board_can_take(&f)) { /* the stand-in bus takes what was sent */
         if (f.id == MRS_FRAME_CURRENT_ID) {
             g_current_frames++;
@@ -186,14 +159,16 @@ int main(int argc, char **argv)
     put_u32("mrseat: periods ", g_periods);
     put_u32("mrseat: current frames ", g_current_frames);
     put_u32("mrseat: status frames ", g_status_frames);
-    put_u32("mrseat: force frames taken ", g_force_frames);
+    put_u32("mrseat: frames taken ", g_service.rx_frames);
+    put_u32("mrseat: watchdog kicks ", mrs_board_watchdog_kicks());
     put_u32("mrseat: state ", g_ecu.out.state);
     put_u32("mrseat: faults ", g_ecu.out.faults);
     put_u32("mrseat: errors ", g_errors);
     put_u32("mrseat: stack peak bytes ", stack_peak());
     const uint32_t force_due = (MRS_RUN_PERIODS + MRS_CONFIG_DEFAULT_MONITOR_EVERY - 1u) / MRS_CONFIG_DEFAULT_MONITOR_EVERY;
     const bool ok = (g_periods == MRS_RUN_PERIODS) && (g_current_frames == MRS_RUN_PERIODS) && (g_errors == 0u) &&
-                    (g_force_frames == force_due) && (g_ecu.out.state == MRS_STATE_RUN) && (g_ecu.out.faults == 0u);
+                    (g_service.rx_frames == MRS_RUN_PERIODS + force_due) && (g_service.tx_refused == 0u) &&
+                    (mrs_board_watchdog_kicks() == MRS_RUN_PERIODS) && (g_ecu.out.state == MRS_STATE_RUN) && (g_ecu.out.faults == 0u);
     mrs_sh_write0(ok ? "mrseat: ok\n" : "mrseat: FAILED\n");
     return ok ? 0 : 1;
 }

@@ -64,3 +64,28 @@ uint32_t mrs_hal_cycles(void)
 {
     return 0u;
 }
+
+/* Mask interrupts (PRIMASK on Cortex-M: MRS then CPSID I) and return the previous mask. */
+uint32_t mrs_hal_irq_save(void)
+{
+    return 0u;
+}
+
+/* Put back the mask mrs_hal_irq_save() returned (MSR PRIMASK). */
+void mrs_hal_irq_restore(uint32_t saved)
+{
+    (void)saved;
+}
+
+/* Reload the independent watchdog; mrs_ecu_service() calls it once per completed period. Start the
+ * watchdog in mrs_hal_init() with a timeout of a few periods, so that a stuck tick or a hang resets the part. */
+void mrs_hal_watchdog_kick(void)
+{
+}
+
+/* The CAN controller's fault confinement state; at bus-off start the recovery the standard allows (128
+ * occurrences of 11 recessive bits, then error active again) and report MRS_BUS_OFF until it is done. */
+mrs_bus_state_t mrs_hal_can_state(void)
+{
+    return MRS_BUS_ACTIVE;
+}
