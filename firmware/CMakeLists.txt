@@ -48,15 +48,18 @@ if(NOT CMAKE_CROSSCOMPILING)
   endif()
 endif()
 
-# The QEMU board port (cross builds: -DMRS_BOARD=qemu), see port/mps2-an386/CMakeLists.txt.
-set(MRS_BOARD "" CACHE STRING "Board port for a cross build: qemu (mps2-an386 / microbit), or empty for none")
+# Board ports for cross builds: -DMRS_BOARD=<folder of port/> with a board.cmake (stm32g4), or qemu (the
+# emulated boards, port/mps2-an386/CMakeLists.txt). A new board is a folder: docs/porting.md.
+set(MRS_BOARD "" CACHE STRING "Board port for a cross build: stm32g4, qemu (mps2-an386 / microbit), or empty for none")
+if(NOT MRS_BOARD STREQUAL "" AND NOT CMAKE_CROSSCOMPILING)
+  message(FATAL_ERROR "MRS_BOARD=${MRS_BOARD} needs the cross toolchain: -DCMAKE_TOOLCHAIN_FILE=firmware/cmake/arm-none-eabi.cmake")
+endif()
 if(MRS_BOARD STREQUAL "qemu")
-  if(NOT CMAKE_CROSSCOMPILING)
-    message(FATAL_ERROR "MRS_BOARD=qemu needs the cross toolchain: -DCMAKE_TOOLCHAIN_FILE=firmware/cmake/arm-none-eabi.cmake")
-  endif()
   add_subdirectory(port/mps2-an386)
+elseif(NOT MRS_BOARD STREQUAL "" AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/port/${MRS_BOARD}/board.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/port/${MRS_BOARD}/board.cmake)
 elseif(NOT MRS_BOARD STREQUAL "")
-  message(FATAL_ERROR "unknown MRS_BOARD '${MRS_BOARD}' (qemu or empty)")
+  message(FATAL_ERROR "unknown MRS_BOARD '${MRS_BOARD}': no firmware/port/${MRS_BOARD}/board.cmake (stm32g4, qemu or empty)")
 endif()
 
 if(MRS_BUILD_TESTS)

@@ -1,0 +1,20 @@
+# The STM32G474 board port (cross builds: -DMRS_BOARD=stm32g4, or cmake --preset stm32g474).
+# Builds mrseat_stm32g474.elf with its map file, .hex and .bin next to it, and the stack usage files
+# (-fstack-usage, -fcallgraph-info=su) that tools/stm32_bounds.py reads.
+if(NOT MRS_CPU STREQUAL "cortex-m4")
+  message(FATAL_ERROR "MRS_BOARD=stm32g4 is a Cortex-M4: -DMRS_CPU=cortex-m4")
+endif()
+set(_dir ${CMAKE_CURRENT_LIST_DIR})
+set(_ld ${_dir}/stm32g474.ld)
+target_compile_options(mrs_firmware PRIVATE -fstack-usage -fcallgraph-info=su)
+add_executable(mrseat_stm32g474 ${_dir}/main.c ${_dir}/hal_stm32g4.c ${_dir}/startup.c)
+target_include_directories(mrseat_stm32g474 PRIVATE ${_dir})
+target_compile_options(mrseat_stm32g474 PRIVATE ${MRS_FIRMWARE_C_FLAGS} -fstack-usage -fcallgraph-info=su)
+target_link_libraries(mrseat_stm32g474 PRIVATE mrs::firmware)
+target_link_options(mrseat_stm32g474 PRIVATE -nostartfiles -T${_ld} --specs=nano.specs --specs=nosys.specs
+                    -Wl,-Map=$<TARGET_FILE:mrseat_stm32g474>.map)
+set_target_properties(mrseat_stm32g474 PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${_ld})
+add_custom_command(TARGET mrseat_stm32g474 POST_BUILD
+  COMMAND ${CMAKE_OBJCOPY} -O ihex $<TARGET_FILE:mrseat_stm32g474> $<TARGET_FILE_DIR:mrseat_stm32g474>/mrseat_stm32g474.hex
+  COMMAND ${CMAKE_OBJCOPY} -O binary $<TARGET_FILE:mrseat_stm32g474> $<TARGET_FILE_DIR:mrseat_stm32g474>/mrseat_stm32g474.bin
+  COMMENT "mrseat_stm32g474: .hex and .bin")
