@@ -205,12 +205,14 @@ class EcuNode:
     """The ECU on the bus: each frame heard goes to the C ECU as it is, its answers go out."""
 
     def __init__(self, bus, controller: FirmwareController, sc: Scenario, log: FrameLog, status_every: int = 200,
-                 reply_delay: float = 0.0):
+                 reply_delay: float = 0.0, ecu=None):
         self.bus, self.ctrl, self.log = bus, controller, log
         #: added to the time stamp of the frames the ECU answers with [s]: in lock-step the transmission time of
         #: SENSOR and CURRENT, so a log shows the command arrive when the plant applies it
         self.reply_delay = float(reply_delay)
-        self.ecu = controller.ecu(status_every=status_every)
+        #: the C ECU through cffi, or ``ecu`` given: another with its interface (the emulated STM32G474 image,
+        #: :class:`mrseat.pil.EmulatedEcu`, whose receive outcomes are its own: reported in STATUS, not here)
+        self.ecu = ecu if ecu is not None else controller.ecu(status_every=status_every)
         self.k = 0
         self.outcomes: dict[str, dict[str, int]] = {"SENSOR": {}, "FORCE": {}, "other": {}}
         self.ids = {frames.message(n).frame_id: n for n in ("SENSOR", "FORCE")}
@@ -247,7 +249,8 @@ class EcuNode:
                 continue
             st = self.ecu.rx(m.arbitration_id, bytes(m.data), m.is_extended_id, m.is_remote_frame)
             name = self.ids.get(m.arbitration_id) if not m.is_extended_id else None
-            self._count(name or "other", st)
+            if st is not None:
+                self._count(name or "other", st)
             if name == "SENSOR":
                 self.heard_ns = time.perf_counter_ns()
                 self.last_t = m.timestamp
@@ -264,6 +267,9 @@ class EcuNode:
         self.status = (o.faults, o.state)
         if o.faults & RANGE_FAULTS:
             self.range_fault_periods += 1
+        if data is None:  # the emulated image sent no CURRENT (a reset, a hang): the driver keeps its last
+            self.k += 1
+            return Command(self.i_cmd, demand=o.f_demand / 2.0**16, desired=o.f_desired / 2.0**16, faults=o.faults)
         m = _msg("CURRENT", data, t + self.reply_delay)
         send_logged(self.bus, m, self.log)
         self.replied_ns = time.perf_counter_ns()

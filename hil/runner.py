@@ -27,7 +27,7 @@ from pathlib import Path
 
 import can
 import numpy as np
-from mrseat import e2e, frames
+from mrseat import e2e, frames, pil
 from mrseat.controllers import Command
 from mrseat.controllers.firmware import FW_NAMES, FirmwareController
 from mrseat.errors import BusError, InputError
@@ -370,8 +370,12 @@ def open_pair(iface, chan, bitrate, bus_kwargs, paths):
 def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", interface: str | None = None,
                  channel: str | None = None, bitrate: float = 1e6, status_rate: float = 10.0,
                  logs=None, seed: int | None = None, faults: list | None = None, fault_seed: int = 0,
-                 bus_kwargs: dict | None = None, progress=None, feed=None) -> HILResult:
+                 bus_kwargs: dict | None = None, progress=None, feed=None, ecu: str = "host",
+                 image: str | None = None) -> HILResult:
     """Run plant and ECU in lock-step over one bus; returns the history and the bus statistics.
+
+    ``ecu``: "host", the C ECU of the host build (cffi), or "stm32g4-emu", the STM32G474 image ``image`` (an
+    ELF; the preset build's by default) on its emulated part (:mod:`mrseat.pil`: processor in the loop).
 
     ``logs``: frame log paths (the format from each extension). ``faults``
     (:class:`mrseat.hil.faults.Fault`) act on the frames their sender puts on the bus: SENSOR and FORCE
@@ -381,6 +385,12 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     """
     load, iface, chan, plant, sensors, ctrl, paths = setup_run(sc, controller, bus, interface, channel, bitrate,
                                                             status_rate, logs, seed)
+    emulated = None
+    if ecu not in pil.ECUS:
+        raise InputError(f"unknown ECU {ecu!r}; use one of {', '.join(pil.ECUS)}")
+    if ecu == "stm32g4-emu":
+        pil.check_configuration(ctrl.ecu(status_every=int(round(sc.fs / status_rate))))
+        emulated = pil.EmulatedEcu(image or pil.DEFAULT_IMAGE, period_us=1e6 / sc.fs)
     b_plant, b_ecu, writers = open_pair(iface, chan, bitrate, bus_kwargs, paths)
     log = FrameLog(writers, channel=log_channel(iface, chan))
     delay = tx_delay(bitrate)
@@ -391,7 +401,7 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
         tx_plant = FaultyBus(b_plant, fp, fault_seed, log) if fp else b_plant
         tx_ecu = FaultyBus(b_ecu, fe, fault_seed + 1, log) if fe else b_ecu
     pn = PlantNode(tx_plant, plant, sc, delay, log, sensors=sensors)
-    en = EcuNode(tx_ecu, ctrl, sc, log, status_every=int(round(sc.fs / status_rate)), reply_delay=delay)
+    en = EcuNode(tx_ecu, ctrl, sc, log, status_every=int(round(sc.fs / status_rate)), reply_delay=delay, ecu=emulated)
     n = min(int(round(sc.run_duration * sc.fs)), int(np.floor(plant.t_end * sc.fs + 1e-6)))
     outs, cmds = [None] * n, [None] * n
     ecu_state, ecu_faults, plant_safe, driver_e2e = (np.zeros(n, np.int64) for _ in range(4))

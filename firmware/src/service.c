@@ -27,7 +27,8 @@ mrs_status_t mrs_ecu_service(mrs_ecu_t *e, mrs_service_t *sv)
         return MRS_ERR_NULL;
     }
     mrs_can_frame_t f;
-    while (mrs_hal_can_receive(&f)) {
+    /* bounded: a controller that never runs empty cannot hold the period (and its time bound holds) */
+    for (uint32_t k = 0u; (k < MRS_SERVICE_RX_MAX) && mrs_hal_can_receive(&f); k++) {
         sv->rx_frames++;
         (void)mrs_ecu_rx(e, &f); /* every outcome is counted by the receivers and reported in STATUS */
     }

@@ -9,8 +9,9 @@
  *
  * The period, in this order, the same on every board, in the HIL's ECU node (hil/nodes.py) and in the
  * offline frames path (mrseat.controllers.firmware), which drive the host build through cffi:
- *  1. every frame the CAN controller received since the last period goes to mrs_ecu_rx(), in the order
- *     it arrived: the FORCE frame the plant sent after the last CURRENT, then this period's SENSOR;
+ *  1. every frame the CAN controller received since the last period (at most MRS_SERVICE_RX_MAX) goes to
+ *     mrs_ecu_rx(), in the order it arrived: the FORCE frame the plant sent after the last CURRENT, then
+ *     this period's SENSOR;
  *  2. mrs_ecu_period(): the sample, the supervisor, the law, the limiter, the inverse, the CURRENT frame;
  *  3. the current to the driver (mrs_hal_set_current), then the CURRENT frame to the bus;
  *  4. the CAN controller's state (mrs_hal_can_state) into the period's faults (MRS_FAULT_BUS_*);
@@ -30,6 +31,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/** Frames taken a period at most: the C tests' 8, more than the 2 a period brings (FORCE, SENSOR); what is
+ * left waits for the next period (a controller's FIFO overflows first and counts the loss). */
+#define MRS_SERVICE_RX_MAX 8u
 
 /** What the periods served so far did (for a debugger, the board's diagnostics and the tests). */
 typedef struct {

@@ -13,6 +13,8 @@ target_compile_options(mrseat_stm32g474 PRIVATE ${MRS_FIRMWARE_C_FLAGS} -fstack-
 target_link_libraries(mrseat_stm32g474 PRIVATE mrs::firmware)
 target_link_options(mrseat_stm32g474 PRIVATE -nostartfiles -T${_ld} --specs=nano.specs --specs=nosys.specs
                     -Wl,-Map=$<TARGET_FILE:mrseat_stm32g474>.map)
+# the reset handler copies the code memcpy lives in: no loop may become a call to it
+set_source_files_properties(${_dir}/startup.c PROPERTIES COMPILE_OPTIONS -fno-tree-loop-distribute-patterns)
 set_target_properties(mrseat_stm32g474 PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${_ld})
 add_custom_command(TARGET mrseat_stm32g474 POST_BUILD
   COMMAND ${CMAKE_OBJCOPY} -O ihex $<TARGET_FILE:mrseat_stm32g474> $<TARGET_FILE_DIR:mrseat_stm32g474>/mrseat_stm32g474.hex

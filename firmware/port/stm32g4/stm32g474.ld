@@ -38,6 +38,7 @@ SECTIONS
   .text :
   {
     *(.text .text.*)
+    KEEP(*(.rodata.mrs_board_out)) /* where the ECU's output is: for the emulator and a debugger */
     *(.rodata .rodata.*)
     KEEP(*(.init)) KEEP(*(.fini))
     . = ALIGN(4);

@@ -38,6 +38,12 @@ def add_parser(sub) -> None:
     r = h.add_parser("run", help="plant and ECU nodes over one bus (lock-step, or --realtime)")
     add_scenario_options(r)
     r.add_argument("--controller", default="fw-sky-adapt", help="the ECU's firmware controller [fw-sky-adapt, the shipped chain]")
+    r.add_argument("--ecu", default="host", choices=("host", "stm32g4-emu"),
+                   help="the ECU node: host (the C ECU of the host build) or stm32g4-emu (the STM32G474 image on an "
+                        "emulated part, processor in the loop; lock-step only) [host]")
+    r.add_argument("--image", default=None, metavar="ELF",
+                   help="with --ecu stm32g4-emu: the image [build-stm32g474/firmware/mrseat_stm32g474.elf, "
+                        "cmake --preset stm32g474's]")
     _bus_options(r, "auto (vcan0 if it is up, else the in-process virtual bus)")
     r.add_argument("--status-rate", type=real(0.1, 1000, unit="Hz"), default=10.0, help="STATUS frame rate [Hz] [10]")
     r.add_argument("--fault", action="append", default=[], metavar="KIND:FRAME[+FRAME]:T_FROM[:T_TO[:P]]",
@@ -219,6 +225,10 @@ def run(a) -> int:
         raise InputError(f"--loop is one of {', '.join(LOOPS)}, got {a.loop!r}")
     if not a.view and a.view_hold:
         raise InputError("--view-hold keeps the live view up: give --view too")
+    if a.ecu != "host" and a.realtime:
+        raise InputError("--ecu stm32g4-emu runs in lock-step (the emulator keeps emulated time): drop --realtime")
+    if a.image is not None and a.ecu == "host":
+        raise InputError("--image is the emulated ECU's: give --ecu stm32g4-emu too")
     iface, chan, kwargs = _bus(a, alone=False)
     n = int(round(sc.run_duration * sc.fs))
     # the view outside the stage: what the run writes is in place before the view's --view-hold
@@ -238,7 +248,7 @@ def run(a) -> int:
             else:
                 res = run_lockstep(sc, a.controller, iface, None, chan, a.bitrate, a.status_rate, logs,
                                    faults=faults, fault_seed=a.fault_seed, bus_kwargs=kwargs, progress=status,
-                                   feed=feed)
+                                   feed=feed, ecu=a.ecu, image=a.image)
         st = res.stats
         sc.frames, sc.delay = True, tx_delay(a.bitrate)
         partial = " (PARTIAL: interrupted)" if res.interrupted else ""
