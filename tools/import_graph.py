@@ -32,7 +32,7 @@ LAYERS = {
         "mrseat.frames", "mrseat.e2e", "mrseat.records", "mrseat.outputs", "mrseat._ffi_build", "mrseat.jit", "mrseat.ranges"],
     1: ["mrseat.bouc_wen", "mrseat.damper_kernels", "mrseat.spencer", "mrseat.seat", "mrseat.person", "mrseat.tractor", "mrseat.road",
         "mrseat.floor_record", "mrseat.sensors", "mrseat.plant", "mrseat.metrics"],
-    2: ["mrseat.firmware", "mrseat.fxcontrol", "mrseat.controllers", "mrseat.actuation", "mrseat.anfis",
+    2: ["mrseat.firmware", "mrseat.pil", "mrseat.fxcontrol", "mrseat.controllers", "mrseat.actuation", "mrseat.anfis",
         "mrseat.damper_driver", "mrseat.kernel"],
     3: ["mrseat.scenario", "mrseat.simulate", "mrseat.study", "mrseat.tune", "mrseat.design", "mrseat.seat_test", "mrseat.identify",
         "mrseat.preview",

@@ -43,17 +43,22 @@ mrs_status_t mrs_ecu_service(mrs_ecu_t *e, mrs_service_t *sv)
     mrs_hal_set_current(e->out.current);
     service_send(sv, MRS_FRAME_CURRENT_ID, tx.current);
     sv->bus = mrs_hal_can_state();
+    uint16_t bus_fault = 0u;
     if (sv->bus == MRS_BUS_OFF) {
-        e->out.faults = (uint16_t)(e->out.faults | MRS_FAULT_BUS_OFF);
+        bus_fault = MRS_FAULT_BUS_OFF;
     } else if (sv->bus != MRS_BUS_ACTIVE) {
-        e->out.faults = (uint16_t)(e->out.faults | MRS_FAULT_BUS_PASSIVE);
+        bus_fault = MRS_FAULT_BUS_PASSIVE;
     } else {
         /* error active: nothing to report */
     }
-    if (tx.status_due) {
+    sv->bus_faults = (uint16_t)(sv->bus_faults | bus_fault);
+    e->out.faults = (uint16_t)(e->out.faults | bus_fault);
+    if (tx.status_due) { /* what the bus did since the last STATUS, not only now */
         uint8_t status[8];
+        e->out.faults = (uint16_t)(e->out.faults | sv->bus_faults);
         if (mrs_ecu_status(e, status) == MRS_OK) {
             service_send(sv, MRS_FRAME_STATUS_ID, status);
+            sv->bus_faults = 0u;
         }
     }
     mrs_hal_watchdog_kick();

@@ -51,29 +51,41 @@ class PilError(InputError):
 
 
 def _elf(path: Path):
-    """(load segments [(paddr, bytes)], symbols {name: value}, vector table address) of a 32-bit ARM ELF."""
-    b = path.read_bytes()
-    if b[:4] != b"\x7fELF" or b[4] != 1 or b[5] != 1 or struct.unpack_from("<H", b, 18)[0] != 40:
+    """(load segments [(paddr, bytes)], symbols {name: value}) of a 32-bit ARM ELF."""
+    segs, syms, _ = elf_layout(path)
+    return [(paddr, data) for paddr, _vaddr, data, _memsz in segs if data], syms
+
+
+def elf_layout(path: Path):
+    """(load segments [(paddr, vaddr, bytes, memsz)], symbols {name: value}, function sizes {name: bytes}) of
+    a 32-bit little-endian ARM ELF (:class:`PilError` if it is not one)."""
+    try:
+        b = Path(path).read_bytes()
+    except OSError as exc:
+        raise PilError(f"cannot read the image {path}: {exc.strerror}") from None
+    if len(b) < 52 or b[:4] != b"\x7fELF" or b[4] != 1 or b[5] != 1 or struct.unpack_from("<H", b, 18)[0] != 40:
         raise PilError(f"{path}: not a 32-bit little-endian ARM ELF")
     phoff, shoff = struct.unpack_from("<II", b, 28)
     phentsize, phnum, shentsize, shnum = struct.unpack_from("<HHHH", b, 42)
     segs = []
     for k in range(phnum):
-        p_type, off, _vaddr, paddr, filesz, _memsz = struct.unpack_from("<IIIIII", b, phoff + k * phentsize)
-        if p_type == 1 and filesz:
-            segs.append((paddr, b[off:off + filesz]))
+        p_type, off, vaddr, paddr, filesz, memsz = struct.unpack_from("<IIIIII", b, phoff + k * phentsize)
+        if p_type == 1:
+            segs.append((paddr, vaddr, b[off:off + filesz], memsz))
     sections = [struct.unpack_from("<IIIIIIIIII", b, shoff + k * shentsize) for k in range(shnum)]
-    syms = {}
+    syms, funcs = {}, {}
     for sh in sections:
         if sh[1] == 2:  # SHT_SYMTAB
             strtab = sections[sh[6]]
             for j in range(sh[5] // 16):
-                name, value, _size, _info, _other, _shndx = struct.unpack_from("<IIIBBH", b, sh[4] + 16 * j)
+                name, value, size, info, _other, _shndx = struct.unpack_from("<IIIBBH", b, sh[4] + 16 * j)
                 s0 = strtab[4] + name
                 nm = b[s0:b.index(b"\0", s0)].decode()
                 if nm:
                     syms[nm] = value
-    return segs, syms
+                    if info & 0xF == 2:  # STT_FUNC
+                        funcs[nm] = size
+    return segs, syms, funcs
 
 
 @dataclass
@@ -111,11 +123,13 @@ class Fdcan:
                 self.bus_off = False
 
     def word(self, off: int) -> int:
+        """The message RAM's 32-bit word at byte offset ``off``."""
         return struct.unpack_from("<I", self.ram, off)[0]
 
     def accept(self, can_id: int, extended: bool, remote: bool) -> bool:
-        """The part's acceptance: standard data frames through the standard filter list (RXGFC.LSS elements,
-        the first match decides); the rest as RXGFC's ANFS/ANFE/RRFS/RRFE say (the port rejects them)."""
+        """Whether the part takes a frame with identifier ``can_id`` (``extended``: 29 bits, ``remote``: a remote
+        frame): standard data frames through the standard filter list (RXGFC.LSS elements, the first match
+        decides); the rest as RXGFC's ANFS/ANFE/RRFS/RRFE say (the port rejects them)."""
         if extended:
             return (self.rxgfc >> 2) & 3 in (0, 1) and not (remote and self.rxgfc & 1)
         if remote and self.rxgfc & 2:
@@ -131,7 +145,8 @@ class Fdcan:
         return (self.rxgfc >> 4) & 3 in (0, 1)
 
     def deliver(self, can_id: int, data: bytes, extended=False, remote=False) -> bool:
-        """A frame off the bus; False if the filter rejected it or RX FIFO 0 was full (lost, IR.RF0L)."""
+        """A frame off the bus (``can_id``, ``data`` bytes, ``extended``, ``remote``: as :meth:`accept`); False if
+        the filter rejected it or RX FIFO 0 was full (lost, IR.RF0L)."""
         if self.cccr & 1 or self.bus_off:
             self.rejected += 1  # not on the bus: the frame never reaches the controller
             return False
@@ -153,6 +168,7 @@ class Fdcan:
         return True
 
     def read(self, off: int) -> int:
+        """The register at offset ``off`` from FDCAN1's base, as the part would return it."""
         if off == 0x018:
             return self.cccr
         if off == 0x01C:
@@ -177,6 +193,7 @@ class Fdcan:
         raise PilError(f"FDCAN1 register 0x{off:03x} read: not modelled")
 
     def write(self, off: int, v: int) -> None:
+        """The port writes ``v`` to the register at offset ``off``: what the part does with it."""
         if off == 0x018:
             init = v & 1
             if not init and self.bus_off and not self.recovering:
@@ -215,8 +232,8 @@ class Stm32g4:
     def __init__(self, elf: str | Path, period_us: float = 500.0):
         # unicorn only for the processor in the loop: an optional dependency (pip install .[pil])
         try:
-            import unicorn
-            from unicorn import arm_const
+            import unicorn  # the emulator: an optional dependency, needed only here
+            from unicorn import arm_const  # (the same)
         except ImportError:
             raise PilError("the processor in the loop needs unicorn: pip install -e '.[pil]'") from None
         self.uc_mod, self.arm = unicorn, arm_const
@@ -231,6 +248,8 @@ class Stm32g4:
         #: the core is stuck (a period that did not end within its budget): only the watchdog brings it back
         self.hung = False
         self.hangs = 0
+        #: called with the address of every peripheral access (a cycle model's hook), or None
+        self.on_access = None
         self.watchdog_resets = 0
         self.instructions = 0
         self.resets = 0
@@ -296,6 +315,8 @@ class Stm32g4:
     # ---- peripherals ----
     def _mmio_read(self, uc, offset, size, user):
         addr = user + offset
+        if self.on_access is not None:
+            self.on_access(addr)
         if SRAMCAN <= addr < SRAMCAN + SRAMCAN_SIZE:
             o = addr - SRAMCAN
             return int.from_bytes(self.can.ram[o:o + size], "little")
@@ -320,6 +341,8 @@ class Stm32g4:
 
     def _mmio_write(self, uc, offset, size, value, user):
         addr = user + offset
+        if self.on_access is not None:
+            self.on_access(addr)
         if SRAMCAN <= addr < SRAMCAN + SRAMCAN_SIZE:
             o = addr - SRAMCAN
             self.can.ram[o:o + size] = value.to_bytes(size, "little")
@@ -354,7 +377,8 @@ class Stm32g4:
 
     # ---- what the harness does ----
     def receive(self, can_id: int, data: bytes, extended: bool = False, remote: bool = False) -> bool:
-        """A frame from the bus into FDCAN1 (:meth:`Fdcan.deliver`)."""
+        """A frame from the bus into FDCAN1: ``can_id``, ``data``, ``extended``, ``remote`` as
+        :meth:`Fdcan.deliver` takes them."""
         return self.can.deliver(can_id, data, extended, remote)
 
     def _time_passes(self) -> bool:
@@ -404,6 +428,7 @@ class Stm32g4:
         if not CCM <= addr < CCM + CCM_SIZE:
             raise PilError(f"{symbol} runs from flash: only the code in CCM SRAM can be patched")
         self.uc.mem_write(addr, code)
+        self.uc.ctl_remove_cache(addr, addr + len(code))  # code already translated runs the new bytes
 
     def read_u32(self, symbol: str, offset: int = 0) -> int:
         """A 32-bit word of the image's RAM at ``symbol`` + ``offset`` [bytes]."""
@@ -443,7 +468,8 @@ class EmulatedEcu:
         self.out = Output()
 
     def rx(self, can_id: int, data: bytes, extended: bool = False, remote: bool = False):
-        """A frame heard on the bus into the image's CAN controller; None (the outcome is the image's)."""
+        """A frame heard on the bus (``can_id``, ``data``, ``extended``, ``remote``) into the image's CAN
+        controller; None (the outcome is the image's)."""
         self.emu.receive(can_id, bytes(data), extended, remote)
         return None
 
@@ -488,7 +514,8 @@ def check_configuration(host_ecu) -> None:
 
 
 def build_image(build_dir: str | Path, repo: str | Path | None = None) -> Path:
-    """Configure and build the STM32G474 image in ``build_dir`` (CMake and the Arm GNU toolchain); its ELF."""
+    """Configure and build the STM32G474 image of the sources at ``repo`` (None: this checkout) in ``build_dir``
+    (CMake and the Arm GNU toolchain); its ELF."""
     import subprocess  # a build tool's helper: only when an image is built
 
     repo = Path(repo) if repo else Path(__file__).resolve().parents[2]

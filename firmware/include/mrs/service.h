@@ -15,7 +15,8 @@
  *  2. mrs_ecu_period(): the sample, the supervisor, the law, the limiter, the inverse, the CURRENT frame;
  *  3. the current to the driver (mrs_hal_set_current), then the CURRENT frame to the bus;
  *  4. the CAN controller's state (mrs_hal_can_state) into the period's faults (MRS_FAULT_BUS_*);
- *  5. when due (every status_every periods) the STATUS frame;
+ *  5. when due (every status_every periods) the STATUS frame, its faults with every MRS_FAULT_BUS_* seen
+ *     since the last STATUS (a bus-off between two STATUS frames is reported by the next);
  *  6. the watchdog kicked, only if the period completed (a step that failed leaves it to bite).
  * A step that fails (a bug, or a configuration refused at run time) commands 0 A and sends no CURRENT
  * frame: the damper driver's command timeout takes it to its own safe state as well.
@@ -43,6 +44,7 @@ typedef struct {
     uint32_t rx_frames;   /**< frames taken from the CAN controller */
     uint32_t tx_refused;  /**< frames the CAN controller had no room for (lost) */
     mrs_bus_state_t bus;  /**< the CAN controller's state at the last period */
+    uint16_t bus_faults;  /**< MRS_FAULT_BUS_* seen since the last STATUS frame went out */
 } mrs_service_t;
 
 /** One period (the order above); the step's status. */

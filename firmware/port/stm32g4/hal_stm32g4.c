@@ -178,10 +178,8 @@ bool mrs_hal_can_receive(mrs_can_frame_t *f)
     f->id = (r0 >> SRAMCAN_ID_STD_SHIFT) & MRS_CAN_SFF_MASK; /* the filters pass standard data frames only */
     const uint32_t dlc = (r1 >> SRAMCAN_DLC_SHIFT) & 0xFu;
     f->dlc = (uint8_t)((dlc > 8u) ? 8u : dlc);
-    for (uint32_t k = 0u; k < 4u; k++) { /* the message RAM is little-endian: byte 0 in bits 7:0 */
-        f->data[k] = (uint8_t)(d0 >> (8u * k));
-        f->data[k + 4u] = (uint8_t)(d1 >> (8u * k));
-    }
+    const uint32_t words[2] = {d0, d1}; /* the message RAM is little-endian, as the Cortex-M4: byte 0 in bits 7:0 */
+    (void)memcpy(f->data, words, sizeof words);
     FDCAN_RXF0A = gi;
     return true;
 }
@@ -194,16 +192,12 @@ bool mrs_hal_can_transmit(const mrs_can_frame_t *f)
     }
     const uint32_t pi = (q >> FDCAN_TXFQS_PI_SHIFT) & 3u;
     const uintptr_t el = (uintptr_t)SRAMCAN_TBSA + ((uintptr_t)pi * SRAMCAN_ELEMENT_BYTES);
-    uint32_t d0 = 0u;
-    uint32_t d1 = 0u;
-    for (uint32_t k = 0u; k < 4u; k++) {
-        d0 |= (uint32_t)f->data[k] << (8u * k);
-        d1 |= (uint32_t)f->data[k + 4u] << (8u * k);
-    }
+    uint32_t words[2];
+    (void)memcpy(words, f->data, sizeof words);
     MRS_REG(el) = (f->id & MRS_CAN_SFF_MASK) << SRAMCAN_ID_STD_SHIFT;
     MRS_REG(el + 4u) = (uint32_t)(f->dlc & 0xFu) << SRAMCAN_DLC_SHIFT;
-    MRS_REG(el + 8u) = d0;
-    MRS_REG(el + 12u) = d1;
+    MRS_REG(el + 8u) = words[0];
+    MRS_REG(el + 12u) = words[1];
     FDCAN_TXBAR = 1u << pi;
     return true;
 }

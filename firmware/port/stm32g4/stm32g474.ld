@@ -1,8 +1,9 @@
 /* Linker script: STM32G474xE (RM0440 section 2.3): 512 KiB flash at 0x0800 0000; SRAM1 (80 KiB) and SRAM2
  * (16 KiB) contiguous at 0x2000 0000; CCM SRAM (32 KiB) at 0x1000 0000, on the I-Code and D-Code buses with
- * no wait state. The firmware core, the ECU service and the run-time helpers they call (.text.mrs) are
- * copied from flash into CCM SRAM at reset and run there: the control step never waits for flash (4 wait
- * states at 170 MHz), which makes its worst-case time a sum over its instructions (docs/target.md). The stack
+ * no wait state. The firmware core (its code, tables and configuration), the ECU service and the run-time
+ * helpers they call (.text.mrs) are copied from flash into CCM SRAM at reset and run there: the control step
+ * never waits for flash (4 wait states at 170 MHz), which makes its worst-case time a sum over its
+ * instructions (docs/target.md). The stack
  * (MRS_STACK bytes) sits right after .bss, so the image's RAM is what it uses, not the part's 96 KiB; an
  * overflow would write into .bss, so tools/stm32_bounds.py checks the worst call chain against MRS_STACK. */
 MEMORY
@@ -24,6 +25,7 @@ SECTIONS
     . = ALIGN(4);
     __mrs_text_start = .;
     *libmrs_firmware.a:*(.text .text.*)
+    *libmrs_firmware.a:*(.rodata .rodata.*) /* its tables and configuration too: no flash wait state */
     *libgcc.a:*(.text .text.*)
     *libc*.a:*memset*(.text .text.*)
     *libc*.a:*memcpy*(.text .text.*)
