@@ -90,7 +90,7 @@ def _disasm():
 
 def call_graph(elf: Path) -> dict[str, dict]:
     """Per function of the image: its own stack [bytes] (pushes, ``sub sp``, ``vpush``), the functions it calls
-    or tail-calls, and whether it makes an indirect call."""
+    or tail-calls, and what makes its stack unbounded (an indirect call, a frame sized at run time) or False."""
     read, syms, funcs = _code(elf)
     md, cs = _disasm()
     # an assembly routine (libgcc's __aeabi_ldivmod) has no size: it ends where the next function starts
@@ -114,13 +114,15 @@ def call_graph(elf: Path) -> dict[str, dict]:
                 own += 4 * (ops.count(",") + 1) if "-" not in ops else 4 * _reg_count(ops)
             elif m in ("vpush", "vpush.64"):
                 own += 8 * _reg_count(ops)
-            elif re.match(r"subw?(\.w)?$", m) and ops.startswith("sp, sp, #"):
+            elif re.match(r"subw?(\.w)?$", m) and re.match(r"sp, (sp, )?#", ops):
                 own += int(ops.split("#")[1], 0)
+            elif m.startswith(("sub", "add", "mov")) and ops.startswith("sp,") and "#" not in ops:
+                indirect = "a stack frame sized at run time"  # sp from a register: a VLA or alloca
             elif m in ("bl", "blx") and ops.startswith("#"):
                 tgt = int(ops[1:], 0)
                 calls.add(by_addr.get(tgt & ~1, f"0x{tgt:x}"))
-            elif m in ("blx", "bx") and not ops.startswith("#") and m == "blx":
-                indirect = True
+            elif m == "blx" and not ops.startswith("#"):
+                indirect = "an indirect call"
             elif m in ("b", "b.w") and ops.startswith("#"):
                 tgt = int(ops[1:], 0)
                 if not start <= tgt < start + size and (tgt & ~1) in by_addr:  # a tail call
@@ -152,7 +154,7 @@ def worst_chain(graph: dict, root: str) -> tuple[int, list[str]]:
         if f not in graph:
             raise BoundsError(f"{' -> '.join(path + (f,))}: a call to code with no symbol")
         if graph[f]["indirect"]:
-            raise BoundsError(f"{' -> '.join(path + (f,))}: an indirect call, unbounded")
+            raise BoundsError(f"{' -> '.join(path + (f,))}: {graph[f]['indirect']}, unbounded")
         if f in memo:
             return memo[f]
         best = (0, [])

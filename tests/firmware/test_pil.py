@@ -211,3 +211,32 @@ def test_bad_image_is_one_line(tmp_path):
     bad.write_bytes(b"not an elf at all")
     with pytest.raises(PilError, match="not a 32-bit little-endian ARM ELF"):
         Stm32g4(bad)
+
+
+def test_bounds_of_the_image(image):
+    """The safety review's figures: the worst stack from the image's call graph fits the linker script's
+    2 KiB and agrees with the compiler's -fstack-usage where both exist (the code's figure is never below
+    it); the period's time bound is computed over the whole vector sequence."""
+    from mrseat.tools import stm32_bounds
+
+    st = stm32_bounds.stack(image)
+    assert st["stack"] == 2048 and 0 < st["worst"] <= st["stack"]
+    assert st["isr_chain"][:2] == ["TIM6_DAC_IRQHandler", "mrs_ecu_service"]
+    su = stm32_bounds.stack_usage_files(image.parent)
+    assert su and all(n <= st["graph"][f]["own"] for f, n in su.items() if f in st["graph"])
+    tm = stm32_bounds.timing(image)
+    assert tm["periods"] == 1200 and tm["median"] < tm["worst"] < 170e6 * 500e-6
+    assert "worst in all" in stm32_bounds.render(stm32_bounds.memory(image), st, tm, None)
+
+
+def test_stack_analysis_refuses_recursion_and_indirect_calls():
+    from mrseat.tools import stm32_bounds
+
+    g = {"a": {"own": 8, "calls": {"b"}, "indirect": False}, "b": {"own": 4, "calls": {"a"}, "indirect": False}}
+    with pytest.raises(stm32_bounds.BoundsError, match="recursion: a -> b -> a"):
+        stm32_bounds.worst_chain(g, "a")
+    g = {"a": {"own": 8, "calls": {"b"}, "indirect": False}, "b": {"own": 4, "calls": set(), "indirect": "an indirect call"}}
+    with pytest.raises(stm32_bounds.BoundsError, match="indirect call, unbounded"):
+        stm32_bounds.worst_chain(g, "a")
+    g["b"]["indirect"] = False
+    assert stm32_bounds.worst_chain(g, "a") == (12, ["a", "b"])

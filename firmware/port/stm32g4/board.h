@@ -48,6 +48,18 @@
 #error "the flash wait states and the timer prescaler are set for 170 MHz"
 #endif
 
+#include "mrs/service.h"
+#include "mrs/signals.h"
+
+/** What the periods did (main.c; the PIL emulator and a debugger read it: mrseat.pil). */
+extern mrs_service_t mrs_board_service;
+/** Where the ECU's output is (mrs_output_t: current, forces, faults, state), for the emulator and a debugger. */
+extern const mrs_output_t *const mrs_board_out;
+/** Non-zero when the last reset was the independent watchdog's (RCC_CSR.IWDGRSTF, read at start-up). */
+extern uint32_t mrs_board_watchdog_reset;
+/** TIM6's interrupt handler (the vector table's entry 16 + 54). */
+void TIM6_DAC_IRQHandler(void);
+
 /** Called by TIM6's interrupt at the control rate (main.c). */
 void mrs_board_on_tick(void);
 

@@ -63,12 +63,12 @@ static void clock_init(void)
                 FLASH_ACR_DCEN;
     RCC_CR |= RCC_CR_HSEON;
     need(wait_flag(&RCC_CR, RCC_CR_HSERDY, RCC_CR_HSERDY), __LINE__);
-    RCC_PLLCFGR = RCC_PLLCFGR_SRC_HSE | ((MRS_BOARD_PLL_M - 1u) << RCC_PLLCFGR_M_SHIFT) |
-                  (MRS_BOARD_PLL_N << RCC_PLLCFGR_N_SHIFT) | RCC_PLLCFGR_REN; /* PLLR = 0: R = 2 */
+    RCC_PLLCFGR = RCC_PLLCFGR_SRC_HSE | (MRS_U32(MRS_BOARD_PLL_M - 1u) << RCC_PLLCFGR_M_SHIFT) |
+                  (MRS_U32(MRS_BOARD_PLL_N) << RCC_PLLCFGR_N_SHIFT) | RCC_PLLCFGR_REN; /* PLLR = 0: R = 2 */
     RCC_CR |= RCC_CR_PLLON;
     need(wait_flag(&RCC_CR, RCC_CR_PLLRDY, RCC_CR_PLLRDY), __LINE__);
     /* above 80 MHz through an AHB / 2 step (RM0440 6.1.5), then / 1 */
-    RCC_CFGR = (RCC_CFGR & ~(RCC_CFGR_HPRE_MASK | 3u)) | RCC_CFGR_HPRE_DIV2 | RCC_CFGR_SW_PLL;
+    RCC_CFGR = (RCC_CFGR & ~(RCC_CFGR_HPRE_MASK | MRS_U32(3u))) | RCC_CFGR_HPRE_DIV2 | RCC_CFGR_SW_PLL;
     need(wait_flag(&RCC_CFGR, RCC_CFGR_SWS_MASK, RCC_CFGR_SWS_PLL), __LINE__);
     for (volatile uint32_t k = 0u; k < 200u; k++) { /* >= 1 us at 85 MHz */
     }
@@ -80,25 +80,27 @@ static void can_init(void)
     RCC_CCIPR = (RCC_CCIPR & ~RCC_CCIPR_FDCANSEL_MASK) | RCC_CCIPR_FDCANSEL_PCLK1;
     RCC_APB1ENR1 |= RCC_APB1ENR1_FDCANEN;
     /* PA11 = FDCAN1_RX, PA12 = FDCAN1_TX, alternate function 9 */
-    GPIOA_MODER = (GPIOA_MODER & ~((3u << 22) | (3u << 24))) | (GPIO_MODE_AF << 22) | (GPIO_MODE_AF << 24);
-    GPIOA_AFRH = (GPIOA_AFRH & ~((0xFu << 12) | (0xFu << 16))) | (9u << 12) | (9u << 16);
+    GPIOA_MODER = (GPIOA_MODER & ~((MRS_U32(3u) << 22) | (MRS_U32(3u) << 24))) | (MRS_U32(GPIO_MODE_AF) << 22) |
+                  (MRS_U32(GPIO_MODE_AF) << 24);
+    GPIOA_AFRH = (GPIOA_AFRH & ~((MRS_U32(0xFu) << 12) | (MRS_U32(0xFu) << 16))) | (MRS_U32(9u) << 12) |
+                 (MRS_U32(9u) << 16);
     FDCAN_CCCR |= FDCAN_CCCR_INIT;
     need(wait_flag(&FDCAN_CCCR, FDCAN_CCCR_INIT, FDCAN_CCCR_INIT), __LINE__);
     FDCAN_CCCR |= FDCAN_CCCR_CCE;
     FDCAN_CCCR = (FDCAN_CCCR & ~FDCAN_CCCR_FDOE) | FDCAN_CCCR_DAR; /* classic CAN, no retransmission */
-    FDCAN_NBTP = ((MRS_BOARD_CAN_SJW - 1u) << 25) | ((MRS_BOARD_CAN_PRESCALER - 1u) << 16) |
-                 ((MRS_BOARD_CAN_TSEG1 - 1u) << 8) | (MRS_BOARD_CAN_TSEG2 - 1u);
+    FDCAN_NBTP = (MRS_U32(MRS_BOARD_CAN_SJW - 1u) << 25) | (MRS_U32(MRS_BOARD_CAN_PRESCALER - 1u) << 16) |
+                 (MRS_U32(MRS_BOARD_CAN_TSEG1 - 1u) << 8) | MRS_U32(MRS_BOARD_CAN_TSEG2 - 1u);
     volatile uint32_t *ram = (volatile uint32_t *)(uintptr_t)SRAMCAN_BASE;
     for (uint32_t k = 0u; k < (SRAMCAN_SIZE / 4u); k++) {
         ram[k] = 0u;
     }
     /* filter 0: SENSOR or FORCE -> RX FIFO 0 */
     MRS_REG(SRAMCAN_FLSSA) = SRAMCAN_SFT_DUAL | SRAMCAN_SFEC_FIFO0 |
-                             ((uint32_t)MRS_FRAME_SENSOR_ID << SRAMCAN_SFID1_SHIFT) | (uint32_t)MRS_FRAME_FORCE_ID;
-    FDCAN_RXGFC = (1u << FDCAN_RXGFC_LSS_SHIFT) | FDCAN_RXGFC_ANFS_REJECT | FDCAN_RXGFC_ANFE_REJECT |
+                             (MRS_U32(MRS_FRAME_SENSOR_ID) << SRAMCAN_SFID1_SHIFT) | MRS_U32(MRS_FRAME_FORCE_ID);
+    FDCAN_RXGFC = (MRS_U32(1u) << FDCAN_RXGFC_LSS_SHIFT) | FDCAN_RXGFC_ANFS_REJECT | FDCAN_RXGFC_ANFE_REJECT |
                   FDCAN_RXGFC_RRFS | FDCAN_RXGFC_RRFE;
     FDCAN_TXBC = 0u; /* TX FIFO mode (TFQM = 0) */
-    FDCAN_IR = 0xFFFFFFFFu;
+    FDCAN_IR = MRS_U32(0xFFFFFFFFu);
     FDCAN_CCCR &= ~(FDCAN_CCCR_CCE | FDCAN_CCCR_INIT);
     need(wait_flag(&FDCAN_CCCR, FDCAN_CCCR_INIT, 0u), __LINE__);
 }
@@ -108,7 +110,7 @@ void mrs_hal_init(void)
     mrs_assert_set_handler(board_assert);
     /* the current driver's reference first, at 0 A: PA4 analog, DAC1 channel 1 on */
     RCC_AHB2ENR |= RCC_AHB2ENR_GPIOAEN | RCC_AHB2ENR_DAC1EN;
-    GPIOA_MODER |= GPIO_MODE_ANALOG << 8;
+    GPIOA_MODER |= MRS_U32(GPIO_MODE_ANALOG) << 8;
     DAC1_DHR12R1 = 0u;
     DAC1_CR |= DAC_CR_EN1;
     clock_init();
@@ -151,8 +153,8 @@ void mrs_hal_start_tick(uint32_t period_us)
     TIM6_EGR = TIM_EGR_UG; /* load PSC and ARR */
     TIM6_SR = 0u;
     TIM6_DIER = TIM_DIER_UIE;
-    NVIC_IPR(TIM6_DAC_IRQN / 4u) |= MRS_BOARD_TICK_PRIORITY << (8u * (TIM6_DAC_IRQN % 4u));
-    NVIC_ISER(TIM6_DAC_IRQN / 32u) = 1u << (TIM6_DAC_IRQN % 32u);
+    NVIC_IPR(TIM6_DAC_IRQN / 4u) |= MRS_U32(MRS_BOARD_TICK_PRIORITY) << (8u * (TIM6_DAC_IRQN % 4u));
+    NVIC_ISER(TIM6_DAC_IRQN / 32u) = MRS_U32(1u) << (TIM6_DAC_IRQN % 32u);
     /* the watchdog starts with the periods: from now on only completed periods keep the part running */
     IWDG_KR = IWDG_KR_START;
     IWDG_KR = IWDG_KR_ACCESS;
@@ -195,10 +197,10 @@ bool mrs_hal_can_transmit(const mrs_can_frame_t *f)
     uint32_t words[2];
     (void)memcpy(words, f->data, sizeof words);
     MRS_REG(el) = (f->id & MRS_CAN_SFF_MASK) << SRAMCAN_ID_STD_SHIFT;
-    MRS_REG(el + 4u) = (uint32_t)(f->dlc & 0xFu) << SRAMCAN_DLC_SHIFT;
+    MRS_REG(el + 4u) = MRS_U32(f->dlc & 0xFu) << SRAMCAN_DLC_SHIFT;
     MRS_REG(el + 8u) = words[0];
     MRS_REG(el + 12u) = words[1];
-    FDCAN_TXBAR = 1u << pi;
+    FDCAN_TXBAR = MRS_U32(1u) << pi;
     return true;
 }
 

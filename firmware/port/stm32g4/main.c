@@ -20,11 +20,8 @@
 
 static mrs_ecu_t g_ecu;
 
-/** What the periods did (service.h); the PIL emulator and a debugger read it (mrseat.pil). */
 mrs_service_t mrs_board_service;
-/** Where the ECU's output (mrs_output_t: current, forces, faults, state) sits, for the emulator and a debugger. */
 __attribute__((used)) const mrs_output_t *const mrs_board_out = &g_ecu.out;
-/** Non-zero when the last reset was the independent watchdog's (RCC_CSR.IWDGRSTF, read at start-up). */
 uint32_t mrs_board_watchdog_reset;
 
 void TIM6_DAC_IRQHandler(void)

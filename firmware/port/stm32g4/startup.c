@@ -9,6 +9,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "board.h"
 #include "regs.h"
 
 extern uint32_t __data_load[]; /* linker script */
@@ -24,15 +25,16 @@ extern uint32_t __stack_top[];
 int main(void);
 void Reset_Handler(void) __attribute__((noreturn));
 void Fault_Handler(void) __attribute__((noreturn));
-void TIM6_DAC_IRQHandler(void);
 
 typedef void (*mrs_vector_t)(void);
 
 #define MRS_N_IRQS 102u
 #define MRS_N_VECTORS (16u + MRS_N_IRQS)
 
-static void copy_words(uint32_t *dst, const uint32_t *src, const uint32_t *end)
+static void copy_words(uint32_t *to, const uint32_t *from, const uint32_t *end)
 {
+    uint32_t *dst = to;
+    const uint32_t *src = from;
     while (dst < end) {
         *dst = *src;
         dst++;
@@ -44,8 +46,10 @@ void Reset_Handler(void)
 {
     copy_words(__data_start, __data_load, __data_end);
     copy_words(__mrs_text_start, __mrs_text_load, __mrs_text_end);
-    for (uint32_t *p = __bss_start; p < __bss_end; p++) {
+    uint32_t *p = __bss_start;
+    while (p < __bss_end) {
         *p = 0u;
+        p++;
     }
     __asm__ volatile("dsb\n\tisb" ::: "memory"); /* the copied code is visible to the fetches that follow */
     (void)main();

@@ -7,12 +7,24 @@
  * what the board must do; the bodies are the safe do-nothing defaults a port
  * replaces. Keep vendor headers inside the port folder.
  */
+#include "mrs/assert.h"
 #include "mrs/hal.h"
 
-/* Bring up clocks, the sensor ADC or CAN reception, the CAN controller and
- * the coil-current driver (PWM + current loop), with the driver output at 0 A. */
+/* A failed assertion (assert.h): the driver's reference to 0 A, then a reset (SCB->AIRCR on Cortex-M);
+ * until a port writes those, it waits for the watchdog. */
+static void template_assert(const char *file, uint32_t line)
+{
+    (void)file;
+    (void)line;
+    for (;;) {
+    }
+}
+
+/* The coil-current driver's output at 0 A first, then clocks, the sensor ADC or CAN reception, the CAN
+ * controller and the cycle counter; install the assertion handler (a port must: hal.h). */
 void mrs_hal_init(void)
 {
+    mrs_assert_set_handler(template_assert);
 }
 
 /* Copy the newest sample (from the ADC DMA buffer or the last decoded sensor
