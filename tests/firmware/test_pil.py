@@ -201,6 +201,44 @@ def test_bus_off_is_reported_and_recovered(image):
     assert statuses[-1]["State"] == 1 and not statuses[-1]["Faults"] & 0x0200  # running again
 
 
+def test_a_full_rx_fifo_loses_the_frame_as_the_part_does(image):
+    """Four frames before a period: RX FIFO 0 holds three, the fourth is lost (IR.RF0L), the ECU takes three."""
+    from mrseat.pil import Stm32g4
+
+    emu, plant = Stm32g4(image), Rest()
+    plant.run(emu, 30)
+    taken = emu.read_u32("mrs_board_service", 8)
+    for _ in range(4):
+        plant.send(emu, "SENSOR")
+    assert emu.can.lost == 1 and emu.can.ir & (1 << 2)
+    emu.period()
+    assert emu.read_u32("mrs_board_service", 8) - taken == 3
+
+
+def test_the_template_board_links(tmp_path):
+    """The port kit's skeleton (-DMRS_BOARD=template) builds an image with the firmware flags."""
+    need("arm-none-eabi-gcc", "cmake")
+    import subprocess
+
+    b = tmp_path / "tpl"
+    for cmd in (["cmake", "-S", str(REPO), "-B", str(b), f"-DCMAKE_TOOLCHAIN_FILE={REPO}/firmware/cmake/arm-none-eabi.cmake",
+                 "-DMRS_CPU=cortex-m4", "-DMRS_BOARD=template", "-DMRS_BUILD_TESTS=OFF", "-DCMAKE_BUILD_TYPE=Release"],
+                ["cmake", "--build", str(b), "-j2"]):
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    assert (b / "firmware" / "mrseat_template.elf").stat().st_size > 0
+
+
+def test_unknown_board_is_one_line(tmp_path):
+    need("arm-none-eabi-gcc", "cmake")
+    import subprocess
+
+    r = subprocess.run(["cmake", "-S", str(REPO), "-B", str(tmp_path / "b"),
+                        f"-DCMAKE_TOOLCHAIN_FILE={REPO}/firmware/cmake/arm-none-eabi.cmake", "-DMRS_BOARD=nosuch"],
+                       capture_output=True, text=True)
+    assert r.returncode != 0 and "unknown MRS_BOARD 'nosuch'" in r.stderr
+
+
 def test_bad_image_is_one_line(tmp_path):
     need(modules=("unicorn",))
     from mrseat.pil import PilError, Stm32g4
@@ -226,7 +264,12 @@ def test_bounds_of_the_image(image):
     assert su and all(n <= st["graph"][f]["own"] for f, n in su.items() if f in st["graph"])
     tm = stm32_bounds.timing(image)
     assert tm["periods"] == 1200 and tm["median"] < tm["worst"] < 170e6 * 500e-6
-    assert "worst in all" in stm32_bounds.render(stm32_bounds.memory(image), st, tm, None)
+    from mrseat.tools import target_cost
+
+    table = stm32_bounds.render(stm32_bounds.memory(image), st, tm,
+                                target_cost.map_sizes(Path(str(image) + ".map")))
+    doc = (REPO / "docs" / "target.md").read_text()
+    assert table in doc, "docs/target.md's STM32G474 tables are stale: python -m mrseat.tools.stm32_bounds --doc docs/target.md"
 
 
 def test_stack_analysis_refuses_recursion_and_indirect_calls():
