@@ -4,25 +4,22 @@
  *
  *     static mrs_ecu_t ecu;
  *     if (mrs_ecu_init(&ecu, &mrs_ecu_config_default) != MRS_OK) { ... }
- *     // in the control-rate interrupt:
- *     while (mrs_hal_can_receive(&f)) {          // SENSOR now; FORCE kept for after the current
- *         if (f.id == MRS_FRAME_FORCE_ID) { monitor_frame = f; have_monitor = true; }
- *         else { (void)mrs_ecu_rx(&ecu, &f); }
- *     }
- *     if (mrs_ecu_period(&ecu, &tx) == MRS_OK) { mrs_hal_set_current(ecu.out.current); ... send tx.current ... }
- *     // after the current is out (the end of the interrupt, or the main loop):
- *     if (have_monitor) { (void)mrs_ecu_rx(&ecu, &monitor_frame); }
- *     if (tx.status_due) { mrs_ecu_status(&ecu, status); ... send status ... }
+ *     // in the control-rate interrupt, one call runs the whole period through the HAL (service.h):
+ *     (void)mrs_ecu_service(&ecu, &service);
  *
- * The period is the sequence the Python ECU node (hil/nodes.py) and the offline
- * frames path (mrseat.controllers.firmware) run through cffi: the received
+ * Which is, in this module's calls: every frame received since the last period to mrs_ecu_rx() in the order
+ * it arrived (the FORCE frame the plant sent after the last CURRENT, then this period's SENSOR), then
+ * mrs_ecu_period(), the current to the driver, the CURRENT frame to the bus, and when tx.status_due
+ * mrs_ecu_status() and the STATUS frame. The HIL's ECU node and the offline frames path make the same calls
+ * through cffi.
+ *
+ * In the period the received
  * SENSOR frame's form is checked, it is E2E-checked and decoded (canio.h), the
  * sample goes through mrs_controller_step (supervisor, law, limiter, inverse),
  * and the protected CURRENT frame is built. The FORCE frame comes at
  * the slower monitor rate (100 Hz by default) with the plausibility-only
  * readings: mrs_ecu_rx() hands a usable one to mrs_controller_monitor(), whose
- * outcome the supervisor holds until the next; a port takes it after the
- * period's current is out, off the sample-to-current path. Every status_every
+ * outcome the supervisor holds until the next. Every status_every
  * periods (the first in period 0) a STATUS frame is due: a diagnostic at
  * 10 Hz, built by mrs_ecu_status() outside the control step (it reports this
  * period's state and E2E outcomes, so it is built before the next period's
