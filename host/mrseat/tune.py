@@ -76,10 +76,10 @@ SPACES: dict[str, dict[str, tuple[float, float, bool, str]]] = {
     # the adaptive skyhook on the seat as built: three bands of the floor's severity (the deflection's running
     # rms), an end zone, gains for an 80 kg operator that follow the suspended mass (controllers.comfort.
     # Adaptation); sev_ratio makes sev_2 = sev_1 sev_ratio
-    "sky-adapt": {"c_sky": (1.0, 3000.0, True, "N s/m"), "c_sky_2": (1.0, 5000.0, True, "N s/m"),
-                   "c_sky_3": (1.0, 8000.0, True, "N s/m"), "c_rel": (0.0, 1500.0, False, "N s/m"),
+    "sky-adapt": {"c_sky": (30.0, 3000.0, True, "N s/m"), "c_sky_2": (30.0, 5000.0, True, "N s/m"),
+                   "c_sky_3": (30.0, 8000.0, True, "N s/m"), "c_rel": (0.0, 1500.0, False, "N s/m"),
                    "c_rel_2": (0.0, 2000.0, False, "N s/m"), "c_rel_3": (0.0, 3000.0, False, "N s/m"),
-                   "sev_1": (0.002, 0.03, True, "m"),
+                   "sev_1": (0.002, 0.02, True, "m"),
                    "sev_ratio": (1.2, 4.0, False, "1"), "t_sev": (0.5, 5.0, True, "s"),
                    "x_end": (0.015, 0.038, False, "m"), "k_end": (0.0, 8e4, False, "N/m"),
                    "c_end": (0.0, 5000.0, False, "N s/m"), "f_corner": (0.05, 1.0, True, "Hz"),
