@@ -90,8 +90,11 @@ def compile_model(model, z_sat: float, source: str = "model") -> dict[str, str]:
 
 #include "mrs/anfis.h"
 
-/** Layout version of the compiled model; firmware/src/controller.c checks it. */
+/** Layout version of the compiled model, checked against the one mrs/anfis.h declares. */
 #define MRS_ANFIS_MODEL_FORMAT {MODEL_FORMAT}
+#if MRS_ANFIS_MODEL_FORMAT != MRS_ANFIS_MODEL_LAYOUT
+#error "mrs_anfis_model.h has another layout than mrs/anfis.h: recompile the model (mrseat anfis compile)"
+#endif
 /** Hash of the model these tables were compiled from. */
 #define MRS_ANFIS_MODEL_HASH "{h}"
 
@@ -190,8 +193,11 @@ def compile_lookup(model, i_max: float, source: str = "model", n_u: int = LOOKUP
 
 #include "mrs/lookup.h"
 
-/** Layout version of the compiled table; firmware/src/controller.c checks it. */
+/** Layout version of the compiled table, checked against the one mrs/lookup.h declares. */
 #define MRS_ANFIS_LOOKUP_FORMAT {LOOKUP_FORMAT}
+#if MRS_ANFIS_LOOKUP_FORMAT != MRS_LOOKUP_LAYOUT
+#error "mrs_anfis_lookup.h has another layout than mrs/lookup.h: recompile the table (mrseat anfis compile --lookup)"
+#endif
 /** Hash of the model this table was sampled from. */
 #define MRS_ANFIS_LOOKUP_HASH "{h}"
 

@@ -26,6 +26,8 @@ from mrseat.coefdesign import ACC_FRAC, CUR_FRAC, FORCE_FRAC, POS_FRAC, VEL_FRAC
 from mrseat.tools.generated import generator_main
 
 GENERATOR_VERSION = 7
+#: the codec's C interface (the frame structs and the pack/unpack signatures): canio.c checks it
+FRAMES_API = 1
 
 #: the firmware Q format (fraction bits) of each physical signal; None: plain integer
 Q_FORMATS = {
@@ -112,7 +114,8 @@ def render(path: Path | None = None) -> dict[str, str]:
               f"do not edit.\n * Regenerate: python -m mrseat.tools.dbc_codegen\n * DBC hash: {h}\n */\n")
     hdr = [banner % "mrs_frames.h", "#ifndef MRS_FRAMES_H", "#define MRS_FRAMES_H", "",
            "#include <stdint.h>", "", '#include "mrs/fixed.h"', "",
-           f"#define MRS_FRAMES_DBC_HASH \"{h}\"", ""]
+           f"#define MRS_FRAMES_DBC_HASH \"{h}\"",
+           f"#define MRS_FRAMES_API {FRAMES_API} /**< the codec's interface: canio.c checks it */", ""]
     src = [banner % "mrs_frames.c", '#include "mrs_frames.h"', "", '#include "mrs/compiler.h"', "",
            "/* pack and unpack are inlined into the ECU's frame handling on target (one translation unit): the",
            " * fields nobody reads (the E2E header the receiver checks itself) and the struct between them go */", "",

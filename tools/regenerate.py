@@ -2,8 +2,8 @@
 
 One contract for every generator (``mrseat.tools.generated``): each renders its files as text with a
 banner naming the generator, its version, the command and a hash of its input, and a format guard the
-C checks at compile time (``MRS_TABLES_FORMAT``, ``MRS_ANFIS_MODEL_FORMAT``, ``MRS_ANFIS_LOOKUP_FORMAT``,
-the frames codec's DBC hash, ``MRS_CONFIG_LAYOUT``); no timestamps, so regeneration is byte-identical.
+C checks at compile time with an ``#error`` (``MRS_TABLES_FORMAT``, ``MRS_ANFIS_MODEL_FORMAT``,
+``MRS_ANFIS_LOOKUP_FORMAT``, ``MRS_FRAMES_API``, ``MRS_CONFIG_LAYOUT``; tests/house checks each has one); no timestamps, so regeneration is byte-identical.
 
 =====================  ===========================================  ====================================
 generator              writes                                       from

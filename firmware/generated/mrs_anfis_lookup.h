@@ -7,8 +7,11 @@
 
 #include "mrs/lookup.h"
 
-/** Layout version of the compiled table; firmware/src/controller.c checks it. */
+/** Layout version of the compiled table, checked against the one mrs/lookup.h declares. */
 #define MRS_ANFIS_LOOKUP_FORMAT 2
+#if MRS_ANFIS_LOOKUP_FORMAT != MRS_LOOKUP_LAYOUT
+#error "mrs_anfis_lookup.h has another layout than mrs/lookup.h: recompile the table (mrseat anfis compile --lookup)"
+#endif
 /** Hash of the model this table was sampled from. */
 #define MRS_ANFIS_LOOKUP_HASH "f006c5543c898a8f"
 

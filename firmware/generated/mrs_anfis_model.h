@@ -7,8 +7,11 @@
 
 #include "mrs/anfis.h"
 
-/** Layout version of the compiled model; firmware/src/controller.c checks it. */
+/** Layout version of the compiled model, checked against the one mrs/anfis.h declares. */
 #define MRS_ANFIS_MODEL_FORMAT 1
+#if MRS_ANFIS_MODEL_FORMAT != MRS_ANFIS_MODEL_LAYOUT
+#error "mrs_anfis_model.h has another layout than mrs/anfis.h: recompile the model (mrseat anfis compile)"
+#endif
 /** Hash of the model these tables were compiled from. */
 #define MRS_ANFIS_MODEL_HASH "c63224175d8d3e88"
 

@@ -11,6 +11,7 @@
 #include "mrs/fixed.h"
 
 #define MRS_FRAMES_DBC_HASH "9ff5baa0b276aafb"
+#define MRS_FRAMES_API 1 /**< the codec's interface: canio.c checks it */
 
 /** SENSOR: id 0x110 (E2E Data ID), 8 bytes. Plant to ECU each control period: suspension deflection, relative velocity, cab-floor and seat acceleration (all the control laws use), 13-bit fields scaled for a real seat (+-62.5 mm, +-2 m/s, +-128 m/s^2: beyond a +-8 g seat accelerometer's full scale, so the sensor saturates before its field does). E2E Profile 1, Data ID 0x0110. */
 #define MRS_FRAME_SENSOR_ID 0x110u

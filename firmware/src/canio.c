@@ -11,6 +11,10 @@
 #include "mrs/fixed.h"
 #include "mrs_frames.h"
 
+#if !defined(MRS_FRAMES_API) || (MRS_FRAMES_API != 1)
+#error "mrs_frames.h has another codec interface: regenerate it (python -m mrseat.tools.dbc_codegen)"
+#endif
+
 bool mrs_canio_cfg_ok(const mrs_canio_cfg_t *cfg)
 {
     return (cfg != NULL) && mrs_e2e_rx_cfg_ok(&cfg->rx) && mrs_e2e_sm_cfg_ok(&cfg->sm);

@@ -37,3 +37,17 @@ def test_the_configuration_carries_version_hash_and_layout_guard():
     h = (regenerate.REPO / "firmware" / "include" / "mrs" / "controller.h").read_text()
     layout = re.search(r"#define MRS_CONFIG_LAYOUT (\d+)", h).group(1)  # the header's, which the file must match
     assert f"#if !defined(MRS_CONFIG_LAYOUT) || (MRS_CONFIG_LAYOUT != {layout})" in c and "#error" in c
+
+
+def test_every_format_guard_has_an_error_in_the_c():
+    """Each format guard regenerate's docstring names is tested by an #if ... #error in a C file that
+    includes its header: a stale generated file cannot compile, as the docstring says."""
+    doc = regenerate.__doc__.split("format guard", 1)[1].split(";")[0]
+    guards = re.findall(r"``(MRS_[A-Z_]+)``", doc)
+    assert len(guards) == 5, guards
+    c_files = [p for d in ("src", "generated", "include") for p in (regenerate.REPO / "firmware" / d).rglob("*.[ch]")]
+    texts = {p: p.read_text() for p in c_files}
+    for g in guards:
+        checked = [p for p, t in texts.items()
+                   if re.search(rf"#if[^\n]*\b{g}\b[^\n]*\n#error ", t)]
+        assert checked, f"{g}: no #if ... #error in the firmware's C"

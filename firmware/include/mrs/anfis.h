@@ -26,6 +26,9 @@
 
 #include "mrs/fixed.h"
 
+/** The mrs_anfis_model_t layout below: generated models (mrs_anfis_model.h, MRS_ANFIS_MODEL_FORMAT) must match it. */
+#define MRS_ANFIS_MODEL_LAYOUT 1
+
 #ifdef __cplusplus
 extern "C" {
 #endif

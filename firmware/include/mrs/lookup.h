@@ -32,6 +32,9 @@
 #include "mrs/damper.h"
 #include "mrs/fixed.h"
 
+/** The mrs_lookup_t layout below: generated tables (mrs_anfis_lookup.h, MRS_ANFIS_LOOKUP_FORMAT) must match it. */
+#define MRS_LOOKUP_LAYOUT 2
+
 #ifdef __cplusplus
 extern "C" {
 #endif
