@@ -16,6 +16,7 @@ interface and channel can be named.
 """
 from __future__ import annotations
 
+import importlib.util
 import math
 import os
 import signal
@@ -111,6 +112,9 @@ def check_log_paths(paths) -> list[Path]:
         if p.suffix.lower() not in can.io.logger.MESSAGE_WRITERS:
             raise InputError(f"cannot log frames to {p}: unknown extension {p.suffix or '(none)'!r}; use "
                              + ", ".join(sorted(can.io.logger.MESSAGE_WRITERS)))
+        if p.suffix.lower() == ".mf4" and importlib.util.find_spec("asammdf") is None:
+            raise InputError(f"python-can writes {p.name} with asammdf: pip install -e '.[mdf]' (or log to .blf "
+                             "and convert with mrseat hil mdf)")
         out.append(p)
     return out
 

@@ -74,6 +74,10 @@ def add_parser(sub) -> None:
                     help="wait this long for the ECU's first reply; later silences end the run sooner [s] [2]")
     _output_options(pl, "hil-plant")
     pl.set_defaults(func=run_plant_cmd)
+    md = h.add_parser("mdf", help="a frame log's decoded signals as an ASAM MDF 4 file (CANape, CANoe, asammdf)")
+    md.add_argument("log", type=Path, help="the frame log (.blf .asc .log .trc .csv .mf4, as python-can reads it)")
+    md.add_argument("-o", "--out", type=Path, default=None, help="the MDF 4 file [the log's name with .signals.mf4]")
+    md.set_defaults(func=run_mdf)
     ec = h.add_parser("ecu", help="the ECU node alone (answers until the bus is silent)")
     add_scenario_options(ec)
     _bus_options(ec, "auto (vcan0 if it is up)", logs=False)
@@ -195,6 +199,17 @@ def _finish(a, stage, res, written, logs):
     sys.stdout.flush()
     if res.interrupted:
         raise Interrupted(f"interrupted after {res.stats['periods']} periods: the partial run is in {a.out}/")
+    return 0
+
+
+def run_mdf(a) -> int:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
+    from mrseat.hil.mdf import convert
+
+    out = a.out or a.log.with_name(a.log.stem + ".signals.mf4")
+    counts = convert(a.log, out)
+    per = ", ".join(f"{k} {counts[k]}" for k in ("SENSOR", "FORCE", "CURRENT", "STATUS"))
+    print(f"wrote {out}: {per} frames decoded; {counts['other']} other, {counts['refused']} too short for their message")
     return 0
 
 
