@@ -143,6 +143,9 @@ class PlantNode:
         #: signals the frames clipped ("FRAME.Signal": count) and readings the sensors clipped (signal: count)
         self.clipped: dict[str, int] = {}
         self.sensor_clipped: dict[str, int] = {}
+        #: (faults, state) of the ECU as its last STATUS frame said (10 Hz): what a plant on its own knows of it
+        self.ecu_status = (0, 0)
+        self._status_id = frames.message("STATUS").frame_id
 
     @property
     def outcomes(self) -> dict:
@@ -181,6 +184,9 @@ class PlantNode:
                 self.log(m, rx=True)
             if m.is_error_frame:
                 continue
+            if m.arbitration_id == self._status_id and not m.is_extended_id and len(m.data) == 8:
+                st = frames.decode("STATUS", bytes(m.data))
+                self.ecu_status = (int(st["Faults"]), int(st["State"]))
             if self.driver.take(m.arbitration_id, bytes(m.data), m.is_extended_id, m.is_remote_frame):
                 wait = 0.0
                 self.commanded = True
@@ -227,6 +233,9 @@ class EcuNode:
         self.replied_ns = 0
         #: the current the last CURRENT frame sent commands [A] (its field, as the driver decodes it)
         self.i_cmd = 0.0
+        #: keep the last SENSOR frame's values (``last_sensor``, physical units) for a live view of the ECU alone
+        self.keep_sensor = False
+        self.last_sensor: dict = {}
 
     def _count(self, name, st):
         key = e2e.E2EStatus(int(st)).name
@@ -252,6 +261,8 @@ class EcuNode:
             if st is not None:
                 self._count(name or "other", st)
             if name == "SENSOR":
+                if self.keep_sensor and len(m.data) == 8:
+                    self.last_sensor = frames.decode("SENSOR", bytes(m.data))
                 self.heard_ns = time.perf_counter_ns()
                 self.last_t = m.timestamp
                 got_sensor = True

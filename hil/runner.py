@@ -198,10 +198,11 @@ def _check_controller(controller: str):
 
 def run_ecu(sc: Scenario, controller: str, interface: str, channel: str, bitrate: float = 1e6,
             status_rate: float = 10.0, idle_timeout: float = 3.0, first_timeout: float = 30.0,
-            bus_kwargs: dict | None = None) -> dict:
+            bus_kwargs: dict | None = None, feed=None) -> dict:
     """The ECU node on its own (a process of its own): answers every SENSOR frame until the bus
     is silent for ``idle_timeout`` seconds (``first_timeout`` before the first frame). Ctrl-C ends it
-    with the counts so far (``interrupted`` set)."""
+    with the counts so far (``interrupted`` set). ``feed``: a row every ``feed.every`` periods for the live
+    view (:func:`ecu_feed_row`)."""
     _check_controller(controller)
     ctx = sc.replace(frames=True).context()  # the ECU runs over frames: the frames' limits are its supervisor's
     ctrl = FirmwareController(controller)
@@ -209,6 +210,7 @@ def run_ecu(sc: Scenario, controller: str, interface: str, channel: str, bitrate
     log = FrameLog()
     bus = open_bus(interface, channel, bitrate, bus_kwargs=bus_kwargs)
     en = EcuNode(bus, ctrl, sc, log, status_every=int(round(sc.fs / status_rate)))
+    en.keep_sensor = feed is not None
     # start the ECU first: the plant's first frames are lost if nobody listens yet
     print(f"mrseat hil ecu: listening on {interface} {channel}", flush=True)
     periods, interrupted = 0, False
@@ -219,6 +221,8 @@ def run_ecu(sc: Scenario, controller: str, interface: str, channel: str, bitrate
             if cmd is None:
                 break
             periods += 1
+            if feed is not None and (periods - 1) % feed.every == 0:
+                feed.put(ecu_feed_row(en, periods))
     except KeyboardInterrupt:
         interrupted = True
     finally:
@@ -233,8 +237,10 @@ SILENT_PERIODS = 5
 
 def run_plant(sc: Scenario, interface: str, channel: str, bitrate: float = 1e6, logs=None,
               reply_timeout: float = 2.0, seed: int | None = None, bus_kwargs: dict | None = None,
-              progress=None) -> "HILResult":
+              progress=None, feed=None) -> "HILResult":
     """The plant node on its own (a process of its own), lock-step with an ECU on the same bus.
+    ``feed`` (:class:`mrseat.hil.feed.Feed`): a row every ``feed.every`` periods for the live view
+    (:func:`plant_feed_row`).
 
     Raises :class:`BusError` when nothing answers the first period within ``reply_timeout`` [s], or
     :data:`SILENT_PERIODS` periods in a row later (the ECU is not there, or has stopped). Ctrl-C ends the
@@ -273,6 +279,8 @@ def run_plant(sc: Scenario, interface: str, channel: str, bitrate: float = 1e6, 
                 plant_safe[k], driver_e2e[k] = pn.applied_safe, pn.driver.last_status
                 outs[k] = pn.step(i)
                 done = k + 1
+                if feed is not None and k % feed.every == 0:
+                    feed.put(plant_feed_row(pn, outs[k], i, periods=done))
             # the ECU's last STATUS/CURRENT frames may still be on their way: take them into the log
             while not ctrl_c.is_set():
                 m = bus.recv(0.2)
@@ -315,6 +323,26 @@ def feed_row(pn: PlantNode, en: EcuNode, s, current: float, missed: int = 0, lat
     faults, state = en.status
     return (s.t, s.a_seat, s.a_floor, s.x_rel, en.i_cmd, current, state, faults, float(pn.applied_safe), missed,
             latency_us, bad, pn.driver.last_status, periods)
+
+
+def plant_feed_row(pn: PlantNode, s, current: float, periods: int = 0) -> tuple:
+    """A row of the live feed from the plant on its own (``hil plant --view``): its sample ``s``, the
+    ``current`` applied [A]; the ECU's state and faults as its last STATUS frame said, the commanded current
+    as the last usable CURRENT frame said."""
+    bad = sum(n for name, n in pn.driver.outcomes.items() if not e2e.E2EStatus[name].usable)
+    faults, state = pn.ecu_status
+    return (s.t, s.a_seat, s.a_floor, s.x_rel, pn.driver.last_valid, current, state, faults, float(pn.applied_safe),
+            0, float("nan"), bad, pn.driver.last_status, periods)
+
+
+def ecu_feed_row(en: EcuNode, periods: int = 0) -> tuple:
+    """A row of the live feed from the ECU on its own (``hil ecu --view``): the last SENSOR frame's readings,
+    the current commanded, the ECU's state and faults; what only the plant knows (the applied current, the
+    driver's state and E2E outcomes) is NaN."""
+    v, nan = en.last_sensor, float("nan")
+    faults, state = en.status
+    return (en.last_t, v.get("A_seat", nan), v.get("A_floor", nan), v.get("X_rel", nan), en.i_cmd, nan, state, faults,
+            nan, 0, nan, nan, nan, periods)
 
 
 def _frame_name(frame_id: int) -> str:

@@ -71,3 +71,42 @@ def test_a_node_alone_refuses_the_in_process_bus(tmp_path):
     r = subprocess.run([sys.executable, "-m", "mrseat", "hil", "plant", "--bus", "virtual", "--duration", "0.1",
                         "--out", str(tmp_path)], capture_output=True, text=True)
     assert r.returncode == 2 and "crosses processes" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
+class Rows:
+    """A feed that keeps its rows (the live view's side: mrseat.hil.feed.Feed.put)."""
+
+    every = 10
+
+    def __init__(self):
+        self.rows = []
+
+    def put(self, row):
+        self.rows.append(row)
+
+
+def test_a_node_alone_feeds_its_live_view(remote_server):
+    """`hil plant --view` and `hil ecu --view` feed the view what each node knows: the plant its sample, the
+    applied and commanded current and the ECU's state from its STATUS frames; the ECU the SENSOR frame's
+    readings, its command and state, NaN for what only the plant knows."""
+    import threading
+
+    from mrseat.hil.feed import FIELDS
+    from mrseat.hil.runner import run_ecu, run_plant
+
+    sc = Scenario.from_preset("tractor", duration=0.25, seed=1).validate()
+    plant_rows, ecu_rows = Rows(), Rows()
+    done = {}
+    t = threading.Thread(target=lambda: done.update(run_ecu(sc, SHIPPED, "remote", remote_server, idle_timeout=1.0,
+                                                            feed=ecu_rows)))
+    t.start()
+    time.sleep(1.0)
+    res = run_plant(sc, "remote", remote_server, feed=plant_rows)
+    t.join(timeout=60)
+    assert done["periods"] == res.stats["periods"] == 500
+    assert len(plant_rows.rows) == len(ecu_rows.rows) == 50
+    p, e = (dict(zip(FIELDS, r)) for r in (plant_rows.rows[-1], ecu_rows.rows[-1]))
+    assert p["ecu_state"] == 1 and e["ecu_state"] == 1 and p["periods"] == 491 and e["periods"] == 491
+    assert p["i_cmd"] == e["i_cmd"]  # the CURRENT frame of that period, as the ECU sent it and the driver took it
+    assert abs(e["x_rel"] - p["x_rel"]) < 0.005  # the ECU's reading of the travel, a period or so behind
+    assert np.isnan(e["i_applied"]) and np.isnan(e["plant_safe"]) and not np.isnan(p["i_applied"])

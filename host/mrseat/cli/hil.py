@@ -60,11 +60,7 @@ def add_parser(sub) -> None:
                         "of its own) [one-thread]")
     r.add_argument("--cpu", type=count(0, 4095), default=None, metavar="N",
                    help="with --realtime: run the loop on CPU N, the live view on the others (Linux)")
-    v = r.add_argument_group("live view (a local web page while the run goes: docs/hil.md)")
-    v.add_argument("--view", action="store_true", help="serve the run's live view on 127.0.0.1 (Bokeh)")
-    v.add_argument("--view-port", type=count(1024, 65535), default=5006, help="its port on 127.0.0.1 [5006]")
-    v.add_argument("--view-hold", type=real(0, 86400, unit="s"), default=0.0,
-                   help="keep serving it this long after the run [s] [0]")
+    _view_options(r)
     _output_options(r, "hil-results")
     r.set_defaults(func=run)
     pl = h.add_parser("plant", help="the plant node alone (lock-step with an ECU on the same bus)")
@@ -72,6 +68,7 @@ def add_parser(sub) -> None:
     _bus_options(pl, "auto (vcan0 if it is up)")
     pl.add_argument("--reply-timeout", type=real(0.001, 60, unit="s"), default=2.0,
                     help="wait this long for the ECU's first reply; later silences end the run sooner [s] [2]")
+    _view_options(pl)
     _output_options(pl, "hil-plant")
     pl.set_defaults(func=run_plant_cmd)
     md = h.add_parser("mdf", help="a frame log's decoded signals as an ASAM MDF 4 file (CANape, CANoe, asammdf)")
@@ -83,6 +80,7 @@ def add_parser(sub) -> None:
     _bus_options(ec, "auto (vcan0 if it is up)", logs=False)
     ec.add_argument("--controller", default="fw-sky-adapt", help="the firmware controller [fw-sky-adapt, the shipped chain]")
     ec.add_argument("--status-rate", type=real(0.1, 1000, unit="Hz"), default=10.0, help="STATUS frame rate [Hz] [10]")
+    _view_options(ec)
     ec.add_argument("--idle-timeout", type=real(0.01, 3600, unit="s"), default=3.0,
                     help="stop after this long without frames [s] [3]")
     ec.add_argument("--first-timeout", type=real(0.01, 86400, unit="s"), default=600.0,
@@ -106,6 +104,26 @@ def _bus_options(p, auto: str, logs: bool = True):
                        help="frame log (repeatable); the format from the extension: .blf .asc .log (candump) .csv "
                             ".trc .txt .db .mf4 [OUT/frames.blf]")
         g.add_argument("--no-log", action="store_true", help="write no frame log")
+
+
+def _view_options(p):
+    v = p.add_argument_group("live view (a local web page while the run goes: docs/hil.md)")
+    v.add_argument("--view", action="store_true", help="serve the run's live view on 127.0.0.1 (Bokeh)")
+    v.add_argument("--view-port", type=count(1024, 65535), default=5006, help="its port on 127.0.0.1 [5006]")
+    v.add_argument("--view-hold", type=real(0, 86400, unit="s"), default=0.0,
+                   help="keep serving it this long after the run [s] [0]")
+
+
+def _node_view(a, fs: float):
+    """The live view of a node on its own (a context yielding its feed), or one that yields None."""
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
+    from contextlib import nullcontext
+
+    from mrseat.hil.feed import live_view
+
+    if not a.view and a.view_hold:
+        raise InputError("--view-hold keeps the live view up: give --view too")
+    return live_view(fs, a.view_port, None, a.view_hold) if a.view else nullcontext()
 
 
 def _output_options(p, default: str):
@@ -329,11 +347,11 @@ def run_plant_cmd(a) -> int:
     if sc.seeds != 1:
         raise InputError("the HIL runs one seed at a time (--seeds 1); use --seed to choose it")
     iface, chan, kwargs = _bus(a, alone=True)
-    with Staged(a.out) as stage:
+    with _node_view(a, sc.fs) as feed, Staged(a.out) as stage:
         asked, logs = _logs(a, stage)
         with _bar(a, int(round(sc.run_duration * sc.fs)), "hil plant") as bar:
             res = run_plant(sc, iface, chan, a.bitrate, logs, a.reply_timeout, bus_kwargs=kwargs,
-                            progress=bar.update)
+                            progress=bar.update, feed=feed)
         np.savez(stage.root / "history.npz", **res.history)
         sc.frames, sc.delay = True, tx_delay(a.bitrate)
         partial = " (PARTIAL: interrupted)" if res.interrupted else ""
@@ -351,8 +369,9 @@ def run_ecu_cmd(a) -> int:
 
     sc = scenario_from_args(a)
     iface, chan, kwargs = _bus(a, alone=True)
-    st = run_ecu(sc, a.controller, iface, chan, a.bitrate, a.status_rate, a.idle_timeout, a.first_timeout,
-                 bus_kwargs=kwargs)
+    with _node_view(a, sc.fs) as feed:
+        st = run_ecu(sc, a.controller, iface, chan, a.bitrate, a.status_rate, a.idle_timeout, a.first_timeout,
+                     bus_kwargs=kwargs, feed=feed)
     print(f"mrseat hil ecu: {a.controller}, {st['periods']} periods answered, {st['frames_sent']} frames sent; "
           f"E2E: {st['e2e_ecu']}; wall {st['wall_s']:.2f} s")
     if st["interrupted"]:
