@@ -261,7 +261,9 @@ def timing(elf: Path) -> dict:
     model = CycleModel(emu.emu)
     uc = emu.emu.uc
     uc.hook_add(unicorn.UC_HOOK_CODE, model.on_code)
-    uc.hook_add(unicorn.UC_HOOK_MEM_READ, model.on_read)
+    # the read hook over flash only: unicorn 2.1.4 (not 2.1.0) mis-executes a Thumb beq.w under a read hook
+    # on every address; flash is the only region with wait states anyway
+    uc.hook_add(unicorn.UC_HOOK_MEM_READ, model.on_read, begin=pil.FLASH, end=pil.FLASH + pil.FLASH_SIZE - 1)
     emu.emu.on_access = model.on_periph
     per = []
     for frames_in in _vector_periods():

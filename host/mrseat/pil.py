@@ -44,6 +44,8 @@ RF0SA, TBSA, ELEMENT = 0x0B0, 0x278, 72
 TIM6_IRQ = 54
 IWDG_HZ = 8000.0  # LSI 32 kHz / 4 (board.h MRS_BOARD_IWDG_PR)
 WFI = b"\x30\xbf"  # Thumb WFI
+#: periods a bus-off recovery takes: 128 x 11 recessive bits at 1 Mbit/s = 1.4 ms, within 3 periods of 500 us
+RECOVERY_PERIODS = 3
 
 
 class PilError(InputError):
@@ -115,7 +117,7 @@ class Fdcan:
         self.cccr |= 1
         self.ir |= 1 << 19
 
-    def tick(self, periods_per_recovery: int) -> None:
+    def tick(self) -> None:
         """One period of emulated time: a recovery under way goes on, and ends after its length."""
         if self.bus_off and self.recovering:
             self.recovering -= 1
@@ -176,7 +178,7 @@ class Fdcan:
         if off == 0x044:
             return self.psr | ((1 << 7) if self.bus_off else 0)
         if off == 0x040:
-            return (248 << 0) if self.bus_off else 0
+            return 0xFF if self.bus_off else 0  # TEC: at its ceiling while bus-off
         if off == 0x050:
             return self.ir
         if off == 0x080:
@@ -197,7 +199,7 @@ class Fdcan:
         if off == 0x018:
             init = v & 1
             if not init and self.bus_off and not self.recovering:
-                self.recovering = 3  # the recovery starts when software clears INIT (ISO 11898-1)
+                self.recovering = RECOVERY_PERIODS  # it starts when software clears INIT (ISO 11898-1)
             self.cccr = (v & ~0x2) | ((v & 0x2) if init else 0)  # CCE only with INIT
         elif off == 0x01C:
             if not self.cccr & 2:
@@ -384,7 +386,7 @@ class Stm32g4:
     def _time_passes(self) -> bool:
         """One period of emulated time for the watchdog and the CAN controller; False if the watchdog reset
         the part (it has then run its reset to the idle loop)."""
-        self.can.tick(3)
+        self.can.tick()
         w = self.iwdg
         if w["running"]:
             w["counter"] -= self.period_us * 1e-6 * IWDG_HZ

@@ -21,7 +21,8 @@ def _need_clang():
 @pytest.mark.slow
 def test_fuzz_canio_and_controller_step(tmp_path):
     _need_clang()
-    srcs = [str(p) for p in sorted((REPO / "firmware" / "src").glob("*.c")) if p.name != "app.c"]  # app.c needs a HAL
+    # app.c and service.c call a port's HAL: not part of what is fuzzed
+    srcs = [str(p) for p in sorted((REPO / "firmware" / "src").glob("*.c")) if p.name not in ("app.c", "service.c")]
     srcs += [str(p) for p in sorted((REPO / "firmware" / "generated").glob("*.c"))]
     exe = tmp_path / "fuzz_canio"
     r = subprocess.run(["clang", "-O1", "-g", "-fsanitize=fuzzer,address,undefined", "-fno-sanitize-recover=all",
