@@ -50,6 +50,9 @@ def test_run_leaves_what_simulate_leaves_and_logs_by_extension(tmp_path):
     (["-i", "warp"], "unknown python-can interface 'warp'"),
     (["--controller", "skyhook"], "the HIL ECU runs a firmware controller"),
     (["-b", "500000"], "of a 500 kbit/s bus"),
+    (["--image", "x.elf"], "--image is the emulated ECU's"),
+    (["--ecu", "stm32g4-emu", "--realtime"], "runs in lock-step"),
+    (["--ecu", "stm32g4-emu", "--image", "/nonexistent.elf"], "no image at /nonexistent.elf"),
 ])
 def test_a_rejected_run_leaves_the_previous_results_whole(tmp_path, args, text):
     out = tmp_path / "prev"
