@@ -6,7 +6,8 @@
  * configuration, then starts the control tick and the watchdog (mrs_hal_start_tick) and sleeps. Each TIM6
  * interrupt is one period, mrs_ecu_service() (service.h). A configuration the ECU refuses leaves the coil at
  * 0 A and the tick stopped: the watchdog is never started, the driver's command timeout keeps 0 A.
- * An independent-watchdog reset is reported in STATUS as a supervisor restart (state INIT again).
+ * Whether the last reset was the independent watchdog's is kept in mrs_board_watchdog_reset (for a
+ * debugger and the emulator); STATUS has no field for it: after any reset the supervisor starts from INIT.
  */
 #include <stddef.h>
 #include <stdint.h>
