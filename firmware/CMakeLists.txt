@@ -39,7 +39,8 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_library(mrs_port_host STATIC ${CMAKE_CURRENT_SOURCE_DIR}/port/host/batch.c
               ${CMAKE_CURRENT_SOURCE_DIR}/port/host/hal_host.c ${CMAKE_CURRENT_SOURCE_DIR}/port/host/twin.c)
   add_library(mrs::port_host ALIAS mrs_port_host)
-  target_include_directories(mrs_port_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/port/host)
+  target_include_directories(mrs_port_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/port/host
+                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/port/common)
   target_link_libraries(mrs_port_host PUBLIC mrs::firmware)
   target_compile_options(mrs_port_host PRIVATE ${MRS_FIRMWARE_C_FLAGS})
   set_target_properties(mrs_port_host PROPERTIES POSITION_INDEPENDENT_CODE ON)

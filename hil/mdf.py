@@ -43,7 +43,7 @@ def convert(log: str | Path, out: str | Path) -> dict:
     counts = {"other": 0, "refused": 0}
     try:
         reader = can.LogReader(str(log))
-    except (ValueError, NotImplementedError, OSError) as exc:
+    except (ValueError, OSError) as exc:  # an extension python-can reads no log from, or an unreadable file
         raise InputError(f"cannot read {log}: {exc}") from None
     try:
         for m in reader:

@@ -38,9 +38,9 @@ import sys
 import tempfile
 from pathlib import Path
 
-from mrseat import frames, pil
+from mrseat import pil
 from mrseat.errors import MrseatError
-from mrseat.tools import target_cost
+from mrseat.tools import target_cost, vectors
 
 REPO = Path(__file__).resolve().parents[1]
 CPU_HZ = 170e6
@@ -266,8 +266,8 @@ def timing(elf: Path) -> dict:
     uc.hook_add(unicorn.UC_HOOK_MEM_READ, model.on_read, begin=pil.FLASH, end=pil.FLASH + pil.FLASH_SIZE - 1)
     emu.emu.on_access = model.on_periph
     per = []
-    for frames_in in _vector_periods():
-        for cid, data, ext, rtr in frames_in:
+    for row in vectors.read_ecu():
+        for cid, data, ext, rtr in row["frames"]:
             emu.rx(cid, data, ext, rtr)
         model.cycles, model.prev = 0, None
         cur, _ = emu.period()
@@ -276,22 +276,6 @@ def timing(elf: Path) -> dict:
         per.append(model.cycles + ENTRY + EXIT)
     return {"periods": len(per), "worst": max(per), "median": statistics.median(per),
             "worst_us": max(per) / CPU_HZ * 1e6, "load": max(per) / CPU_HZ / (PERIOD_US * 1e-6)}
-
-
-def _vector_periods():
-    """The frames of each period of ``ecu_frames.csv``, FORCE first (it came after the last CURRENT)."""
-    ids = {"force": frames.message("FORCE").frame_id, "sensor": frames.message("SENSOR").frame_id}
-    lines = (REPO / "tests" / "vectors" / "ecu_frames.csv").read_text().splitlines()
-    rows = [ln.split(",") for ln in lines if not ln.startswith("#")][1:]
-    for s, f, *_ in rows:
-        out = []
-        for key, cell in (("force", f), ("sensor", s)):
-            for item in ([] if cell == "-" else cell.split("|")):
-                pre = ""
-                while item and item[0] in "xru":
-                    pre, item = pre + item[0], item[1:]
-                out.append((0x555 if "u" in pre else ids[key], bytes.fromhex(item), "x" in pre, "r" in pre))
-        yield out
 
 
 def render(mem: dict, st: dict, tm: dict, mods: dict | None) -> str:

@@ -527,7 +527,7 @@ def render_ecu(law: str | None = None) -> str:
 
     def feed(name, items):
         for prefix, data in items:
-            fid = 0x555 if "u" in prefix else ids[name]
+            fid = UNKNOWN_ID if "u" in prefix else ids[name]
             ecu.rx(fid, data, extended="x" in prefix, remote="r" in prefix)
         return "|".join(prefix + data.hex() for prefix, data in items) if items else "-"
 
@@ -550,6 +550,31 @@ def render_ecu(law: str | None = None) -> str:
                     f"status every {ECU_STATUS_EVERY} periods, FORCE after every {every}th period's CURRENT")
             + _config_lines({"can": ecfg["can"], "status_every": ecfg["status_every"]}) + _config_lines(cfg)
             + "\n".join(rows) + "\n")
+
+
+#: the identifier an ECU vector cell's 'u' prefix stands for (a frame of no message the ECU knows)
+UNKNOWN_ID = 0x555
+
+
+def read_ecu(path: Path | None = None) -> list[dict]:
+    """The rows of an ECU vector file (:func:`render_ecu`'s format; ``ecu_frames.csv`` by default): per period
+    ``frames`` as (identifier, bytes, extended, remote) in the order they reach the ECU (FORCE, then SENSOR),
+    the ``current`` and ``status`` frames (None when no STATUS was due), ``state`` and ``faults``."""
+    path = path or default_dir() / "ecu_frames.csv"
+    ids = {n: frames.message(n).frame_id for n in ("SENSOR", "FORCE")}
+    lines = [ln for ln in path.read_text().splitlines() if not ln.startswith("#")][1:]
+    out = []
+    for ln in lines:
+        sensor, force, current, status, state, faults = ln.split(",")
+        fr = []
+        for name, cell in (("FORCE", force), ("SENSOR", sensor)):
+            for item in ([] if cell == "-" else cell.split("|")):
+                pre = item[:len(item) - len(item.lstrip("xru"))]
+                fr.append((UNKNOWN_ID if "u" in pre else ids[name], bytes.fromhex(item[len(pre):]), "x" in pre,
+                           "r" in pre))
+        out.append({"frames": fr, "current": bytes.fromhex(current), "status": None if status == "-" else
+                    bytes.fromhex(status), "state": int(state), "faults": int(faults)})
+    return out
 
 
 def hash_name(name: str) -> int:

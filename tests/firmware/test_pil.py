@@ -20,17 +20,6 @@ def image(tmp_path_factory):
     return pil.build_image(tmp_path_factory.mktemp("stm32g474"), REPO)
 
 
-def _cells(cell: str):
-    """The frames of an ecu_frames.csv cell (tools/vectors.py render_ecu): (prefixes, bytes) each."""
-    out = []
-    for item in ([] if cell == "-" else cell.split("|")):
-        pre = ""
-        while item and item[0] in "xru":
-            pre, item = pre + item[0], item[1:]
-        out.append((pre, bytes.fromhex(item)))
-    return out
-
-
 def _host_ecu():
     from mrseat.firmware import ffi, lib
 
@@ -56,25 +45,21 @@ def test_pil_equals_host_ecu_on_the_vectors(image):
     emulated part, against the host build's ECU fed the frames the part's filter lets through: every
     CURRENT and STATUS frame, state and faults equal bit for bit; the filter rejects the extended, remote and
     unknown frames (the short ones pass, as on the part, and the ECU refuses them)."""
-    from mrseat import frames
     from mrseat.firmware import ffi, lib
     from mrseat.pil import EmulatedEcu
+    from mrseat.tools import vectors
 
-    rows = [ln.split(",") for ln in (VEC / "ecu_frames.csv").read_text().splitlines() if not ln.startswith("#")][1:]
     emu = EmulatedEcu(image)
     e = _host_ecu()
     tx, fr = ffi.new("mrs_ecu_tx_t *"), ffi.new("mrs_can_frame_t *")
-    ids = (frames.message("FORCE").frame_id, frames.message("SENSOR").frame_id)
     statuses = 0
-    for k, (s, f, _cur, _st, _state, _faults) in enumerate(rows):
-        for fid, col in zip(ids, (f, s)):  # the FORCE frame came after the previous period's CURRENT
-            for pre, data in _cells(col):
-                cid = 0x555 if "u" in pre else fid
-                emu.rx(cid, data, "x" in pre, "r" in pre)
-                if not pre:
-                    fr.id, fr.dlc = cid, len(data)
-                    ffi.memmove(fr.data, data.ljust(8, b"\0"), 8)
-                    lib.mrs_ecu_rx(e, fr)
+    for k, row in enumerate(vectors.read_ecu(VEC / "ecu_frames.csv")):
+        for fid, data, ext, rtr in row["frames"]:  # the FORCE frame came after the previous period's CURRENT
+            emu.rx(fid, data, ext, rtr)
+            if not (ext or rtr or fid == vectors.UNKNOWN_ID):  # what the part's filter lets through
+                fr.id, fr.dlc = fid, len(data)
+                ffi.memmove(fr.data, data.ljust(8, b"\0"), 8)
+                lib.mrs_ecu_rx(e, fr)
         assert lib.mrs_ecu_period(e, tx) == lib.MRS_OK
         cur, due = emu.period()
         assert cur == bytes(tx.current), k

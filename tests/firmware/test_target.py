@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from conftest import need
-from mrseat.tools import misra_check, qemu_run, target_cost
+from mrseat.tools import misra_check, qemu_run, target_cost, vectors
 
 REPO = Path(__file__).resolve().parents[2]
 VEC = REPO / "tests" / "vectors"
@@ -19,51 +19,33 @@ def _need(*tools):
     need(*tools)
 
 
-def ecu_cell_frames(cell: str):
-    """The frames of an ecu_frames.csv cell: (prefixes, bytes) each (tools/vectors.py render_ecu)."""
-    if cell == "-":
-        return []
-    out = []
-    for item in cell.split("|"):
-        pre = ""
-        while item and item[0] in "xru":
-            pre, item = pre + item[0], item[1:]
-        out.append((pre, bytes.fromhex(item)))
-    return out
-
-
 def test_ecu_vectors_through_cffi():
     """The complete period in C (mrs_ecu_period, the image's ECU configuration) on the host equals the
     recorded sequence, frames of the wrong form included."""
-    from mrseat import frames
     from mrseat.firmware import ffi, lib
 
-    lines = (VEC / "ecu_frames.csv").read_text().splitlines()
-    assert lines[0].startswith("# Generated")
-    rows = [ln.split(",") for ln in lines if not ln.startswith("#")][1:]
+    assert (VEC / "ecu_frames.csv").read_text().startswith("# Generated")
+    rows = vectors.read_ecu(VEC / "ecu_frames.csv")
     e = ffi.new("mrs_ecu_t *")
     assert lib.mrs_ecu_init(e, ffi.addressof(lib.mrs_ecu_config_default)) == lib.MRS_OK
     tx = ffi.new("mrs_ecu_tx_t *")
     fr = ffi.new("mrs_can_frame_t *")
-    ids = (frames.message("FORCE").frame_id, frames.message("SENSOR").frame_id)
     states, outcomes = [], set()
-    for k, (s, f, cur, st, state, faults) in enumerate(rows):
-        for fid, col in zip(ids, (f, s)):  # the FORCE frame came after the previous period's CURRENT
-            for pre, data in ecu_cell_frames(col):
-                fr.id = (0x555 if "u" in pre else fid) | (lib.MRS_CAN_EFF_FLAG if "x" in pre else 0) | \
-                    (lib.MRS_CAN_RTR_FLAG if "r" in pre else 0)
-                fr.dlc = len(data)
-                ffi.memmove(fr.data, data.ljust(8, b"\0"), 8)
-                outcomes.add(lib.mrs_ecu_rx(e, fr))
+    for k, row in enumerate(rows):
+        for fid, data, ext, rtr in row["frames"]:  # the FORCE frame came after the previous period's CURRENT
+            fr.id = fid | (lib.MRS_CAN_EFF_FLAG if ext else 0) | (lib.MRS_CAN_RTR_FLAG if rtr else 0)
+            fr.dlc = len(data)
+            ffi.memmove(fr.data, data.ljust(8, b"\0"), 8)
+            outcomes.add(lib.mrs_ecu_rx(e, fr))
         assert lib.mrs_ecu_period(e, tx) == lib.MRS_OK
-        assert bytes(tx.current) == bytes.fromhex(cur), k
-        assert bool(tx.status_due) == (st != "-")
-        if st != "-":
+        assert bytes(tx.current) == row["current"], k
+        assert bool(tx.status_due) == (row["status"] is not None)
+        if row["status"] is not None:
             status = ffi.new("uint8_t[8]")
             assert lib.mrs_ecu_status(e, status) == lib.MRS_OK
-            assert bytes(status) == bytes.fromhex(st), k
-        assert (e.out.state, e.out.faults) == (int(state), int(faults)), k
-        states.append(int(state))
+            assert bytes(status) == row["status"], k
+        assert (e.out.state, e.out.faults) == (row["state"], row["faults"]), k
+        states.append(row["state"])
     assert len(rows) == 1200 and 1 in states and 2 in states  # runs, goes to fail-safe and recovers
     assert {lib.MRS_RX_WRONG_DLC, lib.MRS_RX_EXTENDED, lib.MRS_RX_REMOTE, lib.MRS_RX_UNKNOWN_ID,
             lib.MRS_E2E_INITIAL, lib.MRS_E2E_WRONG_SEQUENCE} <= outcomes

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "mrs/assert.h"
+#include "mrs_can_fifo.h"
 
 static mrs_sensors_t g_sensors;
 static bool g_sensors_new;
@@ -16,41 +17,12 @@ static mrs_monitor_t g_monitor;
 static bool g_monitor_new;
 static int32_t g_current;
 static uint32_t g_writes;
-#define HOST_CAN_DEPTH 8u /* frames each mailbox FIFO holds: the C tests deliver up to 8 a period */
-
-typedef struct {
-    mrs_can_frame_t f[HOST_CAN_DEPTH];
-    uint32_t head; /* next to take */
-    uint32_t n;    /* frames held */
-} host_fifo_t;
-
-static host_fifo_t g_rx;
-static host_fifo_t g_tx;
+static mrs_can_fifo_t g_rx;
+static mrs_can_fifo_t g_tx;
 static uint32_t g_cycles;
 static uint32_t g_kicks;
 static uint32_t g_irq_masked;
 static mrs_bus_state_t g_bus;
-
-static bool fifo_put(host_fifo_t *q, const mrs_can_frame_t *f)
-{
-    if (q->n >= HOST_CAN_DEPTH) {
-        return false;
-    }
-    q->f[(q->head + q->n) % HOST_CAN_DEPTH] = *f;
-    q->n++;
-    return true;
-}
-
-static bool fifo_get(host_fifo_t *q, mrs_can_frame_t *f)
-{
-    if (q->n == 0u) {
-        return false;
-    }
-    *f = q->f[q->head];
-    q->head = (q->head + 1u) % HOST_CAN_DEPTH;
-    q->n--;
-    return true;
-}
 
 void mrs_host_assert_abort(const char *file, uint32_t line)
 {
@@ -108,12 +80,12 @@ void mrs_hal_start_tick(uint32_t period_us)
 
 bool mrs_hal_can_receive(mrs_can_frame_t *f)
 {
-    return fifo_get(&g_rx, f);
+    return mrs_can_fifo_get(&g_rx, f);
 }
 
 bool mrs_hal_can_transmit(const mrs_can_frame_t *f)
 {
-    return fifo_put(&g_tx, f);
+    return mrs_can_fifo_put(&g_tx, f);
 }
 
 uint32_t mrs_hal_irq_save(void)
@@ -167,12 +139,12 @@ uint32_t mrs_host_current_writes(void)
 
 bool mrs_host_put_can(const mrs_can_frame_t *f)
 {
-    return fifo_put(&g_rx, f);
+    return mrs_can_fifo_put(&g_rx, f);
 }
 
 bool mrs_host_take_can(mrs_can_frame_t *f)
 {
-    return fifo_get(&g_tx, f);
+    return mrs_can_fifo_get(&g_tx, f);
 }
 
 uint32_t mrs_host_watchdog_kicks(void)

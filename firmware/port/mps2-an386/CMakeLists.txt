@@ -41,6 +41,7 @@ function(mrs_board_link target)
 endfunction()
 
 add_executable(mrseat_mps2 main.c hal_mps2.c)
+target_include_directories(mrseat_mps2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 target_compile_options(mrseat_mps2 PRIVATE ${MRS_FIRMWARE_C_FLAGS})
 target_compile_definitions(mrseat_mps2 PRIVATE MRS_BOARD_CPU_HZ=${_hz})
 mrs_board_link(mrseat_mps2)

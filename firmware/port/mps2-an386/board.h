@@ -3,7 +3,7 @@
  * @brief What the QEMU board port adds to hal.h: its clock, and the CAN mailboxes a test fills and drains.
  *
  * Neither emulated board (mps2-an386, microbit) has a CAN controller, so the
- * port's "CAN controller" is a pair of software FIFOs: mrs_board_can_inject()
+ * port's "CAN controller" is a pair of software FIFOs (port/common/mrs_can_fifo.h): mrs_board_can_inject()
  * puts a frame where mrs_hal_can_receive() finds it, and frames given to
  * mrs_hal_can_transmit() wait in mrs_board_can_take(). A real port (see
  * firmware/port/template/) replaces both with the MCU's CAN peripheral.
@@ -19,8 +19,6 @@
 #ifndef MRS_BOARD_CPU_HZ
 #define MRS_BOARD_CPU_HZ 25000000u /**< processor clock, Hz: 25 MHz on mps2-an386 (CMake sets 16 MHz for microbit) */
 #endif
-
-#define MRS_BOARD_CAN_DEPTH 8u /**< frames each software FIFO holds */
 
 /** Put a frame into the receive FIFO; false if it is full (the frame is lost, as on a real controller). */
 bool mrs_board_can_inject(const mrs_can_frame_t *f);

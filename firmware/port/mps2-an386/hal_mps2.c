@@ -13,6 +13,8 @@
 #include "board.h"
 #include "mrs/assert.h"
 #include "mrs/hal.h"
+#include "mrs_can_fifo.h"
+#include "mrs_cortexm.h"
 #include "semihost.h"
 
 /* SysTick (ARMv6-M and ARMv7-M System Control Space) */
@@ -24,39 +26,12 @@
 #define SYST_CSR_CLKSOURCE 0x4u
 #define SYST_RVR_MAX 0x00FFFFFFu
 
-typedef struct {
-    mrs_can_frame_t f[MRS_BOARD_CAN_DEPTH];
-    uint32_t head; /* next to take */
-    uint32_t n;    /* frames held */
-} fifo_t;
-
-static fifo_t g_board_rx;
-static fifo_t g_board_tx;
+static mrs_can_fifo_t g_board_rx;
+static mrs_can_fifo_t g_board_tx;
 static volatile int32_t g_current_ref; /* the driver's reference register, Q15.16 A */
 static volatile uint32_t g_ticks;      /* SysTick periods since mrs_hal_start_tick */
 static uint32_t g_reload;              /* SysTick reload + 1, processor cycles per period */
 static uint32_t g_kicks;               /* mrs_hal_watchdog_kick calls */
-
-static bool fifo_put(fifo_t *q, const mrs_can_frame_t *f)
-{
-    if (q->n >= MRS_BOARD_CAN_DEPTH) {
-        return false;
-    }
-    q->f[(q->head + q->n) % MRS_BOARD_CAN_DEPTH] = *f;
-    q->n++;
-    return true;
-}
-
-static bool fifo_get(fifo_t *q, mrs_can_frame_t *f)
-{
-    if (q->n == 0u) {
-        return false;
-    }
-    *f = q->f[q->head];
-    q->head = (q->head + 1u) % MRS_BOARD_CAN_DEPTH;
-    q->n--;
-    return true;
-}
 
 /* A failed assertion (assert.h) on the board: the coil at 0 A, the location on the console, and the
  * emulation ends with a failure status (a real board would reset through its watchdog). */
@@ -114,12 +89,12 @@ void mrs_hal_start_tick(uint32_t period_us)
 
 bool mrs_hal_can_receive(mrs_can_frame_t *f)
 {
-    return fifo_get(&g_board_rx, f);
+    return mrs_can_fifo_get(&g_board_rx, f);
 }
 
 bool mrs_hal_can_transmit(const mrs_can_frame_t *f)
 {
-    return fifo_put(&g_board_tx, f);
+    return mrs_can_fifo_put(&g_board_tx, f);
 }
 
 uint32_t mrs_hal_cycles(void)
@@ -130,14 +105,12 @@ uint32_t mrs_hal_cycles(void)
 
 uint32_t mrs_hal_irq_save(void)
 {
-    uint32_t primask;
-    __asm__ volatile("mrs %0, primask\n\tcpsid i" : "=r"(primask)::"memory");
-    return primask;
+    return mrs_cortexm_irq_save();
 }
 
 void mrs_hal_irq_restore(uint32_t saved)
 {
-    __asm__ volatile("msr primask, %0" ::"r"(saved) : "memory");
+    mrs_cortexm_irq_restore(saved);
 }
 
 void mrs_hal_watchdog_kick(void)
@@ -157,12 +130,12 @@ uint32_t mrs_board_watchdog_kicks(void)
 
 bool mrs_board_can_inject(const mrs_can_frame_t *f)
 {
-    return fifo_put(&g_board_rx, f);
+    return mrs_can_fifo_put(&g_board_rx, f);
 }
 
 bool mrs_board_can_take(mrs_can_frame_t *f)
 {
-    return fifo_get(&g_board_tx, f);
+    return mrs_can_fifo_get(&g_board_tx, f);
 }
 
 int32_t mrs_board_current(void)

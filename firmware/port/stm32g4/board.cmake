@@ -8,7 +8,7 @@ set(_dir ${CMAKE_CURRENT_LIST_DIR})
 set(_ld ${_dir}/stm32g474.ld)
 target_compile_options(mrs_firmware PRIVATE -fstack-usage -fcallgraph-info=su)
 add_executable(mrseat_stm32g474 ${_dir}/main.c ${_dir}/hal_stm32g4.c ${_dir}/startup.c)
-target_include_directories(mrseat_stm32g474 PRIVATE ${_dir})
+target_include_directories(mrseat_stm32g474 PRIVATE ${_dir} ${_dir}/../common)
 target_compile_options(mrseat_stm32g474 PRIVATE ${MRS_FIRMWARE_C_FLAGS} -fstack-usage -fcallgraph-info=su)
 target_link_libraries(mrseat_stm32g474 PRIVATE mrs::firmware)
 target_link_options(mrseat_stm32g474 PRIVATE -nostartfiles -T${_ld} --specs=nano.specs --specs=nosys.specs

@@ -17,6 +17,7 @@
 #include "board.h"
 #include "mrs/assert.h"
 #include "mrs/hal.h"
+#include "mrs_cortexm.h"
 #include "mrs_frames.h"
 #include "regs.h"
 
@@ -211,14 +212,12 @@ uint32_t mrs_hal_cycles(void)
 
 uint32_t mrs_hal_irq_save(void)
 {
-    uint32_t primask;
-    __asm__ volatile("mrs %0, primask\n\tcpsid i" : "=r"(primask)::"memory");
-    return primask;
+    return mrs_cortexm_irq_save();
 }
 
 void mrs_hal_irq_restore(uint32_t saved)
 {
-    __asm__ volatile("msr primask, %0" ::"r"(saved) : "memory");
+    mrs_cortexm_irq_restore(saved);
 }
 
 void mrs_hal_watchdog_kick(void)
