@@ -32,7 +32,8 @@ static int32_t sky_weight_scale(const mrs_sky_coeffs_t *c, uint32_t weight_kg)
 
 bool mrs_sky_coeffs_ok(const mrs_sky_coeffs_t *c)
 {
-    bool ok = (c->n_edges < MRS_SKY_BANDS) && (c->sev_a >= 0) && (c->x_end >= 0) && (c->f_max > 0) &&
+    bool ok = (c->n_edges < MRS_SKY_BANDS) && (c->sev_a >= 0) && (c->x_stop >= 0) && (c->na2_end <= 0) &&
+              (c->na2_end > -MRS_SKY_MANT_LIMIT) && (c->f_max > 0) &&
               (c->w_default <= 255u);
     for (uint32_t k = 0u; ok && (k <= c->n_edges); k++) {
         const mrs_sky_gains_t *g = &c->band[k];
@@ -64,7 +65,8 @@ MRS_ALWAYS_INLINE int32_t mrs_sky_update(mrs_sky_t *s, const mrs_sky_coeffs_t *c
     const mrs_sky_gains_t *g = &c->band[0];
     if (c->n_edges != 0u) {
         /* x^2: Q14.48 -> m^2 2^38, rounded and saturated (beyond 62.5 mm the severity is the top band's) */
-        const int32_t x2 = mrs_sat_s32((((int64_t)x * x) + ((int64_t)1 << 9)) >> 10);
+        const int64_t x2w = (((int64_t)x * x) + ((int64_t)1 << 9)) >> 10; /* >= 0: saturated at the top only */
+        const int32_t x2 = (x2w > (int64_t)INT32_MAX) ? INT32_MAX : (int32_t)x2w;
         /* x2 and sev are in [0, INT32_MAX]: their difference cannot wrap, and sev moves towards x2 by a
          * fraction sev_a < 1 of it (rounded), so the sum stays between the two: no saturation needed */
         const int32_t sev =
@@ -83,21 +85,18 @@ MRS_ALWAYS_INLINE int32_t mrs_sky_update(mrs_sky_t *s, const mrs_sky_coeffs_t *c
     /* 28-bit mantissas (mrs_sky_coeffs_ok): |sum| < 3 2^59, no wrap */
     const int64_t pf = ((int64_t)x * g->f_x) + ((int64_t)v * g->f_v) + ((int64_t)v0 * g->f_v0);
     int32_t f = mrs_neg_sat_s32(mrs_round_sat_s32_lt32(pf, g->f_sh));
-    if (c->x_end > 0) {
-        const int32_t ax = sky_mag_s32(x);
-        if (MRS_UNLIKELY(ax > c->x_end)) {
-            const int32_t fe = mrs_add_sat_s32(mrs_mul_coef(ax - c->x_end, c->k_end), mrs_mul_coef(sky_mag_s32(v), c->c_end));
+    /* the end zone (g_end 0: none, at the same cost) while the seat moves toward the nearer stop: v_o = v sgn(x)
+     * > 0 (x = 0 counts as below mid-ride), and v_o^2 = v^2 */
+    if ((x > 0) ? (v > 0) : (v < 0)) {
+        /* d = x_stop - |x| is in (-2^31, 2^31) (both terms in [0, 2^31)); v^2 <= 2^62 and |d na2_end| < 2^59
+         * (|na2_end| < 2^28, mrs_sky_coeffs_ok): the Q.40 sum cannot wrap */
+        const int64_t ex = ((int64_t)v * v) + ((int64_t)(c->x_stop - sky_mag_s32(x)) * c->na2_end);
+        if (MRS_UNLIKELY(ex >= 0)) { /* ex = 0 adds 0: the sign of ex's high word decides */
+            const int32_t fe = mrs_mul_coef(mrs_round_sat_s32_lt32(ex, 20u), c->g_end);
             f = (x > 0) ? mrs_add_sat_s32(f, fe) : mrs_sub_sat_s32(f, fe);
         }
     }
-    /* the mass scale, rounded, then the demand limit: clamping the 64-bit value to +-f_max (<= INT32_MAX) is
-     * saturating to int32 and clamping, in one step */
-    const int64_t fw = (((int64_t)f * s->scale) + ((int64_t)1 << 28)) >> 29;
-    if (fw > (int64_t)c->f_max) {
-        return c->f_max;
-    }
-    if (fw < -(int64_t)c->f_max) {
-        return -c->f_max;
-    }
-    return (int32_t)fw;
+    /* the mass scale, rounded and saturated, then the demand limit (f_max <= INT32_MAX: saturating first changes
+     * nothing; |f scale| < 2^62) */
+    return mrs_clamp_s32(mrs_round_sat_s32_lt32((int64_t)f * s->scale, 29u), -c->f_max, c->f_max);
 }

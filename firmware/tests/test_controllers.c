@@ -281,7 +281,7 @@ static int fill_config(mrs_controller_cfg_t *c)
         e |= int_get(n, &c->sky.sev_edge[k]);
     }
     e |= int_getu("sky.n_edges", &c->sky.n_edges) | int_get("sky.sev_a", &c->sky.sev_a);
-    e |= int_get("sky.x_end", &c->sky.x_end) | coef_get("sky.k_end", &c->sky.k_end) | coef_get("sky.c_end", &c->sky.c_end);
+    e |= int_get("sky.x_stop", &c->sky.x_stop) | int_get("sky.na2_end", &c->sky.na2_end) | coef_get("sky.g_end", &c->sky.g_end);
     e |= int_get("sky.w0", &c->sky.w0) | int_get("sky.w1", &c->sky.w1) | int_getu("sky.w_default", &c->sky.w_default);
     e |= int_get("sky.f_max", &c->sky.f_max);
     e |= coef_get("driver.e", &c->driver.e) | coef_get("driver.one_e", &c->driver.one_e);

@@ -124,8 +124,8 @@ int32_t mrs_comfort_update(mrs_comfort_t *s, const mrs_comfort_coeffs_t *c, int3
 #define MRS_SKY_BANDS ...
 typedef struct { int32_t f_x; int32_t f_v; int32_t f_v0; uint32_t f_sh; } mrs_sky_gains_t;
 typedef struct {
-    mrs_sky_gains_t band[4]; uint32_t n_edges; int32_t sev_a; int32_t sev_edge[3]; int32_t x_end; mrs_coef_t k_end;
-    mrs_coef_t c_end; int32_t w0; int32_t w1; uint32_t w_default; int32_t f_max;
+    mrs_sky_gains_t band[4]; uint32_t n_edges; int32_t sev_a; int32_t sev_edge[3]; int32_t x_stop; int32_t na2_end;
+    mrs_coef_t g_end; int32_t w0; int32_t w1; uint32_t w_default; int32_t f_max;
 } mrs_sky_coeffs_t;
 typedef struct { int32_t sev; int32_t scale; } mrs_sky_t;
 bool mrs_sky_coeffs_ok(const mrs_sky_coeffs_t *c);

@@ -315,15 +315,19 @@ def comfort_coeffs(gains: dict | None, seat, T: float, f_max: float = 5000.0) ->
 SKY_BANDS = 4  # sky.h MRS_SKY_BANDS
 #: the deflection mean square's scale in sky.c: m^2 2^38
 SKY_SEV_SCALE = 2.0**38
+#: the end zone's scales in sky.c: -2 a_end Q.16 m/s^2 (|.| below 2^28: SKY_A2_LIMIT m/s^2), its excess squared
+#: velocity rounded to Q.20 m^2/s^2
+SKY_A2_FRAC, SKY_EX_FRAC = 16, 20
+SKY_A2_LIMIT = 2.0 ** (28 - SKY_A2_FRAC)
 
 
-def sky_coeffs(gain_sets: list | None = None, *, T: float, sev_edges=(), t_sev: float = 2.0, x_end: float = 0.0,
-               k_end: float = 0.0, c_end: float = 0.0, mass_scale=(1.0, 0.0), weight: float = 0.0,
+def sky_coeffs(gain_sets: list | None = None, *, T: float, sev_edges=(), t_sev: float = 2.0, x_stop: float = 0.0,
+               a_end: float = 0.0, g_end: float = 0.0, mass_scale=(1.0, 0.0), weight: float = 0.0,
                f_max: float = 5000.0) -> dict:
     """Coefficients of ``mrs_sky_coeffs_t`` (firmware/include/mrs/sky.h): one gain set per severity band
     (``g_x``, ``g_v``, ``g_v0`` [N/m, N s/m, N s/m], :mod:`mrseat.controllers.comfort`; None: all zero), the
-    bands' edges [m of deflection rms] and the running rms's time constant [s], the end zone (``x_end`` [m],
-    ``k_end`` [N/m], ``c_end`` [N s/m]), the mass scale ``(w0, w1)``: the suspended mass over the gains'
+    bands' edges [m of deflection rms] and the running rms's time constant [s], the end zone (``x_stop`` [m],
+    ``a_end`` [m/s^2], ``g_end`` [kg/m]: :class:`mrseat.controllers.comfort.Adaptation`), the mass scale ``(w0, w1)``: the suspended mass over the gains'
     reference mass as w0 + w1 W for a weight setting W [kg] (``(1, 0)``: none), the default ``weight`` [kg]
     until one arrives over CAN, at the control period T [s]."""
     sets = list(gain_sets or [{"g_x": 0.0, "g_v": 0.0, "g_v0": 0.0}])
@@ -347,10 +351,12 @@ def sky_coeffs(gain_sets: list | None = None, *, T: float, sev_edges=(), t_sev: 
     w0, w1 = mass_scale
     if not (0 <= weight <= 255):
         raise CoefficientError(f"the default weight setting must be 0..255 kg, got {weight:g}")
+    if not 0 <= a_end < SKY_A2_LIMIT / 2.0:
+        raise CoefficientError(f"the end zone's deceleration must be in [0, {SKY_A2_LIMIT / 2:g}) m/s^2, got {a_end:g}")
     return {"band": bands, "n_edges": len(edges), "sev_a": q(sev_a, 31),
             "sev_edge": [q(e * e * SKY_SEV_SCALE, 0) for e in edges] + [0] * (SKY_BANDS - 1 - len(edges)),
-            "x_end": q(x_end, POS_FRAC), "k_end": coef(k_end * 2.0 ** (FORCE_FRAC - POS_FRAC), "k_end"),
-            "c_end": coef(c_end * 2.0 ** (FORCE_FRAC - VEL_FRAC), "c_end"),
+            "x_stop": q(x_stop, POS_FRAC), "na2_end": -q(2.0 * a_end, SKY_A2_FRAC),
+            "g_end": coef(g_end * 2.0 ** (FORCE_FRAC - SKY_EX_FRAC) if x_stop > 0 else 0.0, "g_end"),
             "w0": q(w0, 29), "w1": q(w1, 29), "w_default": int(round(weight)), "f_max": q(f_max, FORCE_FRAC)}
 
 

@@ -295,11 +295,10 @@ class FxSky:
             g = c["band"][band]
         pf = x * g["f_x"] + v * g["f_v"] + v0 * g["f_v0"]
         f = fx.neg_sat_s32(fx.sat_s32(fx.rshift_round_s64(pf, g["f_sh"])))
-        if c["x_end"] > 0:
-            ax = min(abs(x), fx.INT32_MAX)
-            if ax > c["x_end"]:
-                fe = fx.add_sat_s32(mul_coef(ax - c["x_end"], c["k_end"]), mul_coef(min(abs(v), fx.INT32_MAX),
-                                                                                    c["c_end"]))
+        if (v > 0) if x > 0 else (v < 0):  # the end zone, toward the nearer stop (g_end 0: none)
+            ex = v * v + (c["x_stop"] - min(abs(x), fx.INT32_MAX)) * c["na2_end"]  # Q.40 m^2/s^2
+            if ex > 0:
+                fe = mul_coef(fx.sat_s32(fx.rshift_round_s64(ex, 20)), c["g_end"])
                 f = fx.add_sat_s32(f, fe) if x > 0 else fx.sub_sat_s32(f, fe)
         f = fx.mul_shift_s32(f, self.scale, 29)
         return fx.clamp_s32(f, -c["f_max"], c["f_max"])

@@ -59,7 +59,10 @@ OBJECTIVES = ("aw", "vdv", "aw-worst", "comfort", "comfort-worst")
 SURFACE_WEIGHT = 0.8
 #: what the law is read against: the same seat at 0 A; the best linear passive seat of the same stroke; or
 #: "goals": both seats a user would pick instead, at once -- the ratio of a case is the largest of the law's a_w
-#: over GOAL_RATIO x passive-ref's, over passive-best's (the same seat at its best constant current), and (comfort)
+#: over GOAL_RATIO x passive-ref's, over passive-best's (the same seat at its best constant current; on the tune's
+#: seeds the better of it and the seat at 0 A when that meets passive-ref's end-stop hits within one hit over the
+#: tuning runs: passive-best is chosen on seeds of its own, and one hit there on a floor the seat at 0 A rides best
+#: made it a constant current twice as bad, a target the law met while losing to 0 A on the seeds a report shows), and (comfort)
 #: its seat surface's a_w and VDV over passive-ref's: at most 1 where the case meets every goal of docs/seat.md
 REFERENCES = ("passive", "passive-ref", "goals")
 #: the goal against passive-ref on every floor (operator a_w): 0.8 of it
@@ -76,13 +79,13 @@ SPACES: dict[str, dict[str, tuple[float, float, bool, str]]] = {
     # the adaptive skyhook on the seat as built: three bands of the floor's severity (the deflection's running
     # rms), an end zone, gains for an 80 kg operator that follow the suspended mass (controllers.comfort.
     # Adaptation); sev_ratio makes sev_2 = sev_1 sev_ratio
-    "sky-adapt": {"c_sky": (30.0, 3000.0, True, "N s/m"), "c_sky_2": (30.0, 5000.0, True, "N s/m"),
-                   "c_sky_3": (30.0, 8000.0, True, "N s/m"), "c_rel": (0.0, 1500.0, False, "N s/m"),
+    "sky-adapt": {"c_sky": (1.0, 3000.0, True, "N s/m"), "c_sky_2": (1.0, 5000.0, True, "N s/m"),
+                   "c_sky_3": (1.0, 8000.0, True, "N s/m"), "c_rel": (0.0, 1500.0, False, "N s/m"),
                    "c_rel_2": (0.0, 2000.0, False, "N s/m"), "c_rel_3": (0.0, 3000.0, False, "N s/m"),
                    "sev_1": (0.002, 0.02, True, "m"),
                    "sev_ratio": (1.2, 4.0, False, "1"), "t_sev": (0.5, 5.0, True, "s"),
-                   "x_end": (0.015, 0.038, False, "m"), "k_end": (0.0, 8e4, False, "N/m"),
-                   "c_end": (0.0, 5000.0, False, "N s/m"), "f_corner": (0.05, 1.0, True, "Hz"),
+                   "x_stop": (0.025, 0.045, False, "m"), "a_end": (0.2, 20.0, True, "m/s^2"),
+                   "g_end": (30.0, 20000.0, True, "kg/m"), "f_corner": (0.05, 1.0, True, "Hz"),
                    "play": (0.0, 0.2e-3, False, "m")},
     "hybrid-lc": {"c_sky": (300.0, 20000.0, True, "N s/m"), "c_gnd": (10.0, 10000.0, True, "N s/m"),
                   "a": (0.0, 1.0, False, "1"), "f_corner": (0.05, 1.0, True, "Hz"),
@@ -226,8 +229,9 @@ def _suggest(trial, space: dict) -> dict:
 def _passive_ref(setup: TuneSetup, client) -> dict:
     """The reference of each case: the best linear passive seat of the same stroke (passive-ref, tuned on seeds
     of its own), on the tune's seeds: ``{case: {metric: mean}}``; for the "goals" reference also passive-best's
-    operator a_w (``best_aw_operator``: the same seat at its best constant current, chosen on seeds of its own)."""
-    rows = ["passive-ref", "passive-best"] if setup.reference == "goals" else ["passive-ref"]
+    operator a_w (``best_aw_operator``: the same seat at its best constant current, chosen on seeds of its own, or
+    at 0 A where that is better and hits the stops as seldom: :data:`REFERENCES`)."""
+    rows = ["passive-ref", "passive-best", "passive"] if setup.reference == "goals" else ["passive-ref"]
     plans = [CasePlan(Scenario.from_dict(case).replace(seed=setup.seeds[0], seeds=len(setup.seeds)),
                       rows, keep_history_seed=-1) for _, case in setup.cases]
     refs = {}
@@ -236,6 +240,9 @@ def _passive_ref(setup: TuneSetup, client) -> dict:
             r = {k: res["passive-ref"][k]["mean"] for k in METRICS}
             if "passive-best" in res:
                 r["best_aw_operator"] = res["passive-best"]["aw_operator"]["mean"]
+                off = {k: res["passive"][k]["mean"] for k in ("aw_operator", "stop_hits")}
+                if off["stop_hits"] <= r["stop_hits"] + 1.0 / len(setup.seeds):  # 0 A, within one hit of passive-ref
+                    r["best_aw_operator"] = min(r["best_aw_operator"], off["aw_operator"])
             refs[setup.cases[idx][0]] = r
     return refs
 

@@ -225,3 +225,40 @@ def test_design_rejects_unrepresentable():
     assert all(err < 1e-9 for name, _, err in q if name not in ("f_ep", "f_xi2"))
     assert abs(c["f_xi3"].m) >= 2**29 and c["f_ep"].sh == c["f_xi2"].sh == c["f_xi3"].sh
     assert all(abs(c[n].m) >= 2**27 for n in ("f_ep", "f_xi2", "f_xi3"))
+
+
+def _sky_zone_coeffs(a_end: float, g_end: float) -> dict:
+    """Two bands and the end zone, a demand limit no sample reaches: the zone's arithmetic shows in every output."""
+    from mrseat.controllers.comfort import skyhook_gains  # the float law's gains, only for this test
+
+    return coefdesign.sky_coeffs([skyhook_gains(400.0), skyhook_gains(1200.0)], T=T, sev_edges=(0.01,), t_sev=0.2,
+                                 x_stop=0.035, a_end=a_end, g_end=g_end, mass_scale=(0.4, 0.0075), weight=80,
+                                 f_max=30000.0)
+
+
+@given(x=st.lists(I32, min_size=1, max_size=30), v=st.lists(I32, min_size=30, max_size=30),
+       v0=st.lists(I32, min_size=30, max_size=30), a_end=st.floats(0.0, 2000.0, exclude_max=True),
+       g_end=st.one_of(st.just(0.0), st.floats(1.0, 50000.0)))
+def test_sky_end_zone_matches_its_twin_on_any_input(x, v, v0, a_end, g_end):
+    c = _sky_zone_coeffs(a_end, g_end)
+    cc = firmware.ffi.new("mrs_sky_coeffs_t *")
+    firmware._fill(cc, c)
+    assert firmware.lib.mrs_sky_coeffs_ok(cc)
+    s = firmware.ffi.new("mrs_sky_t *")
+    firmware.lib.mrs_sky_reset(s, cc)
+    twin = fxcontrol.FxSky(c)
+    for k in range(len(x)):
+        assert firmware.lib.mrs_sky_update(s, cc, x[k], v[k], v0[k]) == twin.update(x[k], v[k], v0[k])
+
+
+def test_sky_end_zone_brakes_only_what_cannot_stop_in_time():
+    """In physical units, within a rounding step: no force while v_o^2 <= 2 a_end d, then g_end (v_o^2 - 2 a_end d)
+    toward mid-ride, only while the seat moves toward the stop, on both sides."""
+    c = _sky_zone_coeffs(4.0, 3000.0)
+    c["band"] = [{"f_x": 0, "f_v": 0, "f_v0": 0, "f_sh": 1}] * 4  # the zone alone
+    twin = fxcontrol.FxSky(c)
+    X, V, F = 2.0 ** 24, 2.0 ** 20, 2.0 ** 16
+    for x_m, v_ms, want in ((0.030, 0.1, 0.0), (0.030, 0.25, 3000.0 * (0.0625 - 0.04)), (0.030, -0.5, 0.0),
+                            (-0.030, -0.25, -3000.0 * (0.0625 - 0.04)), (-0.030, 0.5, 0.0), (0.040, 0.1, 3000.0 * 0.05)):
+        f = twin.update(round(x_m * X), round(v_ms * V), 0) / F
+        assert f == pytest.approx(want, abs=0.05), (x_m, v_ms)

@@ -32,8 +32,8 @@ FAMILIES = ["passive", "passive-0.5", "fw-lqg", "fw-lqg-anfis", "fw-adrc-anfis",
             "hybrid", "pid", "pid-exact", "adrc", "adrc-tuned-exact", "onoff-skyhook", "active-skyhook", "clipped-lqr",
             "active-lqr", "sky-adapt", "fw-sky-adapt"]
 #: the adaptive skyhook with all it adapts in use: severity bands, the end zone, the mass scale
-ADAPTIVE = dict(c_sky=200.0, c_sky_2=800.0, c_sky_3=1500.0, sev_1=0.004, sev_2=0.008, t_sev=0.5, x_end=0.01,
-                k_end=3e4, c_end=1000.0, mass_ref=70.0)
+ADAPTIVE = dict(c_sky=200.0, c_sky_2=800.0, c_sky_3=1500.0, sev_1=0.004, sev_2=0.008, t_sev=0.5, x_stop=0.02,
+                a_end=1.0, g_end=2000.0, mass_ref=70.0)
 
 
 def _csv_floor(tmp_path):

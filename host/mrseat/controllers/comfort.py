@@ -147,13 +147,17 @@ class Adaptation:
         gain set (ascending; empty: one set)
     t_sev : float
         the running rms's time constant [s]
-    x_end : float
-        where the end zone starts, each side of mid-ride [m] (0: none)
-    k_end : float
-        the end zone's force per metre into it [N/m]
-    c_end : float
-        and per metre per second of deflection rate [N s/m]: F_end = (k_end (|x| - x_end) + c_end |v|) sgn(x),
-        which the limiter lets through only while the seat moves toward the stop (it is dissipative then)
+    x_stop : float
+        the end zone: where the seat must have stopped, each side of mid-ride [m] (0: no end zone)
+    a_end : float
+        the deceleration [m/s^2] the end zone leaves to the rest of the law: the seat, moving toward the stop
+        at v_o = v sgn(x) with d = x_stop - |x| to go, is braked only when v_o^2 > 2 a_end d (it could not
+        stop in time at a_end)
+    g_end : float
+        the braking force per excess squared velocity [N s^2/m^2 = kg/m]:
+        F_end = g_end max(0, v_o^2 - 2 a_end d) sgn(x) while v_o > 0, else 0 -- continuous in the deflection
+        and its rate (no force step where the zone starts: a step shakes the person on a smooth floor), and
+        dissipative wherever it acts
     mass_ref : float
         the operator [kg] the gains are given for: with another on the seat they scale with the suspended mass
         (the weight adjustment tells the ECU who sits there), the same damping ratios; 0: as given
@@ -161,16 +165,16 @@ class Adaptation:
 
     sev_edges: tuple = ()
     t_sev: float = 2.0
-    x_end: float = 0.0
-    k_end: float = 0.0
-    c_end: float = 0.0
+    x_stop: float = 0.0
+    a_end: float = 0.0
+    g_end: float = 0.0
     mass_ref: float = 0.0
 
     def __post_init__(self):
         e = tuple(float(v) for v in self.sev_edges)
         if any(not (math.isfinite(v) and v > 0) for v in e) or list(e) != sorted(e) or len(e) > 3:
             raise InputError(f"the severity edges must be up to 3 ascending positive deflections [m], got {e}")
-        for f in ("t_sev", "x_end", "k_end", "c_end", "mass_ref"):
+        for f in ("t_sev", "x_stop", "a_end", "g_end", "mass_ref"):
             v = getattr(self, f)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
                 raise InputError(f"adaptation {f} must be a finite number >= 0, got {v!r}")
@@ -179,11 +183,11 @@ class Adaptation:
 
     @classmethod
     def of(cls, p: dict) -> "Adaptation":
-        """From a law's parameters: ``sev_1``, ``sev_2``, ``sev_3`` (0: unused), ``t_sev``, ``x_end``, ``k_end``,
-        ``c_end``."""
+        """From a law's parameters: ``sev_1``, ``sev_2``, ``sev_3`` (0: unused), ``t_sev``, ``x_stop``, ``a_end``,
+        ``g_end``."""
         edges = tuple(float(p[k]) for k in ("sev_1", "sev_2", "sev_3") if float(p.get(k, 0.0)) > 0)
-        return cls(edges, float(p.get("t_sev", 2.0)), float(p.get("x_end", 0.0)), float(p.get("k_end", 0.0)),
-                   float(p.get("c_end", 0.0)), float(p.get("mass_ref", 0.0)))
+        return cls(edges, float(p.get("t_sev", 2.0)), float(p.get("x_stop", 0.0)), float(p.get("a_end", 0.0)),
+                   float(p.get("g_end", 0.0)), float(p.get("mass_ref", 0.0)))
 
 
 def sky_adapt_gains(p: dict) -> list[dict]:
@@ -199,7 +203,7 @@ def sky_adapt_gains(p: dict) -> list[dict]:
 
 
 #: the adaptation's parameters every comfort law takes, with their defaults (none: the law as it was)
-ADAPT_DEFAULTS = {"sev_1": 0.0, "sev_2": 0.0, "sev_3": 0.0, "t_sev": 2.0, "x_end": 0.0, "k_end": 0.0, "c_end": 0.0,
+ADAPT_DEFAULTS = {"sev_1": 0.0, "sev_2": 0.0, "sev_3": 0.0, "t_sev": 2.0, "x_stop": 0.0, "a_end": 0.0, "g_end": 0.0,
                   "mass_ref": 0.0}
 
 
@@ -240,7 +244,7 @@ class ComfortLaw:
             self.mass_scale = ctx.seat.suspended_mass() / ctx.seat.suspended_mass(a.mass_ref)
             self.gain_sets = [{k: v * self.mass_scale for k, v in g.items()} for g in self.given_sets]
             self.gains = self.gain_sets[0]
-        self.k_end, self.c_end = a.k_end * self.mass_scale, a.c_end * self.mass_scale
+        self.g_end = a.g_end * self.mass_scale  # a force: it follows the mass; a_end, a deceleration, does not
         self.e_sev = math.exp(-ctx.dt / a.t_sev) if a.sev_edges else 0.0
         self.sev2 = 0.0  # the deflection's running mean square [m^2]
         self.edges2 = [e * e for e in a.sev_edges]
@@ -270,11 +274,13 @@ class ComfortLaw:
         f = -(g["g_x"] * s.x_rel + g["g_v"] * s.v_rel + g["g_q"] * self.q + g["g_b"] * b + g["g_v0"] * v0
               + g["g_a0"] * s.a_floor)
         a = self.adapt
-        if a.x_end > 0.0:
-            ax = abs(s.x_rel)
-            if ax > a.x_end:
-                fe = self.k_end * (ax - a.x_end) + self.c_end * abs(s.v_rel)
-                f += fe if s.x_rel > 0.0 else -fe
+        if a.x_stop > 0.0:
+            vo = s.v_rel if s.x_rel > 0.0 else -s.v_rel  # toward the nearer stop
+            if vo > 0.0:
+                ex = vo * vo - 2.0 * a.a_end * (a.x_stop - abs(s.x_rel))
+                if ex > 0.0:
+                    fe = self.g_end * ex
+                    f += fe if s.x_rel > 0.0 else -fe
         return f
 
     def commit(self, f_applied: float) -> None:
@@ -291,7 +297,7 @@ class ComfortLaw:
         g = self.gain_sets[0]
         a = self.adapt
         form.law(g["g_x"], g["g_v"], g["g_q"], g["g_b"], g["g_v0"], g["g_a0"], self.ms, self.ks, self.k1, self.eq,
-                 len(self.edges2), self.e_sev, a.x_end, self.k_end, self.c_end, *self.edges2)
+                 len(self.edges2), self.e_sev, a.x_stop, a.a_end, self.g_end, *self.edges2)
         for k, gs in enumerate(self.gain_sets[1:4]):
             form.cp[laws.CP_K + 6 * k:laws.CP_K + 6 * k + 6] = [gs[n] for n in GAIN_NAMES]
 
@@ -302,8 +308,8 @@ class ComfortLaw:
         if a.sev_edges:
             d["severity"] = {"edges_m": list(a.sev_edges), "t_s": a.t_sev,
                              "gain_sets": [{k: round(v, 9) for k, v in g.items()} for g in self.gain_sets]}
-        if a.x_end:
-            d["end_zone"] = {"x_end_m": a.x_end, "k_end_N_per_m": a.k_end, "c_end_N_s_per_m": a.c_end}
+        if a.x_stop:
+            d["end_zone"] = {"x_stop_m": a.x_stop, "a_end_m_per_s2": a.a_end, "g_end_kg_per_m": a.g_end}
         if a.mass_ref:
             d["mass_ref_kg"] = a.mass_ref
         return d

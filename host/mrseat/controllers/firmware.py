@@ -78,8 +78,8 @@ def sky_settings(p: dict, seat) -> dict:
         m_ref = seat.suspended_mass(a.mass_ref)
         fixed = seat.suspended_mass(0.0)  # frame and cushion: the person's share grows with the weight
         w0, w1 = fixed / m_ref, (seat.suspended_mass() - fixed) / seat.person_mass / m_ref
-    return {"gain_sets": sets, "sev_edges": a.sev_edges, "t_sev": a.t_sev, "x_end": a.x_end, "k_end": a.k_end,
-            "c_end": a.c_end, "mass_scale": (w0, w1), "weight": round(seat.person_mass)}
+    return {"gain_sets": sets, "sev_edges": a.sev_edges, "t_sev": a.t_sev, "x_stop": a.x_stop, "a_end": a.a_end,
+            "g_end": a.g_end, "mass_scale": (w0, w1), "weight": round(seat.person_mass)}
 
 
 class FirmwareController(Controller):

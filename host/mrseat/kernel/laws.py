@@ -214,12 +214,14 @@ def _demand(cp, cs, r):
             g = CP_K + 6 * (band - 1)
     f = -(cp[g] * r[O_XREL] + cp[g + 1] * r[O_VREL] + cp[g + 2] * cs[S] + cp[g + 3] * b + cp[g + 4] * v0
           + cp[g + 5] * r[O_AFLOOR])
-    x_end = cp[L + 12]
-    if x_end > 0.0:
-        ax = abs(r[O_XREL])
-        if ax > x_end:
-            fe = cp[L + 13] * (ax - x_end) + cp[L + 14] * abs(r[O_VREL])
-            f += fe if r[O_XREL] > 0.0 else -fe
+    x_stop = cp[L + 12]  # the end zone (controllers.comfort.Adaptation): braked when v_o^2 > 2 a_end d
+    if x_stop > 0.0:
+        vo = r[O_VREL] if r[O_XREL] > 0.0 else -r[O_VREL]
+        if vo > 0.0:
+            ex = vo * vo - 2.0 * cp[L + 13] * (x_stop - abs(r[O_XREL]))
+            if ex > 0.0:
+                fe = cp[L + 14] * ex
+                f += fe if r[O_XREL] > 0.0 else -fe
     return f
 
 
