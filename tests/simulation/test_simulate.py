@@ -159,3 +159,24 @@ def test_exports_name_controller_channel_and_unit_and_load_in_matlab_form(tmp_pa
     data = np.loadtxt(out / "timeseries.csv", delimiter=",", skiprows=1)
     assert np.allclose(m["fw_lqg"].current, data[:, header.index("fw-lqg:current [A]")], rtol=1e-6, atol=1e-9)
     assert m["units"].a1 == "m/s^2" and list(m["controllers"]) == ["passive", "fw-lqg"] and m["fs"] == 500.0
+
+
+def test_plot_controllers_draws_only_the_rows_named_and_keeps_every_row_elsewhere(tmp_path, monkeypatch, capsys):
+    from mrseat import report
+    from mrseat.cli import main
+
+    drawn = []
+    monkeypatch.setattr(report, "write_plots", lambda folder, histories, fs, results=None, title="":
+                        drawn.append((sorted(histories), sorted(results))) or [])
+    out = tmp_path / "res"
+    args = ["simulate", "--controllers", "passive,skyhook", "--no-references", "--duration", "2", "--seeds", "1",
+            "--out", str(out), "--jobs", "1", "--no-progress"]
+    assert main(args + ["--plot-controllers", "skyhook"]) == 0
+    assert drawn == [(["skyhook"], ["skyhook"])]
+    assert sorted(json.loads((out / "results.json").read_text())["cases"][0]["results"]) == ["passive", "skyhook"]
+    before = (out / "results.json").read_text()
+    for bad, why in ((["--plot-controllers", "lqg"], "--plot-controllers: lqg not among this run's rows"),
+                     (["--plot-controllers", "skyhook", "--no-plots"], "no plots to choose rows for")):
+        assert main(args + bad) == 2
+        assert why in capsys.readouterr().err
+        assert (out / "results.json").read_text() == before  # refused before anything ran

@@ -104,6 +104,8 @@ def add_parser(sub) -> None:
                         "use the --fs value for raw samples")
     p.add_argument("--mat", action="store_true", help="also write timeseries.mat (MATLAB, scipy.io)")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    p.add_argument("--plot-controllers", default=None, metavar="NAMES",
+                   help="comma-separated rows the plots draw; the tables, CSV and JSON keep every row [all]")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
@@ -137,10 +139,11 @@ def prepare_out(folder: Path) -> Path:
 
 
 def write_outputs(root: Path, cases: list[dict], source: dict | None, command: list[str] | None, csv_rate: float,
-                  plots: bool, mat: bool = False) -> list[str]:
+                  plots: bool, mat: bool = False, plot_rows: list[str] | None = None) -> list[str]:
     """What a run leaves, written under ``root`` (a :class:`mrseat.outputs.Staged` folder): results.json,
     summary.csv, table text is the caller's; per case the time series (``csv_rate`` [Hz]), the
-    transmissibility and the plots. Returns the names written."""
+    transmissibility and the plots (of the rows ``plot_rows`` only, when given; ``mat`` also writes the
+    time series as MATLAB). Returns the names written."""
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from .. import report
 
@@ -161,19 +164,21 @@ def write_outputs(root: Path, cases: list[dict], source: dict | None, command: l
                              info={"scenario": sc.to_dict(), "controllers": c.get("info", {})})
             written.append(f"{prefix}timeseries.mat")
         if plots:
-            for p in report.write_plots(folder / "plots", c["histories"], sc.fs, results=c["results"], title=c["name"]):
+            keep = (lambda d: d) if plot_rows is None else (lambda d: {k: v for k, v in d.items() if k in plot_rows})
+            for p in report.write_plots(folder / "plots", keep(c["histories"]), sc.fs, results=keep(c["results"]),
+                                        title=c["name"]):
                 written.append(str(p.relative_to(root)))
     return written
 
 
 def run_study(study, out: Path, jobs: int, csv_rate: float, plots: bool, progress: bool,
               title: str = "mrseat simulate", command: list[str] | None = None, mat: bool = False,
-              scheduler: str | None = None) -> list[dict]:
+              scheduler: str | None = None, plot_rows: list[str] | None = None) -> list[dict]:
     """Run every case of ``study`` on one pool of workers (``jobs`` local Dask workers, or ``scheduler``; every
     case's runs at once, split by case, seed and row), print the tables, write results.json, summary.csv,
-    table.txt, time series and plots, staged and moved into ``out`` at the end (:mod:`mrseat.outputs`).
-    Ctrl-C keeps the cases finished so far (written, marked partial, and :class:`Interrupted` raised).
-    Returns the cases."""
+    table.txt, time series and plots (``plot_rows``: only these rows in the plots), staged and moved into ``out``
+    at the end (:mod:`mrseat.outputs`). Ctrl-C keeps the cases finished so far (written, marked partial, and
+    :class:`Interrupted` raised). Returns the cases."""
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from tqdm import tqdm
 
@@ -210,7 +215,7 @@ def run_study(study, out: Path, jobs: int, csv_rate: float, plots: bool, progres
         print(text)
         (st.root / "table.txt").write_text(text)
         source = dict(study.source or {}, partial=stopped) if stopped else study.source
-        written = ["table.txt"] + write_outputs(st.root, cases, source, command, csv_rate, plots, mat)
+        written = ["table.txt"] + write_outputs(st.root, cases, source, command, csv_rate, plots, mat, plot_rows)
         st.commit()
     print(f"wrote {out}/: " + ", ".join(written))
     if stopped:
@@ -236,6 +241,16 @@ def run(a) -> int:
     study.source = {"file": str(a.config) if a.config else None, "study": data,
                     "command_line": scenario_overrides(a), "controllers": study.controllers,
                     "params": list(a.param)}
+    plot_rows = None
+    if a.plot_controllers is not None:
+        if a.no_plots:
+            raise InputError("--plot-controllers with --no-plots: there are no plots to choose rows for")
+        plot_rows = parse_controllers(a.plot_controllers)
+        unknown = [n for n in plot_rows if n not in study.controllers]
+        if unknown:
+            raise InputError(f"--plot-controllers: {', '.join(unknown)} not among this run's rows "
+                             f"({', '.join(study.controllers)})")
     run_study(study, a.out, a.jobs, a.csv_rate, not a.no_plots,
-              progress=not a.no_progress and sys.stderr.isatty(), command=sys.argv, mat=a.mat, scheduler=a.scheduler)
+              progress=not a.no_progress and sys.stderr.isatty(), command=sys.argv, mat=a.mat, scheduler=a.scheduler,
+              plot_rows=plot_rows)
     return 0
