@@ -83,7 +83,7 @@ def test_the_live_view_shows_a_real_time_run_in_a_headless_browser(tmp_path):
 
     port = _free_port()
     run = subprocess.Popen([sys.executable, "-m", "mrseat", "hil", "run", "--bus", "virtual", "--realtime", "--fs",
-                            "1000", "--duration", "20", "--view", "--view-port", str(port), "--no-progress",
+                            "1000", "--duration", "45", "--view", "--view-port", str(port), "--no-progress",
                             "--out", str(tmp_path / "out")], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         line = run.stdout.readline()
@@ -109,7 +109,9 @@ def test_the_live_view_shows_a_real_time_run_in_a_headless_browser(tmp_path):
                 time.sleep(0.1)
             # the values move: sample the period count until it has changed 3 times (10 s at most). The view pushes
             # every UPDATE_MS (90 ms); how many arrive depends on the machine's load (the browser, the run and the
-            # other tests share two cores), so this asks for a live view, not a rate (docs/benchmarks.md has it)
+            # other tests share two cores), so this asks for a live view, not a rate (docs/benchmarks.md has it).
+            # The run lasts 45 s so that it cannot end inside the window after a slow browser start (with 20 s it
+            # did once in CI: the count stopped at the run's end)
             seen, t_end = [], time.monotonic() + 10.0
             while time.monotonic() < t_end and sum(1 for a, b in zip(seen, seen[1:]) if b != a) < 3:
                 p = periods()
@@ -118,7 +120,7 @@ def test_the_live_view_shows_a_real_time_run_in_a_headless_browser(tmp_path):
                 time.sleep(0.02)
             changes = sum(1 for a, b in zip(seen, seen[1:]) if b != a)
             assert seen and all(b >= a for a, b in zip(seen, seen[1:])), seen[:5]
-            assert changes >= 3, f"{changes} updates in 10 s"
+            assert changes >= 3, f"{changes} updates in 10 s (periods {seen[0]} to {seen[-1]})"
             # nothing fetched from outside the machine: every script the page loads is the server's
             srcs = [s.get_attribute("src") for s in drv.find_elements(By.TAG_NAME, "script")]
             assert all(not s or s.startswith(f"http://127.0.0.1:{port}/") for s in srcs), srcs
@@ -138,7 +140,7 @@ def test_the_live_view_shows_a_real_time_run_in_a_headless_browser(tmp_path):
             run.kill()
     assert run.returncode == 0, err
     st = json.loads((tmp_path / "out" / "hil.json").read_text())
-    assert st["periods"] == 20000 and "verdict" in st
+    assert st["periods"] == 45000 and "verdict" in st
     assert not re.search(r"Traceback", err)
 
 
