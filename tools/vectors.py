@@ -289,7 +289,9 @@ def render_absmotion() -> str:
 
 
 #: ``controller_sky.csv``'s adaptive skyhook: four bands, a short severity time constant (the walk's deflection
-#: crosses the edges within the file), the end zone (braking from 3 m/s^2 on: the walk's rates cross it), gains scaled by the weight setting (0.4 + 0.0075 W: 1 at 80 kg)
+#: crosses the edges within the file), the end zone (x_stop 62 mm, a_end 50 m/s^2: the walk's deflection and rates
+#: cross its edge both ways; the zone's arithmetic unsaturated is also tested on any input in test_fxcontrol), gains
+#: scaled by the weight setting (0.4 + 0.0075 W: 1 at 80 kg)
 SKY_VECTOR_SETTINGS = {
     "gain_sets": [skyhook_gains(c) for c in (300.0, 800.0, 1500.0, 2500.0)], "sev_edges": (25e-3, 40e-3, 50e-3),
     "t_sev": 0.1, "x_stop": 0.062, "a_end": 50.0, "g_end": 1000.0, "mass_scale": (0.4, 0.0075), "weight": 80}

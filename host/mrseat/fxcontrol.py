@@ -297,7 +297,7 @@ class FxSky:
         f = fx.neg_sat_s32(fx.sat_s32(fx.rshift_round_s64(pf, g["f_sh"])))
         if (v > 0) if x > 0 else (v < 0):  # the end zone, toward the nearer stop (g_end 0: none)
             ex = v * v + (c["x_stop"] - min(abs(x), fx.INT32_MAX)) * c["na2_end"]  # Q.40 m^2/s^2
-            if ex > 0:
+            if ex >= 0:  # as sky.c tests it (ex = 0 adds 0)
                 fe = mul_coef(fx.sat_s32(fx.rshift_round_s64(ex, 20)), c["g_end"])
                 f = fx.add_sat_s32(f, fe) if x > 0 else fx.sub_sat_s32(f, fe)
         f = fx.mul_shift_s32(f, self.scale, 29)
