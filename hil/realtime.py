@@ -52,6 +52,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
+from mrseat import interrupts
 from mrseat.controllers import Command
 from mrseat.errors import InputError
 from mrseat.hil.nodes import EcuNode, FrameLog, PlantNode
@@ -386,6 +387,7 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
                     t0 = now()  # starts after it, period 1 one period from now
         except KeyboardInterrupt:
             interrupted = True
+            interrupts.handled()  # the periods so far are written, marked interrupted
         finally:
             interrupted = interrupted or ctrl_c.is_set()  # stopped at a period's end by Ctrl-C
             stop.set()

@@ -28,7 +28,7 @@ from pathlib import Path
 
 import can
 import numpy as np
-from mrseat import e2e, frames, pil
+from mrseat import e2e, frames, interrupts, pil
 from mrseat.controllers import Command
 from mrseat.controllers.firmware import FW_NAMES, FirmwareController
 from mrseat.errors import BusError, InputError
@@ -225,6 +225,7 @@ def run_ecu(sc: Scenario, controller: str, interface: str, channel: str, bitrate
                 feed.put(ecu_feed_row(en, periods))
     except KeyboardInterrupt:
         interrupted = True
+        interrupts.handled()  # the counts so far are returned, marked interrupted
     finally:
         bus.shutdown()
     return {"periods": periods, "frames_sent": log.total, "e2e_ecu": en.outcomes,
@@ -289,6 +290,7 @@ def run_plant(sc: Scenario, interface: str, channel: str, bitrate: float = 1e6, 
                 log(m)
         except KeyboardInterrupt:
             interrupted = True
+            interrupts.handled()  # the periods so far are written, marked interrupted
         finally:
             interrupted = interrupted or ctrl_c.is_set()  # stopped at a period's end by Ctrl-C
             bus.shutdown()
@@ -457,6 +459,7 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
                     feed.put(feed_row(pn, en, outs[k], i, periods=done))
         except KeyboardInterrupt:
             interrupted = True
+            interrupts.handled()  # the periods so far are written, marked interrupted
         finally:
             interrupted = interrupted or ctrl_c.is_set()  # stopped at a period's end by Ctrl-C
             b_plant.shutdown()

@@ -27,6 +27,7 @@ import os
 import shutil
 from pathlib import Path
 
+from . import interrupts
 from .errors import OutputError
 
 #: the list of the files the folder's last run wrote (relative paths, one a line)
@@ -157,7 +158,9 @@ class Staged:
 
     def commit(self) -> list[str]:
         """Move every staged file into place, remove the previous run's files this run did not write (module
-        docstring); returns the moved files' paths relative to the folder."""
+        docstring); returns the moved files' paths relative to the folder. After Ctrl-C, even one a callback
+        dropped, it raises :class:`KeyboardInterrupt` instead (:mod:`mrseat.interrupts`): nothing moves."""
+        interrupts.check()
         files = sorted(p.relative_to(self.stage).as_posix() for p in self.stage.rglob("*") if p.is_file())
         pending = self.folder / PENDING
         part = self.folder / f"{PENDING}.part"

@@ -87,3 +87,62 @@ def test_a_long_command_stopped_anywhere_leaves_one_run(tmp_path, cmd, sig):
     assert r.returncode == 0, (why, r.stderr)
     _one_run(out)
     assert not list(out.glob(".partial-*")), why
+
+
+def _dropped_ctrl_c():
+    """SIGINT while Python runs inside a callback from C (as numba's cache loader is, through ctypes): the
+    KeyboardInterrupt raised there is printed as "Exception ignored" and dropped."""
+    import ctypes
+
+    @ctypes.CFUNCTYPE(None)
+    def callback():
+        signal.raise_signal(signal.SIGINT)
+
+    callback()
+
+
+def test_a_ctrl_c_a_callback_dropped_still_stops_the_commit(tmp_path):
+    from mrseat import interrupts
+    from mrseat.outputs import Staged
+
+    out = tmp_path / "o"
+    out.mkdir()
+    (out / "old.txt").write_text("earlier run")
+    before = interrupts.install()
+    try:
+        with Staged(out) as st:
+            (st.root / "new.txt").write_text("this run")
+            _dropped_ctrl_c()  # the run goes on, as after the dropped KeyboardInterrupt
+            assert interrupts.pressed()
+            with pytest.raises(KeyboardInterrupt):
+                st.commit()
+        assert _files(out) == {"old.txt": b"earlier run"}
+    finally:
+        interrupts.restore(before)
+    assert signal.getsignal(signal.SIGINT) is before[0] and sys.unraisablehook is before[1]
+    assert not interrupts.pressed()  # reported: the next command starts clean
+
+
+def test_a_command_that_ran_on_after_a_dropped_ctrl_c_exits_130(monkeypatch, capsys):
+    from mrseat import cli
+
+    def ran_on(args):
+        _dropped_ctrl_c()
+        return 0
+
+    monkeypatch.setattr(cli, "build_parser", lambda: _OneCommand(ran_on))
+    assert cli.main([]) == 130
+    err = capsys.readouterr().err
+    assert err == "mrseat run-on: interrupted; nothing of this run was written\n", err  # one line, no traceback
+
+
+class _OneCommand:
+    """A parser whose only command is ``func`` (named run-on)."""
+
+    def __init__(self, func):
+        self.func = func
+
+    def parse_args(self, argv):
+        import argparse
+
+        return argparse.Namespace(command="run-on", func=self.func)

@@ -14,7 +14,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .. import __version__
+from .. import __version__, interrupts
 from ..errors import Interrupted, MrseatError
 from . import anfis, demo, design, firmware, hil, identify, seat_test, simulate, tune
 
@@ -36,6 +36,17 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    """Run ``mrseat`` on ``argv`` (the arguments, None for ``sys.argv[1:]``); returns the exit status. Ctrl-C is
+    taken by :mod:`mrseat.interrupts` while it runs, and the handler before it is put back."""
+    before = interrupts.install()
+    try:
+        return _main(argv)
+    finally:
+        interrupts.restore(before)
+
+
+def _main(argv) -> int:
+    """:func:`main` inside its SIGINT handler (``argv``: the arguments, None for ``sys.argv[1:]``)."""
     try:
         parser = build_parser()
         args = parser.parse_args(argv)
@@ -43,7 +54,9 @@ def main(argv=None) -> int:
         sys.stderr.write("mrseat: interrupted while starting; nothing was written\n")
         return 130
     try:
-        return int(args.func(args) or 0)
+        rc = int(args.func(args) or 0)
+        interrupts.check()  # Ctrl-C that a callback dropped (mrseat.interrupts)
+        return rc
     except Interrupted as exc:
         sys.stderr.write(f"mrseat {args.command}: {exc}\n")
         return 130

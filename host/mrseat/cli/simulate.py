@@ -5,6 +5,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from .. import interrupts
 from ..errors import InputError
 from .options import count, jobs_or_auto, ranged, real
 
@@ -203,6 +204,7 @@ def run_study(study, out: Path, jobs: int, csv_rate: float, plots: bool, progres
                                  "histories": hist}
         except KeyboardInterrupt:
             stopped = True
+            interrupts.handled()  # the finished cases are written, marked partial
         finally:
             bar.close()
         cases = [done[k] for k in sorted(done)]

@@ -1,0 +1,80 @@
+"""Ctrl-C that no callback can swallow: the command line's SIGINT handler remembers the signal.
+
+Python raises :class:`KeyboardInterrupt` wherever the main thread happens to run Python code when SIGINT
+arrives. Inside a callback from C (numba's cache loader is called back through ctypes while it loads the
+compiled loop) the exception is printed as "Exception ignored ..." and dropped, and the command would run on to
+the end as if nothing had been pressed. :func:`install` puts a handler in place that records the signal before
+it raises, and keeps the dropped exception's traceback off stderr (:data:`sys.unraisablehook`: Ctrl-C is one
+line); :func:`check` raises again where nothing can drop it. :meth:`mrseat.outputs.Staged.commit` checks
+before it moves a file, so an interrupted run never commits, and :func:`mrseat.cli.main` checks when a command
+returns. Code that catches Ctrl-C on purpose and writes a partial run says so with :func:`handled`.
+"""
+from __future__ import annotations
+
+import signal
+import sys
+import threading
+
+_pressed = False
+
+
+def _on_sigint(signum, frame):
+    """The handler: remember, then raise as Python's own handler does (``signum``, ``frame`` as given)."""
+    global _pressed
+    _pressed = True
+    raise KeyboardInterrupt
+
+
+def _quiet_unraisable(hook):
+    """``sys.unraisablehook`` that says nothing of a dropped KeyboardInterrupt and passes the rest to ``hook``."""
+
+    def unraisable(info):
+        if not isinstance(info.exc_value, KeyboardInterrupt):
+            hook(info)
+
+    return unraisable
+
+
+def install():
+    """Use :func:`_on_sigint` for SIGINT, keep a dropped Ctrl-C's traceback off stderr, and forget any earlier
+    Ctrl-C. Returns what it replaced, for :func:`restore` (in the main thread only: elsewhere, and where SIGINT
+    is ignored, nothing changes and it returns None)."""
+    global _pressed
+    _pressed = False
+    if threading.current_thread() is not threading.main_thread():
+        return None
+    before = signal.getsignal(signal.SIGINT)
+    if before is signal.SIG_IGN:
+        return None
+    signal.signal(signal.SIGINT, _on_sigint)
+    hook = sys.unraisablehook
+    sys.unraisablehook = _quiet_unraisable(hook)
+    return before, hook
+
+
+def restore(before) -> None:
+    """Put back the SIGINT handler and unraisable hook :func:`install` replaced (``before``, its return value;
+    None: only forget), and forget any Ctrl-C (the command that installed them has reported it)."""
+    global _pressed
+    _pressed = False
+    if before is not None:
+        signal.signal(signal.SIGINT, before[0])
+        sys.unraisablehook = before[1]
+
+
+def pressed() -> bool:
+    """Whether Ctrl-C arrived since :func:`install` (or the last :func:`handled`)."""
+    return _pressed
+
+
+def handled() -> None:
+    """Forget an earlier Ctrl-C: called where a command catches it on purpose and writes what it has (a partial
+    study, a HIL run's periods so far), so that its commit goes through."""
+    global _pressed
+    _pressed = False
+
+
+def check() -> None:
+    """Raise :class:`KeyboardInterrupt` if Ctrl-C arrived, even if the one raised then was dropped."""
+    if _pressed:
+        raise KeyboardInterrupt
