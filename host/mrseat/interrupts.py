@@ -25,6 +25,13 @@ def _on_sigint(signum, frame):
     raise KeyboardInterrupt
 
 
+def record(signum, frame):
+    """A SIGINT handler that only remembers (``signum``, ``frame`` as given): for code that must not be stopped
+    half-way (:func:`mrseat.workers.dask_client` while the cluster starts) and raises afterwards."""
+    global _pressed
+    _pressed = True
+
+
 def _quiet_unraisable(hook):
     """``sys.unraisablehook`` that says nothing of a dropped KeyboardInterrupt and passes the rest to ``hook``."""
 

@@ -11,8 +11,9 @@ worker processes on 127.0.0.1 (its dashboard on a free port of 127.0.0.1 too); `
 uses an existing Dask scheduler and its workers instead, which must have the same mrseat installed. The
 same engine runs ``mrseat tune``'s trials (:mod:`mrseat.tune`).
 
-Ctrl-C: the local workers ignore SIGINT (an ignored signal stays ignored in the processes they start);
-the process that owns the pool takes it, the pool cancels what is in flight and closes the cluster, and
+Ctrl-C: the local workers ignore SIGINT (they fork from multiprocessing's fork server, started with SIGINT
+ignored); a Ctrl-C while they start is held and raised when the cluster is up (then closed); the process that
+owns the pool takes it, the pool cancels what is in flight and closes the cluster, and
 the caller keeps what had finished. BLAS, OpenMP and numba threads are pinned to one per worker (two
 workers on a 2-core machine are already two cores busy).
 """
@@ -21,9 +22,15 @@ from __future__ import annotations
 import itertools
 import os
 import signal
+import time
 from collections import deque
 
+from . import interrupts
 from .errors import InputError
+
+
+#: how often the owner of a Dask pool looks for finished tasks [s] (and so takes a Ctrl-C, at the latest)
+POLL_S = 0.05
 
 
 class SchedulerError(InputError):
@@ -59,6 +66,21 @@ def check_address(scheduler, error=SchedulerError) -> None:
         raise error(f"{hint}: {exc}") from None
 
 
+def _fork_server_ignoring_sigint() -> None:
+    """Start multiprocessing's fork server (with Dask's preloads) with SIGINT ignored, if it is not running."""
+    # Dask only when a pool of workers is asked for: seconds to import
+    from multiprocessing import forkserver
+
+    from distributed.utils import get_mp_context
+
+    get_mp_context()  # the fork server's preloads (distributed, numpy, ...)
+    old = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        forkserver.ensure_running()
+    finally:
+        signal.signal(signal.SIGINT, old)
+
+
 def dask_client(workers: int, scheduler: str | None, error=SchedulerError):
     """``(client, cluster)``: the scheduler at ``scheduler``, or a new LocalCluster on 127.0.0.1 with ``workers``
     one-thread processes (``cluster`` None when it is not ours to close). ``error`` is raised, with one line,
@@ -68,19 +90,28 @@ def dask_client(workers: int, scheduler: str | None, error=SchedulerError):
     import dask
     from distributed import Client, LocalCluster
 
-    dask.config.set({"distributed.worker.daemon": False, "logging.distributed": "error"})
+    dask.config.set({"distributed.worker.daemon": False, "logging.distributed": "error",
+                     "distributed.worker.multiprocessing-method": "forkserver"})
     if scheduler:
         check_address(scheduler, error)
         try:
             return Client(scheduler, timeout=10), None
         except (OSError, TimeoutError, ValueError) as exc:
             raise error(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
-    old = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # the workers must never take a Ctrl-C meant for this process (the terminal sends it to all of them): they
+    # fork from multiprocessing's fork server, started here with SIGINT ignored (an ignored signal stays ignored
+    # in the processes it starts); this process keeps taking Ctrl-C, held while the cluster starts (recorded by a
+    # handler that does not raise inside the start) and raised once the cluster can be closed
+    _fork_server_ignoring_sigint()
+    old = signal.signal(signal.SIGINT, interrupts.record)
     try:
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
                                dashboard_address="127.0.0.1:0", silence_logs=50)
     finally:
         signal.signal(signal.SIGINT, old)
+    if interrupts.pressed():
+        cluster.close()
+        raise KeyboardInterrupt
     return Client(cluster), cluster
 
 
@@ -207,6 +238,13 @@ class Workers:
                 yield key, fn(*args)
             return
         while self._futures:
-            fut = next(self._ac)
-            key = self._futures.pop(fut)
-            yield key, fut.result()
+            batch = self._ac.next_batch(block=False)
+            if not batch:
+                # never a wait without end: a SIGINT the kernel gives one of Dask's threads does not wake this
+                # one, whose handler would then only run when a task finished (minutes, or never); and a
+                # KeyboardInterrupt that Dask's code caught is raised again here (mrseat.interrupts)
+                interrupts.check()
+                time.sleep(POLL_S)
+            for fut in batch:
+                key = self._futures.pop(fut)
+                yield key, fut.result()

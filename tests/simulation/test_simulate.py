@@ -142,6 +142,28 @@ def test_ctrl_c_ends_simulate_within_seconds_and_keeps_the_last_results(tmp_path
     assert (out / "results.json").read_text() == "previous" and not list(out.glob(".partial-*"))
 
 
+@pytest.mark.parametrize("delay", [3.5, 7.0])
+def test_ctrl_c_at_a_terminal_stops_simulate_on_dask_with_one_line(tmp_path, delay):
+    """Ctrl-C at a terminal goes to every process of the foreground group: while the cluster starts (3.5 s: the
+    workers are being started) and while it runs (7 s), only this process takes it (the workers fork from a
+    fork server that ignores SIGINT: no worker's traceback); one line, exit 130, the folder as it was."""
+    import os
+    import signal
+    import time
+
+    out = tmp_path / "res"
+    out.mkdir()
+    (out / "results.json").write_text("previous")
+    p = subprocess.Popen([sys.executable, "-m", "mrseat", "simulate", "--controllers", "passive,fw-lqg",
+                          "--seeds", "4", "--duration", "600", "--jobs", "2", "--no-progress", "--out", str(out)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    time.sleep(delay)
+    os.killpg(p.pid, signal.SIGINT)
+    _, err = p.communicate(timeout=60)
+    assert p.returncode == 130 and len(err.strip().splitlines()) == 1 and "Traceback" not in err, (p.returncode, err)
+    assert (out / "results.json").read_text() == "previous" and not list(out.glob(".partial-*"))
+
+
 def test_exports_name_controller_channel_and_unit_and_load_in_matlab_form(tmp_path):
     """timeseries.csv: a header of `CONTROLLER:channel [unit]` with the shared floor input; --mat: the same
     histories as MATLAB structs (scipy.io reads them back)."""
