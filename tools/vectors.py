@@ -300,11 +300,12 @@ SKY_VECTOR_SETTINGS = {
 def controller_vector_config(law: str) -> dict:
     """The configuration of ``controller_<law>.csv``: the law on the Table 2 damper at T_VEC with a 0.25 A
     slew limit; ``comfort``: the lqg gains of the shipped preset on the Table 4 seat, the 10 ms driver's
-    lag inverse and a 0.06 mm deflection play; ``sky``: :data:`SKY_VECTOR_SETTINGS` with the same driver and play."""
+    lag inverse and a 0.06 mm deflection play; ``sky``: :data:`SKY_VECTOR_SETTINGS` with the same driver and play
+    and the idle rule (the shipped chain's; the comfort vectors run without it)."""
 
     if law == "sky":
         return coefdesign.controller_config("sky", BoucWenParams.preset("table2").with_(tau=0.010), T_VEC,
-                                            sky=SKY_VECTOR_SETTINGS, lag_comp=True, play=0.06e-3, slew=0.25)
+                                            sky=SKY_VECTOR_SETTINGS, lag_comp=True, play=0.06e-3, idle=True, slew=0.25)
     if law != "comfort":
         return coefdesign.controller_config(law, BoucWenParams.preset("table2"), T_VEC, slew=0.25)
     seat = SeatParams.preset("table4")
@@ -326,6 +327,11 @@ def render_controller(law: str) -> str:
     rng = random.Random(SEED + hash_name("controller-" + law))
     n = N_SEQ
     v = _walk(rng, n, 11, 1 << 21, spikes=False)  # Q11.20 m/s, up to 2 m/s
+    if cfg["idle"]:  # a reversal every 10 ms, at up to 0.5 m/s: the hysteresis still opposes the motion, and the
+        sign = 1     # idle rule decides (25 rows where the current without it would be above 0 A)
+        for k in range(n):
+            sign = -sign if k % 20 == 19 else sign
+            v[k] = (v[k] >> 2) * sign
     x, xs = 0, []
     for k in range(n):  # deflection follows the velocity (Q7.24 = Q11.20 << 4, times T)
         x = max(-(1 << 20), min(1 << 20, x + ((v[k] << 4) >> 11)))
@@ -478,8 +484,11 @@ def render_ecu(law: str | None = None) -> str:
     ``law``: the image's law (default) or another firmware chain on the same design (``fw-lqg-anfis``: the
     lookup-compiled ANFIS inverse in the inverse's slot).
 
-    A 0.6 s closed loop of the plant (the realistic tractor floor: the frames are scaled for a real seat,
-    the paper's white base input would saturate them; Table 2 damper, 10 ms driver) and the image's
+    A 0.6 s closed loop of the plant (the tractor floor on an ISO 8608 class E track: the frames are scaled
+    for a real seat, the paper's white base input would saturate them; a rough track, so that the image's law
+    leaves its first band and meets its end zone within the 0.6 s, and the limiter and the inverse run in about
+    60 % of the periods (on the default tractor track the law stays in its first band there, idle throughout);
+    Table 2 damper, 10 ms driver) and the image's
     firmware configuration (mrs_ecu_config_default) at 2 kHz, the plant's SENSOR frames (every period) and
     FORCE frames (every frames.monitor_every periods, 20 at 2 kHz, after the period's CURRENT: row k + 1's
     force column) encoded as on the bus (host/mrseat/frames.py, E2E Profile 1), with the faults of
@@ -493,8 +502,8 @@ def render_ecu(law: str | None = None) -> str:
     cfg = default_config() if law is None else default_config(law)
     ecfg = ecu_config(T_CONTROL)
     ecfg["status_every"] = ECU_STATUS_EVERY
-    sc = Scenario.from_preset("tractor", duration=ECU_PERIODS * T_CONTROL + 0.01, fs=1.0 / T_CONTROL, seeds=1,
-                              seed=SEED)
+    sc = Scenario.from_preset("tractor", road="E", duration=ECU_PERIODS * T_CONTROL + 0.01, fs=1.0 / T_CONTROL,
+                              seeds=1, seed=SEED)
     ctx = sc.context()
     plant = Plant(sc.excitation(SEED), ctx.seat, ctx.damper)
     ecu = Ecu(cfg, ecfg)
@@ -546,7 +555,7 @@ def render_ecu(law: str | None = None) -> str:
         force = on_the_way("FORCE", f_force) if k % every == 0 else None
         s = plant.step(frames.decode("CURRENT", current)["I_cmd"], T_CONTROL)
     what = "the image's configuration (mrs_ecu_config_default)" if law is None else f"the image's design with {law}"
-    return (_banner("ecu", f"closed loop, tractor floor, {what}, T = {T_CONTROL} s, "
+    return (_banner("ecu", f"closed loop, tractor floor on an ISO 8608 class E track, {what}, T = {T_CONTROL} s, "
                     f"{ECU_PERIODS} periods; frames as hex bytes, '-' = not received / not sent, '|' between "
                     f"frames of one period, prefixes x extended / r remote / u unknown identifier; "
                     f"status every {ECU_STATUS_EVERY} periods, FORCE after every {every}th period's CURRENT")

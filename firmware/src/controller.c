@@ -13,10 +13,10 @@ static bool config_ok(const mrs_controller_cfg_t *cfg)
     const bool law_ok = (cfg->law == MRS_LAW_PASSIVE) || (cfg->law == MRS_LAW_ADRC) || (cfg->law == MRS_LAW_PID) ||
                         ((cfg->law == MRS_LAW_COMFORT) && mrs_comfort_coeffs_ok(&cfg->comfort)) ||
                         ((cfg->law == MRS_LAW_SKY) && mrs_sky_coeffs_ok(&cfg->sky));
-    const bool inv_ok = (cfg->inverse == MRS_INVERSE_ANALYTIC) ||
+    const bool inv_ok = (cfg->idle <= 1u) && ((cfg->inverse == MRS_INVERSE_ANALYTIC) ||
                         ((cfg->inverse == MRS_INVERSE_ANFIS) && (cfg->anfis != NULL)) ||
                         ((cfg->inverse == MRS_INVERSE_LOOKUP) && (cfg->lookup != NULL) && (cfg->lookup->n_u >= 2u) &&
-                         (cfg->lookup->n_rho >= 2u));
+                         (cfg->lookup->n_rho >= 2u)));
     const bool lim_ok = (cfg->sup.i_max > 0) && (cfg->sup.i_failsafe >= 0) &&
                         (cfg->sup.i_failsafe <= cfg->sup.i_max) && (cfg->sup.slew > 0) &&
                         (cfg->damper.i_max == cfg->sup.i_max) && (cfg->sup.v_max >= 0) && (cfg->sup.a_max >= 0) &&
@@ -97,6 +97,21 @@ mrs_status_t mrs_controller_init(mrs_controller_t *c, const mrs_controller_cfg_t
     return mrs_controller_reset(c);
 }
 
+/* The idle rule (cfg.idle): the demand f_dem is not dissipative at velocity v, or the force at 0 A, f0, is at
+ * least as much in its direction (all Q15.16 N but v, Q11.20 m/s). */
+static bool idles(int32_t v, int32_t f_dem, int32_t f0)
+{
+    bool idle = true;
+    if (v > 0) {
+        idle = (f_dem <= 0) || (f0 >= f_dem);
+    } else if (v < 0) {
+        idle = (f_dem >= 0) || (f0 <= f_dem);
+    } else {
+        /* at rest nothing dissipates */
+    }
+    return idle;
+}
+
 /* The sample's work on a checked controller (c and its configuration, in and out not NULL). */
 static void sample_in(mrs_controller_t *c, const mrs_controller_cfg_t *cfg, const mrs_sensors_t *in,
                       mrs_output_t *out)
@@ -132,11 +147,16 @@ static void sample_in(mrs_controller_t *c, const mrs_controller_cfg_t *cfg, cons
                     MRS_ASSERT(cfg->law == MRS_LAW_PID); /* the four laws init admits */
                     f_dem = mrs_pid_update(&c->pid, &cfg->pid, c->est.zs);
                 }
-                mrs_damper_range_t rg;
-                mrs_damper_range(&cfg->damper, &q, &rg);
-                f_des = mrs_damper_clip(&rg, in->v_rel, f_dem);
-                i_req = mrs_driver_command(&cfg->driver, c->i_model,
-                                           inverse(c, &q, &rg, in->x_rel, in->v_rel, zeta, f_des), cfg->sup.i_max);
+                int32_t i_des = 0;
+                if ((cfg->idle != 0u) && idles(in->v_rel, f_dem, q.c)) {
+                    f_des = q.c; /* 0 A, and the force it gives */
+                } else {
+                    mrs_damper_range_t rg;
+                    mrs_damper_range(&cfg->damper, &q, &rg);
+                    f_des = mrs_damper_clip(&rg, in->v_rel, f_dem);
+                    i_des = inverse(c, &q, &rg, in->x_rel, in->v_rel, zeta, f_des);
+                }
+                i_req = mrs_driver_command(&cfg->driver, c->i_model, i_des, cfg->sup.i_max);
                 c->pending = (cfg->law < MRS_LAW_COMFORT); /* ADRC and PID predict with the limited force */
             }
         }

@@ -245,7 +245,8 @@ static int int_get8(const char *name, uint8_t *out)
 static int fill_config(mrs_controller_cfg_t *c)
 {
     int e = 0;
-    e |= int_get8("law", &c->law) | int_get8("inverse", &c->inverse) | int_get("passive_current", &c->passive_current);
+    e |= int_get8("law", &c->law) | int_get8("inverse", &c->inverse) | int_get8("idle", &c->idle) |
+         int_get("passive_current", &c->passive_current);
     e |= coef_get("adrc.l1", &c->adrc.l1) | coef_get("adrc.l2", &c->adrc.l2) | coef_get("adrc.l3", &c->adrc.l3);
     e |= coef_get("adrc.f_ep", &c->adrc.f_ep) | coef_get("adrc.f_xi2", &c->adrc.f_xi2);
     e |= coef_get("adrc.f_xi3", &c->adrc.f_xi3) | coef_get("adrc.force_to_u", &c->adrc.force_to_u);

@@ -274,7 +274,7 @@ typedef enum { MRS_OK = 0, MRS_ERR_NULL = 1, MRS_ERR_CONFIG = 2 } mrs_status_t;
 #define MRS_INVERSE_ANFIS ...
 #define MRS_INVERSE_LOOKUP ...
 typedef struct {
-    uint8_t law; uint8_t inverse; int32_t passive_current;
+    uint8_t law; uint8_t inverse; uint8_t idle; int32_t passive_current;
     mrs_adrc_coeffs_t adrc; mrs_pid_coeffs_t pid; mrs_comfort_coeffs_t comfort; mrs_sky_coeffs_t sky;
     mrs_driver_coeffs_t driver;
     mrs_absmotion_coeffs_t est; mrs_hyst_coeffs_t hyst; mrs_damper_coeffs_t damper; mrs_supervisor_cfg_t sup;

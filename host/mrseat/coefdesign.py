@@ -481,7 +481,7 @@ INVERSES = {"analytic": 0, "anfis": 1, "lookup": 2}
 def controller_config(law: str, damper, T: float, adrc: dict | None = None, pid: dict | None = None,
                       f_corner: float = 0.2, passive_current: float = 0.0, inverse: str = "analytic",
                       comfort: dict | None = None, seat=None, lag_comp: bool = False, play: float = 0.0,
-                      sky: dict | None = None, **supervisor) -> dict:
+                      sky: dict | None = None, idle: bool = False, **supervisor) -> dict:
     """The whole ``mrs_controller_cfg_t`` as a nested dict.
 
     Parameters
@@ -504,6 +504,9 @@ def controller_config(law: str, damper, T: float, adrc: dict | None = None, pid:
         invert the driver lag (damper.tau) in the firmware (driver.h)
     play : float
         the hysteresis observer's deflection play [m]
+    idle : bool
+        the idle rule (controller.h, :mod:`mrseat.controllers.chain`): 0 A unless the demand is dissipative and
+        more than 0 A gives
     supervisor : overrides of SUPERVISOR_DEFAULTS
     """
     if law not in LAWS:
@@ -519,6 +522,7 @@ def controller_config(law: str, damper, T: float, adrc: dict | None = None, pid:
     return {
         "law": LAWS[law],
         "inverse": INVERSES[inverse],
+        "idle": 1 if idle else 0,
         "passive_current": q(passive_current, CUR_FRAC),
         "adrc": adrc_coeffs(a["b0"], a["w0"], a.get("wc", 1.0), T, c_ref=a.get("c_ref"), gamma=a.get("gamma", 1.0)),
         "pid": pid_coeffs(p["kp"], p["ki"], p["kd"], T),

@@ -436,6 +436,16 @@ def damper_clip(rg, v: int, f_demand: int) -> int:
     return fx.clamp_s32(f, rg[0], rg[1])
 
 
+def idles(v: int, f_demand: int, f0: int) -> bool:
+    """``idles`` (controller.c), the idle rule: the demand ``f_demand`` is not dissipative at rate ``v`` (Q11.20
+    m/s), or the force at 0 A ``f0`` gives at least as much in its direction (Q15.16 N)."""
+    if v > 0:
+        return f_demand <= 0 or f0 >= f_demand
+    if v < 0:
+        return f_demand >= 0 or f0 <= f_demand
+    return True
+
+
 def damper_limit(c: dict, q, v: int, f_demand: int) -> int:
     """``mrs_damper_limit``: the achievable, dissipative force nearest to ``f_demand`` (Q15.16 N)."""
     return damper_clip(damper_range(c, q), v, f_demand)
@@ -646,10 +656,13 @@ class FxController:
                         f_dem = self.adrc.update(self.est.zs, 0)
                     else:
                         f_dem = self.pid.update(self.est.zs)
-                    rg = damper_range(cfg["damper"], q)
-                    f_des = damper_clip(rg, v, f_dem)
-                    i_req = driver_command(cfg["driver"], self.i_model, damper_inverse_in(cfg["damper"], q, rg, f_des),
-                                           cfg["sup"]["i_max"])
+                    if cfg.get("idle", 0) and idles(v, f_dem, q[2]):
+                        f_des, i_des = q[2], 0  # 0 A, and the force it gives
+                    else:
+                        rg = damper_range(cfg["damper"], q)
+                        f_des = damper_clip(rg, v, f_dem)
+                        i_des = damper_inverse_in(cfg["damper"], q, rg, f_des)
+                    i_req = driver_command(cfg["driver"], self.i_model, i_des, cfg["sup"]["i_max"])
                     self.pending = cfg["law"] < LAW_COMFORT
         self.f_desired = f_des
         current = self.sup.output(i_req)

@@ -477,6 +477,15 @@ def force_envelope(p: BoucWenParams, x_mm: float, v_mm: float, z_mm: float) -> t
     return envelope(c0a, c0b, c0c, ala, alb, alc, p.k0, p.x0, p.current_max, x_mm, v_mm, z_mm)
 
 
+def idles(f_dem: float, v: float, f0: float) -> bool:
+    """The semi-active chain's idle rule (:mod:`mrseat.controllers.chain`) for demand ``f_dem`` [N] at relative
+    velocity ``v`` [m/s], where the damper gives ``f0`` [N] at 0 A: True when the demand is not dissipative, or
+    0 A gives at least as much in its direction. Plain floats: the compiled loop runs this same function."""
+    if f_dem * v <= 0.0:
+        return True
+    return f0 >= f_dem if v > 0.0 else f0 <= f_dem
+
+
 def envelope(c0a: float, c0b: float, c0c: float, ala: float, alb: float, alc: float, k0: float, x0: float,
              imax: float, x_mm: float, v_mm: float, z_mm: float) -> tuple[float, float]:
     """:func:`force_envelope` on the coefficients themselves (as :func:`solve_current`): (F_lo, F_hi) [N]."""

@@ -78,8 +78,9 @@ SPACES: dict[str, dict[str, tuple[float, float, bool, str]]] = {
                    "play": (0.0, 0.2e-3, False, "m")},
     # the adaptive skyhook on the seat as built: three bands of the floor's severity (the deflection's running
     # rms), an end zone, gains for an 80 kg operator that follow the suspended mass (controllers.comfort.
-    # Adaptation); sev_ratio makes sev_2 = sev_1 sev_ratio
-    "sky-adapt": {"c_sky": (1.0, 3000.0, True, "N s/m"), "c_sky_2": (1.0, 5000.0, True, "N s/m"),
+    # Adaptation); sev_ratio makes sev_2 = sev_1 sev_ratio; the first band's gain from 0 (with the idle rule, the
+    # seat at 0 A on the smoothest floors)
+    "sky-adapt": {"c_sky": (0.0, 300.0, False, "N s/m"), "c_sky_2": (1.0, 5000.0, True, "N s/m"),
                    "c_sky_3": (1.0, 8000.0, True, "N s/m"), "c_rel": (0.0, 1500.0, False, "N s/m"),
                    "c_rel_2": (0.0, 2000.0, False, "N s/m"), "c_rel_3": (0.0, 3000.0, False, "N s/m"),
                    "sev_1": (0.002, 0.02, True, "m"),

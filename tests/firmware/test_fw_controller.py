@@ -51,6 +51,11 @@ def test_controller_vectors_through_cffi(law):
                                                   "cmd_age")), bool(v["enable"][k]), monitor=bool(v["monitor"][k]),
                          weight=int(v["weight"][k]))
         assert got == tuple(int(v[n][k]) for n in ("current", "f_demand", "f_desired", "faults", "state")), k
+    if cfg["idle"]:  # the sky file's rows exercise the idle rule: without it some currents differ
+        off = firmware.Controller(dict(cfg, idle=0)).run(v["x_rel"], v["v_rel"], v["a_seat"], v["a_floor"], v["force"],
+                                                         v["sample_age"], v["cmd_age"], v["enable"],
+                                                         monitor=v["monitor"], weight=v["weight"])
+        assert np.count_nonzero(off["current"] != v["current"]) >= 10
 
 
 I32 = st.integers(-(2**31), 2**31 - 1)
@@ -63,6 +68,13 @@ SAMPLE = st.tuples(
     st.integers(0, 5), st.integers(0, 150), st.booleans())
 
 
+def _sky_idle_cfg(slew):
+    from mrseat.tools.vectors import SKY_VECTOR_SETTINGS
+
+    return coefdesign.controller_config("sky", DP.with_(tau=0.010), T, sky=SKY_VECTOR_SETTINGS, lag_comp=True,
+                                        play=0.06e-3, idle=True, slew=slew)
+
+
 def _comfort_cfg(slew, tau=0.010):
     from mrseat.controllers.comfort import lqg_gains
     from mrseat.seat import SeatParams
@@ -73,10 +85,10 @@ def _comfort_cfg(slew, tau=0.010):
 
 
 @settings(max_examples=150)
-@given(samples=st.lists(SAMPLE, min_size=1, max_size=60), law=st.sampled_from(["adrc", "pid", "passive", "comfort"]),
-       slew=st.sampled_from([0.05, 0.3, None]))
+@given(samples=st.lists(SAMPLE, min_size=1, max_size=60),
+       law=st.sampled_from(["adrc", "pid", "passive", "comfort", "sky-idle"]), slew=st.sampled_from([0.05, 0.3, None]))
 def test_output_always_in_range_and_slew_limited(samples, law, slew):
-    cfg = (_comfort_cfg(slew) if law == "comfort"
+    cfg = (_comfort_cfg(slew) if law == "comfort" else _sky_idle_cfg(slew) if law == "sky-idle"
            else coefdesign.controller_config(law, DP, T, slew=slew, passive_current=0.8))
     c = firmware.Controller(cfg)
     twin = fxcontrol.FxController(cfg)

@@ -106,6 +106,33 @@ def test_the_adaptive_law_is_bit_for_bit_with_all_it_adapts(name, kind, tmp_path
     assert not _equal(a, b), f"{name} on {kind}: channels differ: {_equal(a, b)}"
 
 
+@pytest.mark.parametrize("kind", ["tractor floor", "iso5007", "end stops hit"])
+@pytest.mark.parametrize("name", ["lqg", "lqg-exact", "hybrid-lc", "fw-lqg"])
+def test_the_idle_rule_is_bit_for_bit(name, kind, tmp_path):
+    """The idle rule (mrseat.controllers.chain) on laws that ship without it, the exact inverse's path among them;
+    the shipped adaptive skyhook runs with it in every test above."""
+    sc = _scenario(kind, tmp_path)
+    a, b = _both(sc, name, idle=True)
+    assert not _equal(a, b), f"{name} with the idle rule on {kind}: channels differ: {_equal(a, b)}"
+    if kind == "iso5007":  # a smooth floor, the demands often below what 0 A gives: the rule changes what the law does
+        c = run_closed_loop(sc, make(name, sensing=sc.sensing, current_max=sc.damper_params().current_max), 0)
+        assert not np.array_equal(b["current"], c["current"])
+
+
+@pytest.mark.parametrize("name", ["sky-adapt", "fw-sky-adapt"])
+def test_with_nothing_to_do_the_idle_law_is_the_seat_at_0_A(name, tmp_path):
+    """Every gain zero: with the idle rule the law commands 0 A throughout and the seat rides as the passive seat at
+    0 A to the bit; without it the limiter's 0 N asks for current after reversals, where the hysteresis opposes
+    the motion (the chain then cancels force with current)."""
+    sc = _scenario("iso5007", tmp_path, duration=4.0)
+    mk = lambda **p: make(name, sensing=sc.sensing, current_max=sc.damper_params().current_max,  # noqa: E731
+                          c_sky=0.0, c_sky_2=0.0, c_sky_3=0.0, g_end=0.0, **p)
+    idle, off = run_closed_loop(sc, mk(idle=True), 0), run_closed_loop(sc, mk(idle=False), 0)
+    zero = run_closed_loop(sc, make("passive", sensing=sc.sensing), 0)
+    assert not np.any(idle["current"]) and np.array_equal(idle["x_rel"], zero["x_rel"])
+    assert np.count_nonzero(off["current"]) > 0
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["passive", "fw-lqg", "lqg", "clipped-lqr"])
 def test_a_60_s_run_is_bit_for_bit(name):

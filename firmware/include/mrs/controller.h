@@ -15,8 +15,9 @@
  * absolute-motion estimator (floor accelerometer + v_rel) and hysteresis
  * observer (deflection, through its play) -> force law (the comfort law on the
  * seat state rebuilt from the sensors: comfort.h; ADRC or PID on the estimated
- * absolute seat displacement; or a constant current) -> semi-active limiter ->
- * inverse (analytic Bouc-Wen, or a compiled ANFIS model: anfis.h) -> the
+ * absolute seat displacement; or a constant current) -> with cfg.idle, 0 A
+ * where the demand is not dissipative or 0 A gives it already -> semi-active
+ * limiter -> inverse (analytic Bouc-Wen, or a compiled ANFIS model: anfis.h) -> the
  * driver lag's inverse (driver.h) -> supervisor output (fail-safe,
  * [0, I_max], slew limit), which the driver model follows.
  * ADRC and PID see the LIMITED force (mrs_controller_background).
@@ -58,7 +59,7 @@ extern "C" {
 /** Force laws. */
 /** Layout of mrs_controller_cfg_t and mrs_ecu_cfg_t: bumped with any change of their fields; a generated
  * configuration (mrs_config_default.c) made for another layout refuses to compile. */
-#define MRS_CONFIG_LAYOUT 2
+#define MRS_CONFIG_LAYOUT 3
 
 #define MRS_LAW_PASSIVE 0u /**< constant current passive_current */
 #define MRS_LAW_ADRC 1u
@@ -75,6 +76,9 @@ extern "C" {
 typedef struct {
     uint8_t law;             /**< MRS_LAW_* */
     uint8_t inverse;         /**< MRS_INVERSE_* */
+    uint8_t idle;            /**< 1: the idle rule: 0 A unless the demand is dissipative and more than 0 A
+                              *   gives; the limiter and the inverse are skipped where it applies (the ANFIS
+                              *   inverse's previous-sample inputs are then those of the last period it ran) */
     int32_t passive_current; /**< for MRS_LAW_PASSIVE, Q15.16 A */
     mrs_adrc_coeffs_t adrc;
     mrs_pid_coeffs_t pid;

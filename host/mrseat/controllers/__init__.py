@@ -73,9 +73,11 @@ _COMFORT = {
                                                                                   _bands(p, ("c_sky",))],
                                                  p["f_corner"], sensing, Adaptation.of(p), c_sky=p["c_sky"])),
     # the adaptive skyhook (the shipped law's float twin, fw-sky-adapt): skyhook gains per severity band, an end
-    # zone, gains that follow the operator's mass (controllers.comfort.Adaptation)
+    # zone, gains that follow the operator's mass (controllers.comfort.Adaptation); its chain has the idle rule
+    # (controllers.chain) unless told otherwise
     "sky-adapt": ({"c_sky": 300.0, "c_rel": 0.0, "f_corner": 0.2, "c_sky_2": 0.0, "c_sky_3": 0.0, "c_sky_4": 0.0,
-                   "c_rel_2": -1.0, "c_rel_3": -1.0, "c_rel_4": -1.0, **ADAPT_DEFAULTS, "mass_ref": 80.0},
+                   "c_rel_2": -1.0, "c_rel_3": -1.0, "c_rel_4": -1.0, **ADAPT_DEFAULTS, "mass_ref": 80.0,
+                   "idle": True},
                   lambda p, sensing: ComfortLaw(sky_adapt_gains(p), p["f_corner"], sensing, Adaptation.of(p),
                                                 c_sky=p["c_sky"], c_rel=p["c_rel"])),
     "hybrid-lc": ({"c_sky": 2000.0, "c_gnd": 500.0, "a": 0.8, "f_corner": 0.2, **ADAPT_DEFAULTS},
@@ -85,7 +87,7 @@ _COMFORT = {
                  lambda p, sensing: ADRCLaw(b0=p["b0"], w0=p["w0"], c_ref=p["c_ref"], gamma=p["gamma"],
                                             f_corner=p["f_corner"], sensing=sensing)),
 }
-_CHAIN_OPTIONS = {"lag_comp": True, "play": DEFAULT_PLAY}
+_CHAIN_OPTIONS = {"lag_comp": True, "play": DEFAULT_PLAY, "idle": False}
 CHAIN_NAMES = tuple(_LAWS) + tuple(_COMFORT)
 
 
@@ -102,8 +104,8 @@ def law_preset(name_or_path: str) -> dict:
 
 
 def _comfort_defaults(base: str) -> dict:
-    d = dict(_COMFORT[base][0])
-    d.update(_CHAIN_OPTIONS)
+    d = dict(_CHAIN_OPTIONS)
+    d.update(_COMFORT[base][0])  # a law's own default chain options first (sky-adapt: the idle rule)
     try:
         d.update(law_preset(base)["params"])
     except presets.PresetError:
@@ -201,9 +203,9 @@ def _check_params(spec: ControllerSpec) -> None:
         if k == "preset":
             if not isinstance(v, str) or not v:
                 raise UnknownControllerError(f"controller {spec.name!r}: preset must be a law preset file")
-        elif k == "lag_comp":
+        elif k in ("lag_comp", "idle"):
             if not isinstance(v, (bool, int, float)) or v not in (0, 1):
-                raise UnknownControllerError(f"controller {spec.name!r}: lag_comp must be true or false, got {v!r}")
+                raise UnknownControllerError(f"controller {spec.name!r}: {k} must be true or false, got {v!r}")
         elif k in _WORD_PARAMS:
             choices = _WORD_PARAMS[k]
             if v not in choices:
@@ -281,7 +283,8 @@ def build(spec: ControllerSpec, sensing: str = "measured", current_max: float = 
         p.update(params)
         try:
             law_obj = _COMFORT[base][1](p, sensing_)
-            return SemiActiveChain(name, law_obj, inverse=inverse, lag_comp=bool(p["lag_comp"]), play=float(p["play"]))
+            return SemiActiveChain(name, law_obj, inverse=inverse, lag_comp=bool(p["lag_comp"]), play=float(p["play"]),
+                                   idle=bool(p["idle"]))
         except ValueError as exc:
             raise UnknownControllerError(f"controller {name!r}: {exc}") from None
     if base in _LAWS:

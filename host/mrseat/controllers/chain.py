@@ -7,10 +7,21 @@ chains (:mod:`.comfort`) add the driver-lag inverse after the inverse model and
 the play operator before the hysteresis observer (``lag_comp``, ``play``), and
 give laws that ask for it the damper's model force at the present motion and the
 modelled fluid current.
+
+The **idle rule** (``idle``, off by default; on in the shipped adaptive skyhook): the coil gets 0 A unless the
+law's demand is dissipative and more than the damper gives at 0 A, in the model at the present motion; the
+limited force is then that 0 A force. Without it the limiter clips a non-dissipative demand to 0 N and the
+inverse looks for the current whose force is nearest 0 N (or nearest a demand below the 0 A force): just after
+a reversal the hysteretic force opposes the viscous one, the force falls with the current, and the chain drives
+current to cancel force, which the coil's lag and the observer's error turn into force at the wrong time. On
+the floors study's runs that is about 1.3 % of the periods, at 0.15-0.19 A on average. A law with every gain
+zero is, with the rule, the seat at 0 A to the bit (tested); the rule took 0.2-1.6 % off the shipped law's a_w
+on every case of the floors study (docs/laws.md).
 """
 from __future__ import annotations
 
 from ..errors import InputError
+from ..plant import idles
 from .base import Command, ControlContext, Controller
 from .comfort import DriverLagInverse, Play
 from .estimators import AbsoluteMotion, HysteresisObserver
@@ -37,9 +48,12 @@ class SemiActiveChain(Controller):
         put the current through the driver lag's inverse (the context's damper tau)
     play : float
         play of the deflection before the hysteresis observer [m]
+    idle : bool
+        the idle rule (module docstring): 0 A unless the demand is dissipative and more than 0 A gives
     """
 
-    def __init__(self, name: str, law, inverse: str = "analytic", lag_comp: bool = False, play: float = 0.0):
+    def __init__(self, name: str, law, inverse: str = "analytic", lag_comp: bool = False, play: float = 0.0,
+                 idle: bool = False):
         if inverse not in INVERSES:
             raise InputError(f"unknown inverse {inverse!r}; use one of {', '.join(INVERSES)}")
         if not (play >= 0 and play < 0.01):
@@ -49,6 +63,7 @@ class SemiActiveChain(Controller):
         self.inverse_name = inverse
         self.lag_comp = bool(lag_comp)
         self.play_width = float(play)
+        self.idle = bool(idle)
         #: a callable(damper) -> inverse used instead of the named one (e.g. a recording inverse)
         self.inverse_factory = None
 
@@ -72,16 +87,23 @@ class SemiActiveChain(Controller):
         """
         if self.truth:  # the exact inverse: the limiter clips to the damper's true envelope
             z_hat = s.hyst_z
+            x, v = s.zs - s.z0, s.vs - s.v0
             f_dem = self.law.demand(s)
-            f_des = self.limiter.limit(f_dem, s.zs - s.z0, s.vs - s.v0, z_hat)
         else:
             z_hat = self.obs.update(self.play(s.x_rel))
+            x, v = s.x_rel, s.v_rel
             if self.wants_force:  # the damper's force now, at the modelled fluid current
-                self.law.model_force = self.damper.force(1000.0 * s.x_rel, 1000.0 * s.v_rel, z_hat, self.lag.i_model)
+                self.law.model_force = self.damper.force(1000.0 * x, 1000.0 * v, z_hat, self.lag.i_model)
             f_dem = self.law.demand(s)
-            f_des = self.limiter.limit(f_dem, s.x_rel, s.v_rel, z_hat)
-        self.law.commit(f_des)
-        cmd = self.inverse.command(f_des, s, z_hat)
+        f0 = self.damper.force(1000.0 * x, 1000.0 * v, z_hat, 0.0) if self.idle else 0.0
+        if self.idle and idles(f_dem, v, f0):  # 0 A, and the force it gives
+            f_des = f0
+            self.law.commit(f_des)
+            cmd = Command(0.0, direct=self.truth)
+        else:
+            f_des = self.limiter.limit(f_dem, x, v, z_hat)
+            self.law.commit(f_des)
+            cmd = self.inverse.command(f_des, s, z_hat)
         if not self.truth:
             cmd.current = self.lag.command(cmd.current)
         cmd.demand = f_dem
@@ -100,6 +122,7 @@ class SemiActiveChain(Controller):
         f.cp[kl.CP_INV] = kl.INV_EXACT if self.inverse_name == "exact" else kl.INV_ANALYTIC
         f.cp[kl.CP_LAG_TAU], f.cp[kl.CP_LAG_E], f.cp[kl.CP_LAG_G] = self.lag.tau, self.lag.e, self.lag.g
         f.cp[kl.CP_PLAY] = self.play.p
+        f.cp[kl.CP_IDLE] = 1.0 if self.idle else 0.0
         law_form(f)
         return f
 
@@ -109,6 +132,8 @@ class SemiActiveChain(Controller):
              "inverse": self.inverse_name, "law": type(self.law).__name__}
         if self.lag_comp or self.play_width:
             d.update({"lag_comp": self.lag_comp, "play": self.play_width})
+        if self.idle:
+            d["idle"] = True
         d.update(self.law.describe())
         return d
 
@@ -128,6 +153,16 @@ class Passive(Controller):
     def step(self, s) -> Command:
         """The constant current [A], whatever the sample."""
         return Command(self.current)
+
+    def _idles(self, f_dem: float, s, z_hat: float) -> bool:
+        """The idle rule for demand ``f_dem`` [N] at sample ``s`` (the true relative motion for the exact
+        inverse) and hysteresis ``z_hat`` [mm]: True when the demand is not dissipative, or 0 A already gives
+        at least as much force in its direction."""
+        x, v = (s.zs - s.z0, s.vs - s.v0) if self.truth else (s.x_rel, s.v_rel)
+        if f_dem * v <= 0.0:
+            return True
+        f0 = self.damper.force(1000.0 * x, 1000.0 * v, z_hat, 0.0)
+        return f0 >= f_dem if v > 0.0 else f0 <= f_dem
 
     def compiled_form(self):
         """The compiled form (:mod:`mrseat.kernel.laws`): the constant current."""
@@ -157,6 +192,16 @@ class OnOffSkyhook(Controller):
         """I_max [A] when the estimated absolute seat velocity and the deflection rate have the same sign, else 0."""
         _, vs = self.est.update(s)
         return Command(self.imax if vs * s.v_rel > 0.0 else 0.0)
+
+    def _idles(self, f_dem: float, s, z_hat: float) -> bool:
+        """The idle rule for demand ``f_dem`` [N] at sample ``s`` (the true relative motion for the exact
+        inverse) and hysteresis ``z_hat`` [mm]: True when the demand is not dissipative, or 0 A already gives
+        at least as much force in its direction."""
+        x, v = (s.zs - s.z0, s.vs - s.v0) if self.truth else (s.x_rel, s.v_rel)
+        if f_dem * v <= 0.0:
+            return True
+        f0 = self.damper.force(1000.0 * x, 1000.0 * v, z_hat, 0.0)
+        return f0 >= f_dem if v > 0.0 else f0 <= f_dem
 
     def compiled_form(self):
         """The compiled form after :meth:`reset` (:mod:`mrseat.kernel.laws`)."""
@@ -192,6 +237,16 @@ class ActiveSkyhook(Controller):
         _, vs = self.est.update(s)
         f = self.c_sky * vs
         return Command(0.0, force=f, demand=f, desired=f)
+
+    def _idles(self, f_dem: float, s, z_hat: float) -> bool:
+        """The idle rule for demand ``f_dem`` [N] at sample ``s`` (the true relative motion for the exact
+        inverse) and hysteresis ``z_hat`` [mm]: True when the demand is not dissipative, or 0 A already gives
+        at least as much force in its direction."""
+        x, v = (s.zs - s.z0, s.vs - s.v0) if self.truth else (s.x_rel, s.v_rel)
+        if f_dem * v <= 0.0:
+            return True
+        f0 = self.damper.force(1000.0 * x, 1000.0 * v, z_hat, 0.0)
+        return f0 >= f_dem if v > 0.0 else f0 <= f_dem
 
     def compiled_form(self):
         """The compiled form after :meth:`reset` (:mod:`mrseat.kernel.laws`)."""

@@ -120,7 +120,7 @@ class FirmwareController(Controller):
                                                 **sup)
         p = self.law_params()
         extra = {"f_corner": p["f_corner"], "lag_comp": bool(p["lag_comp"]), "play": float(p["play"]),
-                 "seat": ctx.seat}
+                 "idle": bool(p.get("idle", False)), "seat": ctx.seat}
         twin = FW_TWINS[self.fw_name]
         if twin == "sky-adapt":
             return coefdesign.controller_config("sky", ctx.damper, ctx.dt, inverse=self.inverse,

@@ -26,13 +26,14 @@ import math
 
 import numpy as np
 
-from ..plant import envelope, solve_current
+from ..plant import envelope, idles, solve_current
 from . import INLINE, JIT, njit
 from .plant import (O_A1, O_AFLOOR, O_ASEAT, O_CURRENT, O_FORCE, O_HYST, O_V0, O_V1, O_VREL, O_VS, O_XREL, O_Z0, O_Z1,
                     O_ZS, _hyst_n1, _hyst_rk4)
 
 _solve = njit(**JIT)(solve_current)
 _envelope = njit(**JIT)(envelope)
+_idles = njit(**INLINE)(idles)
 
 # controller kinds
 K_PASSIVE, K_FIRMWARE, K_CHAIN, K_ONOFF, K_ACTIVE, K_BOUND, K_FRAMES = range(7)
@@ -41,8 +42,8 @@ L_SKYHOOK, L_GROUNDHOOK, L_PID, L_ADRC, L_COMFORT = range(5)
 INV_ANALYTIC, INV_EXACT = range(2)
 
 (CP_KIND, CP_LAW, CP_INV, CP_LAG_TAU, CP_LAG_E, CP_LAG_G, CP_IMAX, CP_PLAY, CP_C0A, CP_C0B, CP_C0C, CP_ALA, CP_ALB,
- CP_ALC, CP_K0, CP_X0, CP_BETA, CP_GAMMA, CP_N, CP_A, CP_ZSAT, CP_EST_IDEAL, CP_EST_E, CP_EST_G) = range(24)
-CP_LAW0 = 24  # the law's coefficients from here
+ CP_ALC, CP_K0, CP_X0, CP_BETA, CP_GAMMA, CP_N, CP_A, CP_ZSAT, CP_EST_IDEAL, CP_EST_E, CP_EST_G, CP_IDLE) = range(25)
+CP_LAW0 = 25  # the law's coefficients from here
 CP_K = 48  # the bound's gain and Wk blocks from here
 NCP = 128
 (CS_V0, CS_ZS, CS_VS, CS_OBS_Z, CS_OBS_X, CS_OBS_HAVE, CS_PLAY_X, CS_PLAY_HAVE, CS_IMODEL) = range(9)
@@ -132,6 +133,12 @@ def _limit(cp, f_demand, x_rel, v_rel, z_mm):
 def _current(cp, f, x_rel, v_rel, z_mm):
     return _solve(cp[CP_C0A], cp[CP_C0B], cp[CP_C0C], cp[CP_ALA], cp[CP_ALB], cp[CP_ALC], cp[CP_K0], cp[CP_X0],
                   cp[CP_IMAX], f, 1000.0 * x_rel, 1000.0 * v_rel, z_mm)
+
+
+@njit(**INLINE)
+def _f0(cp, x_rel, v_rel, z_mm):
+    """BoucWenParams.force at 0 A [N] (its terms in its order: the same bits)."""
+    return cp[CP_C0A] * (1000.0 * v_rel) + cp[CP_K0] * (1000.0 * x_rel - cp[CP_X0]) + cp[CP_ALA] * z_mm
 
 
 @njit(**INLINE)
@@ -247,23 +254,30 @@ def _chain(cp, cs, r, cmd):
     truth = cp[CP_INV] == INV_EXACT
     if truth:
         z_hat = r[O_HYST]
+        x, v = r[O_ZS] - r[O_Z0], r[O_VS] - r[O_V0]
         f_dem = _demand(cp, cs, r)
-        f_des = _limit(cp, f_dem, r[O_ZS] - r[O_Z0], r[O_VS] - r[O_V0], z_hat)
     else:
         z_hat = _observe(cp, cs, _play(cp, cs, r[O_XREL]))
+        x, v = r[O_XREL], r[O_VREL]
         if int(cp[CP_LAW]) == L_COMFORT:  # the damper's force now, at the modelled fluid current
             i = cs[CS_IMODEL]
-            cs[CS_LAW0 + 1] = ((cp[CP_C0A] + i * (cp[CP_C0B] + i * cp[CP_C0C])) * (1000.0 * r[O_VREL])
-                               + cp[CP_K0] * (1000.0 * r[O_XREL] - cp[CP_X0])
+            cs[CS_LAW0 + 1] = ((cp[CP_C0A] + i * (cp[CP_C0B] + i * cp[CP_C0C])) * (1000.0 * v)
+                               + cp[CP_K0] * (1000.0 * x - cp[CP_X0])
                                + (cp[CP_ALA] + i * (cp[CP_ALB] + i * cp[CP_ALC])) * z_hat)
         f_dem = _demand(cp, cs, r)
-        f_des = _limit(cp, f_dem, r[O_XREL], r[O_VREL], z_hat)
+    f0 = _f0(cp, x, v, z_hat) if cp[CP_IDLE] > 0.0 else 0.0
+    if cp[CP_IDLE] > 0.0 and _idles(f_dem, v, f0):  # 0 A, and the force it gives
+        f_des = f0
+        i = 0.0
+    else:
+        f_des = _limit(cp, f_dem, x, v, z_hat)
+        i = _current(cp, f_des, x, v, z_hat)
     _commit(cp, cs, f_des)
     if truth:
-        cmd[C_CURRENT] = _current(cp, f_des, r[O_ZS] - r[O_Z0], r[O_VS] - r[O_V0], r[O_HYST])
+        cmd[C_CURRENT] = i
         cmd[C_DIRECT] = 1.0
     else:
-        cmd[C_CURRENT] = _lag(cp, cs, _current(cp, f_des, r[O_XREL], r[O_VREL], z_hat))
+        cmd[C_CURRENT] = _lag(cp, cs, i)
     cmd[C_DEMAND] = f_dem
     cmd[C_DESIRED] = f_des
 
