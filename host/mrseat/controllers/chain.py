@@ -97,13 +97,11 @@ class SemiActiveChain(Controller):
             f_dem = self.law.demand(s)
         f0 = self.damper.force(1000.0 * x, 1000.0 * v, z_hat, 0.0) if self.idle else 0.0
         if self.idle and idles(f_dem, v, f0):  # 0 A, and the force it gives
-            f_des = f0
-            self.law.commit(f_des)
-            cmd = Command(0.0, direct=self.truth)
+            f_des, cmd = f0, Command(0.0, direct=self.truth)
         else:
             f_des = self.limiter.limit(f_dem, x, v, z_hat)
-            self.law.commit(f_des)
             cmd = self.inverse.command(f_des, s, z_hat)
+        self.law.commit(f_des)
         if not self.truth:
             cmd.current = self.lag.command(cmd.current)
         cmd.demand = f_dem
@@ -154,16 +152,6 @@ class Passive(Controller):
         """The constant current [A], whatever the sample."""
         return Command(self.current)
 
-    def _idles(self, f_dem: float, s, z_hat: float) -> bool:
-        """The idle rule for demand ``f_dem`` [N] at sample ``s`` (the true relative motion for the exact
-        inverse) and hysteresis ``z_hat`` [mm]: True when the demand is not dissipative, or 0 A already gives
-        at least as much force in its direction."""
-        x, v = (s.zs - s.z0, s.vs - s.v0) if self.truth else (s.x_rel, s.v_rel)
-        if f_dem * v <= 0.0:
-            return True
-        f0 = self.damper.force(1000.0 * x, 1000.0 * v, z_hat, 0.0)
-        return f0 >= f_dem if v > 0.0 else f0 <= f_dem
-
     def compiled_form(self):
         """The compiled form (:mod:`mrseat.kernel.laws`): the constant current."""
         kl = _kernel_laws()
@@ -192,16 +180,6 @@ class OnOffSkyhook(Controller):
         """I_max [A] when the estimated absolute seat velocity and the deflection rate have the same sign, else 0."""
         _, vs = self.est.update(s)
         return Command(self.imax if vs * s.v_rel > 0.0 else 0.0)
-
-    def _idles(self, f_dem: float, s, z_hat: float) -> bool:
-        """The idle rule for demand ``f_dem`` [N] at sample ``s`` (the true relative motion for the exact
-        inverse) and hysteresis ``z_hat`` [mm]: True when the demand is not dissipative, or 0 A already gives
-        at least as much force in its direction."""
-        x, v = (s.zs - s.z0, s.vs - s.v0) if self.truth else (s.x_rel, s.v_rel)
-        if f_dem * v <= 0.0:
-            return True
-        f0 = self.damper.force(1000.0 * x, 1000.0 * v, z_hat, 0.0)
-        return f0 >= f_dem if v > 0.0 else f0 <= f_dem
 
     def compiled_form(self):
         """The compiled form after :meth:`reset` (:mod:`mrseat.kernel.laws`)."""
@@ -237,16 +215,6 @@ class ActiveSkyhook(Controller):
         _, vs = self.est.update(s)
         f = self.c_sky * vs
         return Command(0.0, force=f, demand=f, desired=f)
-
-    def _idles(self, f_dem: float, s, z_hat: float) -> bool:
-        """The idle rule for demand ``f_dem`` [N] at sample ``s`` (the true relative motion for the exact
-        inverse) and hysteresis ``z_hat`` [mm]: True when the demand is not dissipative, or 0 A already gives
-        at least as much force in its direction."""
-        x, v = (s.zs - s.z0, s.vs - s.v0) if self.truth else (s.x_rel, s.v_rel)
-        if f_dem * v <= 0.0:
-            return True
-        f0 = self.damper.force(1000.0 * x, 1000.0 * v, z_hat, 0.0)
-        return f0 >= f_dem if v > 0.0 else f0 <= f_dem
 
     def compiled_form(self):
         """The compiled form after :meth:`reset` (:mod:`mrseat.kernel.laws`)."""
