@@ -54,7 +54,7 @@ from .controllers.firmware import FW_TWINS
 from .errors import InputError
 from .plant import force_envelope
 from .seat import SeatParams
-from .simulate import CasePlan, run_plans
+from .simulate import CasePlan, RunMemo, run_plans
 from .study import Case, Study
 from .workers import Workers, auto_jobs
 
@@ -161,57 +161,18 @@ def design_study(study: Study, off, spread, spring, law: str, out: Path, jobs: i
     (out / "dampers").mkdir(exist_ok=True)
     (out / "seats").mkdir(exist_ok=True)
     cases = {d.name: _cases(study, d, out) for d in designs}
-    tuned = {}
-    if trials:
-        # optuna on first use: the tune module imports it only to tune
-        from .tune import tune
-
-        twin = FW_TWINS.get(law, law)
-        # each design's search starts from the shipped preset (the law's defaults): a few trials then refine
-        # what already works instead of starting blind
-        start = [law_parameters(twin)]
-        for d in designs:
-            tdir = out / "tunes" / d.name
-            sub = Study(f"{study.name}: {d.name}", cases[d.name], [], {}, {})
-            t = tune(sub, twin, trials, tdir, workers=jobs or 2, scheduler=scheduler, objective=tune_objective,
-                     reference="passive-ref", start=start)
-            tuned[d.name] = t["chosen"]["params"] if t.get("chosen") else {}
-            if say:
-                ch = t.get("chosen") or {}
-                say(f"  {d.name}: {twin} tuned, {tune_objective} x {ch.get(tune_objective + '_ratio', float('nan')):.3f}"
-                    " on the tuning seeds")
-    key = _setup_key(study, designs, law, trials, tune_objective, tuned)
-    done = _read_journal(journal, key)
-    todo = []
-    for d in designs:
-        spec = ControllerSpec(law, law, dict(tuned.get(d.name, {})))
-        for case in cases[d.name]:
-            todo.append((d.name, case, case.scenario, list(ROWS) + [law], {law: spec}))
-    run = [t for t in todo if (t[0], t[1].name) not in done]
-    plans = [CasePlan(sc, rows, specs, keep_history_seed=-1, sweep_step=DESIGN_SWEEP_STEP)
-             for _, _, sc, rows, specs in run]
-    total = sum(p.total for p in plans)
-    count = 0
-
-    def tick():
-        nonlocal count
-        count += 1
-        if progress:
-            progress(count, total)
-
-    if plans:
-        jobs = jobs or auto_jobs(sum(p.work() for p in plans))
-        with Workers(jobs, scheduler) as pool:
-            for idx, (res, _, info) in run_plans(plans, pool, on_done=tick):
-                dname, case = run[idx][0], run[idx][1]
-                entry = {"key": key, "design": dname, "case": case.name,
-                         "rows": {row: {m: res[row][m]["mean"] for m in METRICS} for row in res},
-                         "passive_ref": {k: info["passive-ref"]["tuning"][k] for k in
-                                         ("frequency", "damping_ratio", "spring_rate", "viscous_damper")}}
-                done[(dname, case.name)] = entry["rows"] | {"_passive_ref": entry["passive_ref"]}
-                if journal is not None:
-                    with journal.open("a") as fh:
-                        fh.write(json.dumps(entry) + "\n")
+    memo = RunMemo()  # passive-ref's grid is the same on every design: run once (RunMemo's docstring)
+    plan = None if trials else _Comparisons(study, designs, cases, law, {}, trials, tune_objective, journal)
+    size = jobs or (2 if trials else auto_jobs(plan.work()))
+    # one pool for the tunes and the comparisons: the workers start (and load the compiled loop) once, and the
+    # memo serves every design
+    if trials or plan.plans:
+        with Workers(size, scheduler) as pool:
+            if trials:
+                tuned = _tune_designs(study, designs, cases, law, trials, out, pool, tune_objective, say, memo)
+                plan = _Comparisons(study, designs, cases, law, tuned, trials, tune_objective, journal)
+            plan.run(pool, memo, progress)
+    done, todo, run, tuned = plan.done, plan.todo, plan.run_list, plan.tuned
     rows = []
     for d in designs:
         for case in study.cases:
@@ -223,10 +184,83 @@ def design_study(study: Study, off, spread, spring, law: str, out: Path, jobs: i
                              "ref_aw": ref["aw_operator"], "ref_seat": ref["seat_factor_surface"],
                              "ref_hits": ref["stop_hits"]})
     summary = _summarise(designs, study, rows, law, tuned)
-    summary["runs"] = {"this_run": total, "from_journal": len(todo) - len(run), "comparisons": len(todo)}
+    summary["runs"] = {"this_run": plan.total, "from_journal": len(todo) - len(run), "comparisons": len(todo),
+                       "memoised": memo.served}
     summary["passive_ref"] = {f"{d}/{c}": v["_passive_ref"] for (d, c), v in done.items() if "_passive_ref" in v}
     _write(out, rows, summary, law, cases)
     return summary
+
+
+def _tune_designs(study: Study, designs, cases: dict, law: str, trials: int, out: Path, pool: Workers,
+                  objective: str, say, memo) -> dict:
+    """The law re-tuned on each design's cases (``trials`` trials, ``objective``; a tune folder per design under
+    ``out/tunes``, resumed when run again) on ``pool``'s workers; ``{design: parameters}``. ``say(line)`` after
+    each; ``memo``: the study's :class:`mrseat.simulate.RunMemo`."""
+    # optuna on first use: the tune module imports it only to tune
+    from .tune import tune
+
+    twin = FW_TWINS.get(law, law)
+    # each design's search starts from the shipped preset (the law's defaults): a few trials then refine
+    # what already works instead of starting blind
+    start = [law_parameters(twin)]
+    address = None if pool.local else pool.client.scheduler.address
+    tuned = {}
+    for d in designs:
+        tdir = out / "tunes" / d.name
+        sub = Study(f"{study.name}: {d.name}", cases[d.name], [], {}, {})
+        t = tune(sub, twin, trials, tdir, workers=pool.size, scheduler=address, objective=objective,
+                 reference="passive-ref", start=start, memo=memo)
+        tuned[d.name] = t["chosen"]["params"] if t.get("chosen") else {}
+        if say:
+            ch = t.get("chosen") or {}
+            say(f"  {d.name}: {twin} tuned, {objective} x {ch.get(objective + '_ratio', float('nan')):.3f}"
+                " on the tuning seeds")
+    return tuned
+
+
+class _Comparisons:
+    """Every (design, case) comparison of a design study, those in the ``journal`` left out (the journal of
+    the same setup: :func:`_setup_key`); :meth:`run` runs the rest and appends each to the journal."""
+
+    def __init__(self, study: Study, designs, cases: dict, law: str, tuned: dict, trials: int, objective: str,
+                 journal: Path | None):
+        self.tuned, self.journal = tuned, journal
+        self.key = _setup_key(study, designs, law, trials, objective, tuned)
+        self.done = _read_journal(journal, self.key)
+        self.todo = []
+        for d in designs:
+            spec = ControllerSpec(law, law, dict(tuned.get(d.name, {})))
+            for case in cases[d.name]:
+                self.todo.append((d.name, case, case.scenario, list(ROWS) + [law], {law: spec}))
+        self.run_list = [t for t in self.todo if (t[0], t[1].name) not in self.done]
+        self.plans = [CasePlan(sc, rows, specs, keep_history_seed=-1, sweep_step=DESIGN_SWEEP_STEP)
+                      for _, _, sc, rows, specs in self.run_list]
+        self.total = sum(p.total for p in self.plans)
+
+    def work(self) -> float:
+        """The comparisons' estimated CPU time [s] (:meth:`mrseat.simulate.CasePlan.work`)."""
+        return sum(p.work() for p in self.plans)
+
+    def run(self, pool: Workers, memo, progress=None) -> None:
+        """Run the comparisons on ``pool`` with ``memo``; ``progress(done, total)`` after each run."""
+        count = 0
+
+        def tick():
+            nonlocal count
+            count += 1
+            if progress:
+                progress(count, self.total)
+
+        for idx, (res, _, info) in run_plans(self.plans, pool, on_done=tick, memo=memo):
+            dname, case = self.run_list[idx][0], self.run_list[idx][1]
+            entry = {"key": self.key, "design": dname, "case": case.name,
+                     "rows": {row: {m: res[row][m]["mean"] for m in METRICS} for row in res},
+                     "passive_ref": {k: info["passive-ref"]["tuning"][k] for k in
+                                     ("frequency", "damping_ratio", "spring_rate", "viscous_damper")}}
+            self.done[(dname, case.name)] = entry["rows"] | {"_passive_ref": entry["passive_ref"]}
+            if self.journal is not None:
+                with self.journal.open("a") as fh:
+                    fh.write(json.dumps(entry) + "\n")
 
 
 def _float_laws():

@@ -18,10 +18,14 @@ the paper's road-to-seat-base scenario as ``paper``): :mod:`mrseat.scenario`.
 """
 from __future__ import annotations
 
+import copy
+import dataclasses
 import gc
+import hashlib
 import json
 import math
 import sys
+from collections import deque
 
 import numpy as np
 from tqdm import tqdm
@@ -496,22 +500,110 @@ class CasePlan:
         return results, histories, {n: info.get(n, {}) for n in self.names}
 
 
-def run_plans(plans: list[CasePlan], pool: Workers, on_done=None):
+class RunMemo:
+    """Runs already made, by what they simulate: a run whose physics, controller and seed equal one made before
+    is not made again (:func:`run_plans`). A design study needs it: ``passive-ref``'s grid (a linear spring and
+    a viscous damper on the case's seat and person) is the same on every design that only scales the MR
+    damper or the spring it replaces, and so is every run of it; without the memo the study ran each of them
+    once per design (6 240 of its 7 280 comparison runs on the 4 designs of ``mrseat design --config floors``).
+
+    The key (:meth:`key`) is the scenario as simulated: its fields, with the damper and the seat as their
+    resolved parameters (:meth:`Scenario.damper_params`, :meth:`Scenario.seat_params`) instead of the preset's
+    name or file, so two design folders' files of the same values are one; the controller's law and
+    parameters (not its row name); the seed and whether the run is a tuning run. Runs that keep a history are
+    never memoised. The memo lives as long as the object (one study in one process); a run is deterministic
+    in what the key holds (seeded noise and floor), so a memoised result is the result that run would give,
+    bit for bit (tested: ``tests/simulation/test_design.py``).
+    """
+
+    def __init__(self):
+        self.done: dict[str, tuple] = {}  # key -> (seed, metrics, description)
+        self.flight: dict[str, int] = {}  # key -> the pool key of the run that makes it
+        self._scenarios: dict[str, str] = {}  # a scenario dict's JSON -> the scenario as simulated
+        self.served = 0  # runs answered from the memo
+
+    def _scenario(self, sc_dict: dict) -> str:
+        raw = json.dumps(sc_dict, sort_keys=True, default=str)
+        out = self._scenarios.get(raw)
+        if out is None:
+            sc = Scenario.from_dict(sc_dict)
+            damper = dataclasses.asdict(sc.damper_params())
+            seat = dataclasses.asdict(sc.seat_params())
+            damper.pop("name", None)
+            seat.pop("name", None)
+            rest = {k: v for k, v in sc_dict.items() if k not in ("damper", "seat", "name")}
+            out = self._scenarios[raw] = json.dumps({"scenario": rest, "damper": damper, "seat": seat},
+                                                    sort_keys=True, default=repr)
+        return out
+
+    def key(self, args) -> str | None:
+        """The key of :func:`run_task`'s ``args`` (class docstring), or None for a run that is not memoised (it
+        keeps a history, or its scenario does not resolve: the run itself then says why)."""
+        sc_dict, spec, seed, keep = args
+        if keep:
+            return None
+        try:
+            scen = self._scenario(sc_dict)
+        except InputError:
+            return None
+        what = json.dumps({"law": spec.law, "params": spec.params, "seed": seed, "tuning": keep is None},
+                          sort_keys=True, default=repr)
+        return hashlib.sha256((scen + what).encode()).hexdigest()
+
+    def answer(self, key: str, name: str):
+        """The memoised run of ``key`` as :func:`run_task` returns it for the row ``name``."""
+        seed, m, desc = self.done[key]
+        return name, seed, copy.deepcopy(m), None, copy.deepcopy(desc)
+
+
+def run_plans(plans: list[CasePlan], pool: Workers, on_done=None, memo: RunMemo | None = None):
     """Run the plans on ``pool``, all at once (a case's rows run while another case tunes); yields
-    ``(index, outcome)`` for each plan as it completes. ``on_done()`` after every finished run."""
-    where = {}
-    for idx, plan in enumerate(plans):
-        for tag, args in plan.start():
-            where[pool.submit(run_task, args)] = (idx, tag)
-    for key, res in pool.completed():
-        idx, tag = where.pop(key)
+    ``(index, outcome)`` for each plan as it completes. ``on_done()`` after every finished run. With a
+    ``memo`` (:class:`RunMemo`), a run it knows, or one in flight, is not made again."""
+    where: dict[int, list] = {}  # pool key -> the (plan, tag, row name) waiting for that run
+    made: dict[int, str] = {}  # pool key -> its memo key
+    ready: deque = deque()  # (plan, tag, result) answered by the memo
+
+    def put(idx, tag, args):
+        k = memo.key(args) if memo is not None else None
+        if k is not None and k in memo.done:
+            memo.served += 1
+            ready.append((idx, tag, memo.answer(k, args[1].name)))
+        elif k is not None and k in memo.flight:
+            memo.served += 1
+            where[memo.flight[k]].append((idx, tag, args[1].name))
+        else:
+            pk = pool.submit(run_task, args)
+            where[pk] = [(idx, tag, args[1].name)]
+            if k is not None:
+                made[pk] = k
+                memo.flight[k] = pk
+
+    def finish(idx, tag, res):
         plan = plans[idx]
         for tag2, args in plan.take(tag, res):
-            where[pool.submit(run_task, args)] = (idx, tag2)
+            put(idx, tag2, args)
         if on_done:
             on_done()
         if plan.done:
             yield idx, plan.outcome()
+
+    for idx, plan in enumerate(plans):
+        for tag, args in plan.start():
+            put(idx, tag, args)
+    while ready or where:
+        while ready:
+            yield from finish(*ready.popleft())
+        for key, res in pool.completed():
+            waiting = where.pop(key)
+            k = made.pop(key, None)
+            if k is not None:
+                memo.flight.pop(k, None)
+                memo.done[k] = (res[1], copy.deepcopy(res[2]), copy.deepcopy(res[4]))
+            for n, (idx, tag, name) in enumerate(waiting):
+                yield from finish(idx, tag, res if n == 0 else memo.answer(k, name))
+            while ready:
+                yield from finish(*ready.popleft())
 
 
 def compare(sc: Scenario, names: list[str], jobs: int = 1, progress: bool = True,

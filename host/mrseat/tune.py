@@ -227,17 +227,18 @@ def _suggest(trial, space: dict) -> dict:
     return out
 
 
-def _passive_ref(setup: TuneSetup, client) -> dict:
+def _passive_ref(setup: TuneSetup, client, memo=None) -> dict:
     """The reference of each case: the best linear passive seat of the same stroke (passive-ref, tuned on seeds
     of its own), on the tune's seeds: ``{case: {metric: mean}}``; for the "goals" reference also passive-best's
     operator a_w (``best_aw_operator``: the same seat at its best constant current, chosen on seeds of its own, or
-    at 0 A where that is better and hits the stops as seldom: :data:`REFERENCES`)."""
+    at 0 A where that is better and hits the stops as seldom: :data:`REFERENCES`). ``memo``: a
+    :class:`mrseat.simulate.RunMemo` whose runs are not made again (a design study's, shared by its tunes)."""
     rows = ["passive-ref", "passive-best", "passive"] if setup.reference == "goals" else ["passive-ref"]
     plans = [CasePlan(Scenario.from_dict(case).replace(seed=setup.seeds[0], seeds=len(setup.seeds)),
                       rows, keep_history_seed=-1) for _, case in setup.cases]
     refs = {}
     with Workers(scheduler=client.scheduler.address) as pool:
-        for idx, (res, _, _) in run_plans(plans, pool):
+        for idx, (res, _, _) in run_plans(plans, pool, memo=memo):
             r = {k: res["passive-ref"][k]["mean"] for k in METRICS}
             if "passive-best" in res:
                 r["best_aw_operator"] = res["passive-best"]["aw_operator"]["mean"]
@@ -251,11 +252,12 @@ def _passive_ref(setup: TuneSetup, client) -> dict:
 def tune(study: Study, law: str, trials: int, out: Path, workers: int = 2, scheduler: str | None = None,
          seeds: int = SEEDS_DEFAULT, duration: float | None = DURATION_DEFAULT, objective: str = "aw",
          max_travel: float | None = None, max_power: float | None = None, sampler_seed: int = 0,
-         progress=None, reference: str = "passive", start: list[dict] | None = None) -> dict:
+         progress=None, reference: str = "passive", start: list[dict] | None = None, memo=None) -> dict:
     """Run (or resume) the tune; returns the summary written to ``tune.json``. See the module docstring.
 
     ``start``: law parameters (a preset's, :func:`mrseat.controllers.law_preset`) to try first, before the
-    sampler's own (a new tune only: a resumed one has them)."""
+    sampler's own (a new tune only: a resumed one has them). ``memo``: the references' runs already made
+    (:class:`mrseat.simulate.RunMemo`: a design study's tunes share one)."""
     # optuna and Dask only when tuning: seconds to import
     import optuna
     from optuna.storages import JournalStorage
@@ -274,7 +276,8 @@ def tune(study: Study, law: str, trials: int, out: Path, workers: int = 2, sched
     fresh = not journal.exists()
     try:
         return _tune(setup, law, out=out, storage=JournalStorage(JournalFileBackend(str(journal))), trials=trials,
-                     workers=workers, scheduler=scheduler, sampler_seed=sampler_seed, start=start, progress=progress)
+                     workers=workers, scheduler=scheduler, sampler_seed=sampler_seed, start=start, progress=progress,
+                     memo=memo)
     except BaseException:
         # a tune refused or stopped before any trial completed leaves no journal it made
         if fresh and journal.exists() and not _completed(journal):
@@ -296,7 +299,7 @@ def _completed(journal: Path) -> int:
         return 0
 
 
-def _tune(setup, law, out, storage, trials, workers, scheduler, sampler_seed, start, progress):
+def _tune(setup, law, out, storage, trials, workers, scheduler, sampler_seed, start, progress, memo=None):
     """The tune proper (:func:`tune`), on an open journal."""
     import optuna  # the tune's own import: only when tuning
     from distributed import as_completed
@@ -334,7 +337,7 @@ def _tune(setup, law, out, storage, trials, workers, scheduler, sampler_seed, st
         nworkers = max(1, len(client.scheduler_info().get("workers", {})) or workers)
         refs = {}
         if setup.reference in ("passive-ref", "goals"):
-            refs = _passive_ref(setup, client)
+            refs = _passive_ref(setup, client, memo)
         else:
             ref_futs = {client.submit(evaluate, case, "passive", {}, s, pure=False): (name, s)
                         for name, case in setup.cases for s in setup.seeds}

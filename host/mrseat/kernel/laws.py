@@ -330,7 +330,7 @@ def _q(x, s):
     return round(v)
 
 
-@njit(**JIT)
+@njit(**INLINE)  # inlined into the loop: a call passing eight arrays cost 0.14 us a period (their reference counts)
 def control(cp, cs, r, cmd, fw_fn, fw_ctrl, fw_in, fw_out, tw_in, tw_out):
     """One period of the controller ``cp``/``cs`` on the sensor reading ``r`` into ``cmd``; returns the C
     status for the firmware (0: OK), else 0. ``fw_in``/``fw_out`` (int32) and ``tw_in``/``tw_out`` (float64)

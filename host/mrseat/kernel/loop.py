@@ -13,7 +13,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..plant import Plant
-from . import JIT, njit
+from . import INLINE, JIT, njit
 from .laws import (C_CLIPPED, C_CURRENT, C_DEMAND, C_DESIRED, C_DIRECT, C_FAULTS, C_FORCE, C_HAS_FORCE, NCMD, CompiledForm,
                    control, fw_step)
 from .plant import (NOUT, O_CLIP, P_NODES, S_I, O_A1, O_AFLOOR, O_ASEAT, O_ASURF, O_CURRENT, O_ED, O_EIN, O_FORCE, O_T, O_VREL,
@@ -29,7 +29,7 @@ class FirmwareStatusError(InputError):
     """The firmware's step refused a sample inside the compiled loop."""
 
 
-@njit(**JIT)
+@njit(**INLINE)  # inlined: a call passing eight arrays costs their reference counts, each period
 def _step_cmd(st, prm, elem, masses, disc, zl, c, dt, sample, out, work):
     plant_step(st, prm, elem, masses, disc, zl, c[C_CURRENT], dt, c[C_FORCE], c[C_HAS_FORCE] != 0.0,
                c[C_DIRECT] != 0.0, sample, out, work)
