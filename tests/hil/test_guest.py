@@ -39,10 +39,11 @@ O={out}
 ECU=$!
 i=0; until grep -q listening $O/ecu.txt 2>/dev/null; do sleep 0.5; i=$((i+1)); [ $i -lt 400 ] || {{ cat $O/ecu.txt; exit 3; }}; done
 {py} -m mrseat hil plant --interface socketcan --channel vcan0 --duration {PERIODS / 2000} --seed 1 \\
-    --log $O/plant/frames.blf --log $O/plant/frames.log --out $O/plant > $O/plant.txt 2>&1 || {{ cat $O/plant.txt; exit 4; }}
+    --log $O/plant/frames.blf --log $O/plant/frames.log --out $O/plant --no-plots > $O/plant.txt 2>&1 || {{ cat $O/plant.txt; exit 4; }}
 wait $ECU || {{ cat $O/ecu.txt; exit 5; }}
 {py} -m pytest -q -p no:cacheprovider --basetemp=$O/ptmp tests/hil/test_hil_socketcan.py > $O/pytest.txt 2>&1 || {{ cat $O/pytest.txt; exit 6; }}
 """)
+    # --no-plots: matplotlib under TCG took 55 s of the guest's 3 minutes, and nothing here reads the figures
     status, console = run(["/bin/sh", str(script)], out, cwd=REPO, timeout=1500)
     assert status == 0, console[-3000:]
     h = np.load(out / "plant" / "history.npz")
