@@ -96,8 +96,30 @@ class BoucWenParams:
     name: str = "custom"
 
     def __post_init__(self):
-        if self.n <= 0:
-            raise InputError(f"Bouc-Wen n must be positive, got {self.n}")
+        values = {"c0_poly": self.c0_poly, "alpha_poly": self.alpha_poly, "k0": self.k0, "x0": self.x0,
+                  "beta": self.beta, "gamma": self.gamma, "n": self.n, "A": self.A, "current_max": self.current_max,
+                  "tau": self.tau, "coil_resistance": self.coil_resistance}
+        for key, v in values.items():
+            for x in (v if isinstance(v, (tuple, list)) else (v,)):
+                if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x) or abs(x) > 1e9:
+                    raise InputError(f"Bouc-Wen {key} must be a finite number of physical size, got {x!r}")
+        if len(self.c0_poly) != 3 or len(self.alpha_poly) != 3:
+            raise InputError("Bouc-Wen c0_poly and alpha_poly are three coefficients each (p0 + p1 I + p2 I^2)")
+        if not 0 < self.n <= 10:
+            raise InputError(f"Bouc-Wen n must be in (0, 10], got {self.n}")
+        if self.beta < 0 or self.k0 < 0:
+            raise InputError(f"Bouc-Wen beta and k0 must be >= 0, got beta {self.beta:g}, k0 {self.k0:g}")
+        if not 0 < self.current_max <= 100:
+            raise InputError(f"current_max must be in (0, 100] A, got {self.current_max}")
+        if not self.coil_resistance > 0:
+            raise InputError(f"coil_resistance must be > 0 ohm, got {self.coil_resistance}")
+        if self.tau > 1.0:
+            raise InputError(f"driver time constant tau must be at most 1 s, got {self.tau}")
+        for k in range(21):  # a viscous or hysteretic gain below 0 inside the current range makes the damper active
+            i = self.current_max * k / 20
+            if self.c0(i) < 0 or self.alpha(i) < 0:
+                raise InputError(f"Bouc-Wen c0(I) and alpha(I) must be >= 0 on [0, current_max]; at {i:g} A "
+                                 f"c0 = {self.c0(i):g} N s/mm, alpha = {self.alpha(i):g} N/mm")
         if self.beta + self.gamma <= 0 or self.A <= 0:
             raise InputError("Bouc-Wen needs beta + gamma > 0 and A > 0 for a bounded hysteresis")
         if self.current_max <= 0:

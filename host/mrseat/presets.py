@@ -77,11 +77,19 @@ def value(section: dict[str, Any], key: str, origin: str = "preset") -> Any:
     return item["value"] if isinstance(item, dict) else item
 
 
+#: The largest magnitude a preset's number may have: the stiffest part shipped is a tyre at 1.2e6 N/m, the
+#: ranges' stiffest spring 1e7 N/m; 1e9 in any of the files' units is a typing error, not a part.
+LARGEST = 1e9
+
+
 def finite(v: Any, what: str) -> float:
     """``v`` as a finite float, or a :class:`PresetError` naming ``what`` (NaN, Infinity, text, true are
-    refused: JSON's NaN and Infinity parse, and must not reach a model)."""
+    refused: JSON's NaN and Infinity parse, and must not reach a model; so is a magnitude above
+    :data:`LARGEST`, which no parameter of these files reaches in its unit)."""
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
         raise PresetError(f"{what} must be a finite number, got {v!r}")
+    if abs(v) > LARGEST:
+        raise PresetError(f"{what} is {v:g}: no physical value of this file is that large (at most {LARGEST:g})")
     return float(v)
 
 

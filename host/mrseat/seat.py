@@ -243,6 +243,9 @@ class SeatParams:
         n = lambda s, k, d=None: presets.number(s, k, origin) if (k in s or d is None) else d  # noqa: E731
         total = n(stroke, "total")
         stops = sec("stops") or sec("end_stops")
+        depth = n(stops, "depth", 0.0)
+        if not 0 <= depth < 0.5 * total:
+            raise presets.PresetError(f"{origin}: stops.depth must be in [0, half the stroke) m, got {depth:g}")
         mr = susp.get("mass_range")
         rng = ()
         if mr is not None:
@@ -256,7 +259,7 @@ class SeatParams:
                 ks=n(susp, "spring_rate"),
                 friction=n(susp, "friction", 0.0),
                 friction_slip=n(susp, "friction_slip", 0.5e-3),
-                travel_limit=0.5 * total - n(stops, "depth", 0.0),
+                travel_limit=0.5 * total - depth,
                 end_stops=bool(stops.get("enabled", True)),
                 stop_stiffness=n(stops, "stiffness", 2.0e5),
                 stop_progression=n(stops, "progression", 0.0),

@@ -20,6 +20,7 @@ the unit of ``alpha_b``). :func:`load` reads one by shipped name (``1997``) or p
 """
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -52,6 +53,16 @@ class SpencerParams:
     A: float
     n: float
     eta: float
+
+    def __post_init__(self):
+        for k in NAMES:
+            v = getattr(self, k)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or abs(v) > 1e9:
+                raise presets.PresetError(f"Spencer {k} must be a finite number of physical size, got {v!r}")
+            if k != "x0" and v < 0:  # stiffnesses, dampings and gains: what the identification's box allows
+                raise presets.PresetError(f"Spencer {k} must be >= 0, got {v:g}")
+        if not (self.n > 0 and self.eta > 0 and self.A > 0):
+            raise presets.PresetError(f"Spencer n, eta and A must be > 0, got {self.n:g}, {self.eta:g}, {self.A:g}")
 
     def vector(self) -> np.ndarray:
         """The parameters as an array in the order of :data:`NAMES`."""

@@ -122,7 +122,7 @@ class TractorParams:
         data = presets.load("tractor", name_or_path, TRACTOR_FORMAT)
         origin = str(name_or_path)
         p = data.get("parameters", {})
-        kw = {k: float(presets.value(p, k, origin)) for k in (
+        kw = {k: presets.number(p, k, origin) for k in (
             "mass", "dynamic_index", "wheelbase", "front_share", "k_front", "k_rear", "zeta_tyre",
             "contact_front", "contact_rear", "seat_ahead_of_rear")}
         try:

@@ -99,7 +99,14 @@ def law_preset(name_or_path: str) -> dict:
     law = data.get("law")
     if law not in _COMFORT:
         raise presets.PresetError(f"{origin}: law {law!r} is not one of {', '.join(_COMFORT)}")
-    params = {k: presets.value(data.get("parameters", {}), k, origin) for k in data.get("parameters", {})}
+    section = data.get("parameters", {})
+    if not isinstance(section, dict):
+        raise presets.PresetError(f"{origin}: parameters must be an object")
+    params = {k: presets.value(section, k, origin) for k in section}
+    for k, v in params.items():
+        why = "a preset does not name another preset" if k == "preset" else _bad_value(k, v)
+        if why:
+            raise presets.PresetError(f"{origin}: {why}")
     return {"law": law, "params": params, "source": data.get("tuned", {})}
 
 
@@ -203,16 +210,26 @@ def _check_params(spec: ControllerSpec) -> None:
         if k == "preset":
             if not isinstance(v, str) or not v:
                 raise UnknownControllerError(f"controller {spec.name!r}: preset must be a law preset file")
-        elif k in ("lag_comp", "idle"):
-            if not isinstance(v, (bool, int, float)) or v not in (0, 1):
-                raise UnknownControllerError(f"controller {spec.name!r}: {k} must be true or false, got {v!r}")
-        elif k in _WORD_PARAMS:
-            choices = _WORD_PARAMS[k]
-            if v not in choices:
-                raise UnknownControllerError(f"controller {spec.name!r}: {k} must be one of {', '.join(choices)}, "
-                                             f"got {v!r}")
-        elif not (isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)):
-            raise UnknownControllerError(f"controller {spec.name!r}: parameter {k} must be a finite number, got {v!r}")
+        else:
+            why = _bad_value(k, v)
+            if why:
+                raise UnknownControllerError(f"controller {spec.name!r}: {why}")
+
+
+def _bad_value(k: str, v) -> str | None:
+    """Why ``v`` is not a value of law parameter ``k`` (one line), or None: the check a parameter passes whether
+    it comes from ``--param``, a study file or a law preset file."""
+    if k in ("lag_comp", "idle"):
+        if not isinstance(v, (bool, int, float)) or v not in (0, 1):
+            return f"{k} must be true or false, got {v!r}"
+    elif k in _WORD_PARAMS:
+        if v not in _WORD_PARAMS[k]:
+            return f"{k} must be one of {', '.join(_WORD_PARAMS[k])}, got {v!r}"
+    elif not (isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)):
+        return f"parameter {k} must be a finite number, got {v!r}"
+    elif not 0 <= v <= presets.LARGEST:  # every number a law takes is a gain, weight, time, frequency or size
+        return f"parameter {k} must be in [0, {presets.LARGEST:g}], got {v:g}"
+    return None
 
 
 def build(spec: ControllerSpec, sensing: str = "measured", current_max: float = 1.5) -> Controller:
