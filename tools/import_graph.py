@@ -9,7 +9,7 @@ the block); exits 1 when there is either. The test ``tests/house/test_layers.py`
 Layers, bottom to top (a module may import its own layer and those below):
 
 0. data: errors, fixed-point arithmetic, tables and coefficient design, presets, the DBC codec and E2E
-   sender, record reading, staged outputs, Ctrl-C (interrupts), the scenario fields' ranges
+   sender, record reading, staged outputs, Ctrl-C (interrupts), the scenario fields' ranges, presets and words
 1. models: damper, seat, tractor, road, sensors, plant, metrics
 2. the firmware binding and its twins, controllers, the actuation delay, ANFIS, the damper driver, the
    compiled closed loop (kernel: it steps the models and the firmware)
@@ -29,7 +29,7 @@ ROOTS = {"mrseat": REPO / "host" / "mrseat", "mrseat.hil": REPO / "hil", "mrseat
 
 LAYERS = {
     0: ["mrseat", "mrseat.errors", "mrseat.fixedpoint", "mrseat.fxtables", "mrseat.coefdesign", "mrseat.presets",
-        "mrseat.frames", "mrseat.e2e", "mrseat.records", "mrseat.outputs", "mrseat.interrupts", "mrseat._ffi_build", "mrseat.jit", "mrseat.ranges"],
+        "mrseat.frames", "mrseat.e2e", "mrseat.records", "mrseat.outputs", "mrseat.interrupts", "mrseat._ffi_build", "mrseat.jit", "mrseat.ranges", "mrseat.scenario_presets"],
     1: ["mrseat.bouc_wen", "mrseat.damper_kernels", "mrseat.spencer", "mrseat.seat", "mrseat.person", "mrseat.tractor", "mrseat.road",
         "mrseat.floor_record", "mrseat.sensors", "mrseat.plant", "mrseat.metrics"],
     2: ["mrseat.firmware", "mrseat.pil", "mrseat.fxcontrol", "mrseat.controllers", "mrseat.actuation", "mrseat.anfis",

@@ -107,8 +107,8 @@ class BoucWenParams:
             raise InputError("Bouc-Wen c0_poly and alpha_poly are three coefficients each (p0 + p1 I + p2 I^2)")
         if not 0 < self.n <= 10:
             raise InputError(f"Bouc-Wen n must be in (0, 10], got {self.n}")
-        if self.beta < 0 or self.k0 < 0:
-            raise InputError(f"Bouc-Wen beta and k0 must be >= 0, got beta {self.beta:g}, k0 {self.k0:g}")
+        if self.beta < 0:  # k0 may be negative: a fit leaves it free to say what a record says (identify.py)
+            raise InputError(f"Bouc-Wen beta must be >= 0, got {self.beta:g}")
         if not 0 < self.current_max <= 100:
             raise InputError(f"current_max must be in (0, 100] A, got {self.current_max}")
         if not self.coil_resistance > 0:

@@ -46,13 +46,13 @@ import numpy as np
 
 from .errors import InputError
 from .plant import PlantOutput
+from .scenario_presets import IDEAL_PARTS  # the parts SensorChain can make ideal, in the scenario's words
 
 SENSOR_STREAM = 0x5E5  # the second word of every run's sensor-noise seed
 G = 9.80665  # m/s^2 per g
 #: the bits of a reading's ``clipped`` field, one per signal that can reach its end of scale (the sensor's,
 #: or over frames the SENSOR frame's field)
 CLIP_BITS = {"x_rel": 1, "v_rel": 2, "a_seat": 4, "a_floor": 8}
-IDEAL_PARTS = ("accel", "deflection", "velocity")
 
 
 @dataclass(frozen=True)

@@ -67,8 +67,10 @@ def _law(path):
 
 LOADERS = {"seat": SeatParams.preset, "person": PersonParams.preset, "tractor": TractorParams.preset,
            "damper": BoucWenParams.preset, "spencer": spencer.load, "law": _law}
-#: fields where a negative number is a valid part: an offset, a curvature of a gain that stays positive
+#: fields where a negative number is a valid part: an offset, a curvature of a gain that stays positive, the
+#: Bouc-Wen accumulator stiffness that identification leaves free
 NEGATIVE_OK = {("damper", "parameters/x0/value"), ("damper", "parameters/alpha_poly/value/2"),
+               ("damper", "parameters/k0/value"),  # a fit's stiffness, left free (mrseat.identify)
                ("spencer", "parameters/x0/value")}
 #: fields a model never reads (what a file says of itself)
 NOT_READ = {"format", "iso5007_class", "tuned"}
@@ -136,3 +138,17 @@ def test_the_loaders_still_take_every_shipped_preset(tmp_path):
             f = tmp_path / f"{kind}_{name}.json"
             f.write_bytes(presets.source(kind, name)[1])
             loader(f)
+
+
+def test_the_parser_and_an_option_error_load_no_numerical_code():
+    """``mrseat --help`` and a refused option read only the command line's own modules (they took 1.5 s, most of
+    it scipy, pandas and asammdf, when the option help imported the scenario module for its preset names)."""
+    import subprocess
+    import sys
+
+    code = ("import sys\nfrom mrseat.cli import main\ntry:\n    main(['simulate', '--fs', 'nan'])\n"
+            "except SystemExit as exc:\n    rc = exc.code\n"
+            "heavy = sorted(m for m in ('numpy', 'scipy', 'numba', 'cffi', 'can', 'cantools', 'pandas', 'matplotlib')"
+            " if m in sys.modules)\nprint(rc, heavy)")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert r.stdout.strip() == "2 []", (r.stdout, r.stderr)

@@ -38,11 +38,13 @@ DEMO_CONTROLLERS = "fw-sky-adapt,sky-adapt,fw-lqg,lqg,fw-hybrid,skyhook,skyhook-
 
 #: what --quick sets
 QUICK = {"hil_duration": 5.0, "duration": 20.0, "seeds": 1}
+
+
 def add_parser(sub) -> None:
     from .simulate import add_worker_options  # a sibling subcommand's options: the same words everywhere
 
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
-    from ..scenario import PRESETS
+    from ..scenario_presets import PRESETS
 
     p = sub.add_parser("demo", help="run the main demonstration (HIL run + offline comparison)",
                        description=__doc__.splitlines()[0])

@@ -15,7 +15,7 @@ DEFAULT_CONTROLLERS = "skyhook,adrc-tuned,fw-adrc"
 def add_scenario_options(p: argparse.ArgumentParser) -> None:
     """Options that define a Scenario (shared with other subcommands); unset ones come from the preset."""
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
-    from ..scenario import IDEAL_CHOICES, PRESETS
+    from ..scenario_presets import IDEAL_CHOICES, PRESETS
 
     g = p.add_argument_group("scenario (defaults: the preset's; mrseat.scenario)")
     g.add_argument("--preset", default=None, metavar="NAME",
