@@ -1,6 +1,7 @@
 """mrseat hil as a bench engineer runs it: python-can's bus options, logs by extension with real start
 times, what a run leaves, options checked before anything is written, staged outputs, Ctrl-C."""
 import json
+import shutil
 import signal
 import subprocess
 import sys
@@ -41,6 +42,14 @@ def test_run_leaves_what_simulate_leaves_and_logs_by_extension(tmp_path):
     assert t_start - 5 < blf[0].timestamp < time.time() and blf[-1].timestamp - blf[0].timestamp == pytest.approx(2.0, abs=0.01)
 
 
+@pytest.fixture(scope="module")
+def previous_run(tmp_path_factory):
+    """A finished run's folder, made once for the rejected runs below (each gets a copy)."""
+    out = tmp_path_factory.mktemp("hil") / "prev"
+    assert _run("run", "-i", "virtual", "--duration", "1.5", "--no-plots", "--out", str(out)).returncode == 0
+    return out
+
+
 @pytest.mark.parametrize("args, text", [
     (["--bitrate", "nan"], "argument -b/--bitrate: nan is not a finite number"),
     (["--status-rate", "0"], "argument --status-rate: 0 Hz is below the range"),
@@ -54,9 +63,9 @@ def test_run_leaves_what_simulate_leaves_and_logs_by_extension(tmp_path):
     (["--ecu", "stm32g4-emu", "--realtime"], "runs in lock-step"),
     (["--ecu", "stm32g4-emu", "--image", "/nonexistent.elf"], "no image at /nonexistent.elf"),
 ])
-def test_a_rejected_run_leaves_the_previous_results_whole(tmp_path, args, text):
+def test_a_rejected_run_leaves_the_previous_results_whole(tmp_path, previous_run, args, text):
     out = tmp_path / "prev"
-    assert _run("run", "-i", "virtual", "--duration", "1.5", "--no-plots", "--out", str(out)).returncode == 0
+    shutil.copytree(previous_run, out)
     before = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
     r = _run("run", "-i", "virtual", "--duration", "1.5", "--out", str(out), *args)
     _one_line(r, text)

@@ -19,7 +19,10 @@ from mrseat.outputs import MANIFEST
 
 #: command: (a short complete run, a long one to interrupt); OUT is the output folder
 COMMANDS = {
-    "simulate": (["simulate", "--controllers", "passive", "--seeds", "1", "--duration", "3", "--jobs", "1"],
+    # the short simulate without reference rows and plots: 2.6 s, not 8.5 (the long one keeps them: a signal
+    # may land in their tuning)
+    "simulate": (["simulate", "--controllers", "passive", "--seeds", "1", "--duration", "3", "--jobs", "1",
+                  "--no-references", "--no-plots"],
                  ["simulate", "--controllers", "passive,fw-sky-adapt", "--seeds", "4", "--duration", "600",
                   "--jobs", "1"]),
     "hil run": (["hil", "run", "--bus", "virtual", "--duration", "0.5", "--no-plots"],

@@ -52,18 +52,22 @@ def test_bad_setups_are_refused(kw, msg):
 
 
 def test_cli_one_line_errors(tmp_path):
-    for args, msg in ((["warp"], "no search space"), (["lqg", "--trials", "0"], "--trials"),
-                      (["lqg", "--scheduler", "tcp://127.0.0.1:9", "--trials", "1", "--duration", "1"],
-                       "cannot reach the Dask scheduler"),
-                      (["lqg", "--scheduler", "garbage", "--trials", "1"], "--scheduler must be"),
-                      (["lqg", "--scheduler", "tcp://garbage", "--trials", "1"], "missing port"),
-                      (["lqg", "--scheduler", "nosuch://h:1", "--trials", "1"], "unknown address scheme")):
-        r = subprocess.run([sys.executable, "-m", "mrseat", "tune", *args, "--out", str(tmp_path / "o")],
-                           capture_output=True, text=True, timeout=120)
-        assert r.returncode == 2, r.stderr
-        lines = r.stderr.strip().splitlines()
-        assert len(lines) == 1 and msg in lines[0] and "Traceback" not in r.stderr, r.stderr
-        assert not (tmp_path / "o" / "trials.journal").exists()  # a refused tune leaves no journal
+    cases = ((["warp"], "no search space"), (["lqg", "--trials", "0"], "--trials"),
+             (["lqg", "--scheduler", "tcp://127.0.0.1:9", "--trials", "1", "--duration", "1"],
+              "cannot reach the Dask scheduler"),
+             (["lqg", "--scheduler", "garbage", "--trials", "1"], "--scheduler must be"),
+             (["lqg", "--scheduler", "tcp://garbage", "--trials", "1"], "missing port"),
+             (["lqg", "--scheduler", "nosuch://h:1", "--trials", "1"], "unknown address scheme"))
+    # all at once: the unreachable scheduler is 10 s of Dask's connect timeout, waited beside the others
+    procs = [(subprocess.Popen([sys.executable, "-m", "mrseat", "tune", *args, "--out", str(tmp_path / f"o{k}")],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True), msg, tmp_path / f"o{k}")
+             for k, (args, msg) in enumerate(cases)]
+    for p, msg, out in procs:
+        _, err = p.communicate(timeout=120)
+        assert p.returncode == 2, err
+        lines = err.strip().splitlines()
+        assert len(lines) == 1 and msg in lines[0] and "Traceback" not in err, err
+        assert not (out / "trials.journal").exists()  # a refused tune leaves no journal
 
 
 def test_the_goals_reference_scores_both_seats_a_user_would_pick():
