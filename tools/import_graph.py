@@ -147,6 +147,37 @@ def unexplained_inner_imports() -> list[tuple[str, int, str]]:
     return sorted(set(out))
 
 
+def private_uses() -> list[tuple[str, int, str]]:
+    """``(file, line, module.name)`` of every private name (one leading underscore) that a module takes from
+    another mrseat module: ``from .x import _name``, or ``x._name`` on a module it imported."""
+    mods = modules()
+    out = []
+    for mod, path in sorted(mods.items()):
+        tree = ast.parse(path.read_text(), str(path))
+        pkg = mod if path.name == "__init__.py" else mod.rsplit(".", 1)[0]
+        aliases = {}  # a local name bound to an mrseat module -> that module
+        for n in ast.walk(tree):
+            if isinstance(n, ast.ImportFrom):
+                base = pkg.split(".")[: len(pkg.split(".")) - (n.level - 1)] if n.level else []
+                target = ".".join(base + ([n.module] if n.module else [])) if n.level else (n.module or "")
+                if not target.startswith("mrseat"):
+                    continue
+                for a in n.names:
+                    if f"{target}.{a.name}" in mods:
+                        aliases[a.asname or a.name] = f"{target}.{a.name}"
+                    elif a.name.startswith("_") and not a.name.startswith("__") and target != mod:
+                        out.append((str(path.relative_to(REPO)), n.lineno, f"{target}.{a.name}"))
+            elif isinstance(n, ast.Import):
+                for a in n.names:
+                    if a.name in mods and a.asname:
+                        aliases[a.asname] = a.name
+        for n in ast.walk(tree):
+            if (isinstance(n, ast.Attribute) and isinstance(n.value, ast.Name) and n.value.id in aliases
+                    and n.attr.startswith("_") and not n.attr.startswith("__") and aliases[n.value.id] != mod):
+                out.append((str(path.relative_to(REPO)), n.lineno, f"{aliases[n.value.id]}.{n.attr}"))
+    return sorted(set(out))
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--inner", action="store_true", help="count the imports inside functions too")
@@ -161,11 +192,15 @@ def main(argv=None) -> int:
     print(f"{len(bare)} import(s) inside functions without a comment saying why")
     for f, ln, name in bare:
         print(f"  {f}:{ln}: import of {name} inside a function, no reason given")
+    private = private_uses()
+    for f, ln, name in private:
+        print(f"  {f}:{ln}: takes the private {name}")
+    print(f"{len(private)} private name(s) taken from another module")
     up = upward()
     for m, t, i in up:
         print(f"UPWARD: {m} (layer {layer_of(m)}) -> {t} (layer {layer_of(t)}){' [inside a function]' if i else ''}")
     print(f"{len(up)} upward import(s)")
-    return 1 if up or bare else 0
+    return 1 if up or bare or private else 0
 
 
 if __name__ == "__main__":

@@ -29,7 +29,7 @@ import numpy as np
 from ..plant import envelope, idles, solve_current
 from . import INLINE, JIT, njit
 from .plant import (O_A1, O_AFLOOR, O_ASEAT, O_CURRENT, O_FORCE, O_HYST, O_V0, O_V1, O_VREL, O_VS, O_XREL, O_Z0, O_Z1,
-                    O_ZS, _hyst_n1, _hyst_rk4)
+                    O_ZS, hyst_n1, hyst_rk4)
 
 _solve = njit(**JIT)(solve_current)
 _envelope = njit(**JIT)(envelope)
@@ -113,9 +113,9 @@ def _observe(cp, cs, x_rel_m):
     if cs[CS_OBS_HAVE] != 0.0:
         dx = x_mm - cs[CS_OBS_X]
         if cp[CP_N] == 1.0:
-            cs[CS_OBS_Z] = _hyst_n1(cp[CP_A], cp[CP_BETA], cp[CP_GAMMA], cs[CS_OBS_Z], dx)
+            cs[CS_OBS_Z] = hyst_n1(cp[CP_A], cp[CP_BETA], cp[CP_GAMMA], cs[CS_OBS_Z], dx)
         elif dx != 0.0:
-            cs[CS_OBS_Z] = _hyst_rk4(cp[CP_A], cp[CP_BETA], cp[CP_GAMMA], cp[CP_N], cp[CP_ZSAT], cs[CS_OBS_Z], dx)
+            cs[CS_OBS_Z] = hyst_rk4(cp[CP_A], cp[CP_BETA], cp[CP_GAMMA], cp[CP_N], cp[CP_ZSAT], cs[CS_OBS_Z], dx)
     cs[CS_OBS_X] = x_mm
     cs[CS_OBS_HAVE] = 1.0
     return cs[CS_OBS_Z]

@@ -25,8 +25,9 @@ from ..errors import InputError
 from ..plant import Plant, PlantOutput
 from . import INLINE, JIT, njit
 
-_hyst_n1 = njit(**JIT)(hysteresis_n1)
-_hyst_rk4 = njit(**JIT)(hysteresis_rk4)
+#: the Bouc-Wen hysteresis steps (mrseat.bouc_wen) compiled with the kernel's options; the laws' observer uses them too
+hyst_n1 = njit(**JIT)(hysteresis_n1)
+hyst_rk4 = njit(**JIT)(hysteresis_rk4)
 
 # prm: the plant's parameters
 (P_C0A, P_C0B, P_C0C, P_ALA, P_ALB, P_ALC, P_K0, P_X0, P_BETA, P_GAMMA, P_N, P_A, P_IMAX, P_TAU, P_ZSAT,
@@ -104,8 +105,8 @@ def _hyst(prm, z, dx):
     if dx == 0.0:
         return z
     if prm[P_N] == 1.0:
-        return _hyst_n1(prm[P_A], prm[P_BETA], prm[P_GAMMA], z, dx)
-    return _hyst_rk4(prm[P_A], prm[P_BETA], prm[P_GAMMA], prm[P_N], prm[P_ZSAT], z, dx)
+        return hyst_n1(prm[P_A], prm[P_BETA], prm[P_GAMMA], z, dx)
+    return hyst_rk4(prm[P_A], prm[P_BETA], prm[P_GAMMA], prm[P_N], prm[P_ZSAT], z, dx)
 
 
 @njit(**INLINE)
@@ -200,7 +201,7 @@ def plant_step(st, prm, elem, masses, disc, zl, current, dt, force, has_force, d
                 df = 0.5 * (f1 - f)
                 f += df
             if fric != 0.0:
-                w1 = _hyst_n1(ka, 0.0, ka, w, 0.001 * dx1)
+                w1 = hyst_n1(ka, 0.0, ka, w, 0.001 * dx1)
                 dff = 0.5 * (fric * w1 - ff)
                 df += dff
             for r in range(ns):
@@ -215,7 +216,7 @@ def plant_step(st, prm, elem, masses, disc, zl, current, dt, force, has_force, d
             e_in -= de
         z = _hyst(prm, z, 1000.0 * dxr)
         if fric != 0.0:
-            w = _hyst_n1(ka, 0.0, ka, w, dxr)
+            w = hyst_n1(ka, 0.0, ka, w, dxr)
         if stops:
             inside = abs(X[fi] - zb_next) > lim
             if inside and not in_stop:
