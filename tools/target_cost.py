@@ -202,7 +202,12 @@ def trace_kind(machine: str, elf: Path, kind: str, work: Path) -> tuple[list[int
         head = next(i for i, ln in enumerate(lines) if not ln.startswith("#"))
         vec = work / vec_name
         vec.write_text("".join(lines[:head + 1 + MAX_ROWS[kind]]))
-    rng = f"0x{s['__mrs_text_start']:x}..0x{s['__mrs_text_end']:x},0x{s['mrs_mark_begin'] & ~1:x}+0x40"
+    # the firmware's code and the two marks alone (each a `bx lr`, side by side): not the test program's code
+    # that the linker happens to put after them, which would count as the firmware's by where it lies
+    begin, end = s["mrs_mark_begin"] & ~1, s["mrs_mark_end"] & ~1
+    if not 0 < end - begin <= 0x10:
+        raise CostError(f"{elf}: mrs_mark_begin and mrs_mark_end are not side by side ({begin:#x}, {end:#x})")
+    rng = f"0x{s['__mrs_text_start']:x}..0x{s['__mrs_text_end']:x},0x{begin:x}..0x{end + 4:x}"
     r = subprocess.run([sys.executable, str(QEMU_RUN), "--machine", machine, "--trace", str(log), "--trace-range", rng,
                         "--", str(elf), prog_kind, str(vec)], capture_output=True, text=True, timeout=900)
     if r.returncode != 0 or " 0 failed" not in r.stdout:

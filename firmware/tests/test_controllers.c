@@ -166,30 +166,33 @@ static void check(long row, const char *what, long long got, long long want)
     }
 }
 
-static int run_adrc(FILE *f)
+/*
+ * One kind of vector file: its command-line word, its column count, what reads its coefficients and resets
+ * the code under test (-1: a coefficient is missing), and what checks one sample (-1: a call failed, stop).
+ * The state of each kind is static, as a firmware's state lives in .bss.
+ */
+typedef struct {
+    const char *kind;
+    int ncols;
+    int (*setup)(void);
+    int (*sample)(long row, const long long *v);
+} runner_t;
+
+/* Every sample row of the file through one runner: a row passes when none of its checks failed. */
+static int run_rows(FILE *f, const runner_t *k)
 {
-    mrs_adrc_coeffs_t c;
-    if (coef_get("l1", &c.l1) || coef_get("l2", &c.l2) || coef_get("l3", &c.l3) || coef_get("f_ep", &c.f_ep) ||
-        coef_get("f_xi2", &c.f_xi2) || coef_get("f_xi3", &c.f_xi3) || coef_get("force_to_u", &c.force_to_u) ||
-        int_getu("xi2_sh", &c.xi2_sh) || int_getu("xi3_sh", &c.xi3_sh) || int_get("f_max", &c.f_max)) {
+    if (k->setup() != 0) {
         return -1;
     }
-    mrs_adrc_t s;
-    mrs_adrc_reset(&s);
     long long v[MAX_COLS];
     long row = 0;
     int r;
-    while ((r = read_row(f, v, 7)) == 1) {
+    while ((r = read_row(f, v, k->ncols)) == 1) {
         row++;
         const long before = g_fail;
-        mrs_mark_begin();
-        const int32_t out = mrs_adrc_update(&s, &c, (int32_t)v[0], (int32_t)v[1]);
-        mrs_adrc_predict(&s, &c, (int32_t)v[2]);
-        mrs_mark_end();
-        check(row, "f_out", out, v[3]);
-        check(row, "xi1", s.xi1, v[4]);
-        check(row, "xi2", s.xi2, v[5]);
-        check(row, "xi3", s.xi3, v[6]);
+        if (k->sample(row, v) != 0) {
+            return -1;
+        }
         if (g_fail == before) {
             g_pass++;
         }
@@ -197,33 +200,58 @@ static int run_adrc(FILE *f)
     return r;
 }
 
-static int run_pid(FILE *f)
+static mrs_adrc_coeffs_t g_adrc_c;
+static mrs_adrc_t g_adrc;
+
+static int setup_adrc(void)
 {
-    mrs_pid_coeffs_t c;
-    if (coef_get("c_p", &c.c_p) || coef_get("c_i", &c.c_i) || coef_get("c_d", &c.c_d) ||
-        coef_get("c_filt", &c.c_filt) || coef_get("c_aw", &c.c_aw) || int_get("f_max", &c.f_max)) {
+    mrs_adrc_coeffs_t *c = &g_adrc_c;
+    if (coef_get("l1", &c->l1) || coef_get("l2", &c->l2) || coef_get("l3", &c->l3) || coef_get("f_ep", &c->f_ep) ||
+        coef_get("f_xi2", &c->f_xi2) || coef_get("f_xi3", &c->f_xi3) || coef_get("force_to_u", &c->force_to_u) ||
+        int_getu("xi2_sh", &c->xi2_sh) || int_getu("xi3_sh", &c->xi3_sh) || int_get("f_max", &c->f_max)) {
         return -1;
     }
-    mrs_pid_t s;
-    mrs_pid_reset(&s);
-    long long v[MAX_COLS];
-    long row = 0;
-    int r;
-    while ((r = read_row(f, v, 5)) == 1) {
-        row++;
-        const long before = g_fail;
-        mrs_mark_begin();
-        const int32_t out = mrs_pid_update(&s, &c, (int32_t)v[0]);
-        mrs_pid_commit(&s, &c, (int32_t)v[1]);
-        mrs_mark_end();
-        check(row, "f_out", out, v[2]);
-        check(row, "f_i", s.f_i, v[3]);
-        check(row, "dq", s.dq, v[4]);
-        if (g_fail == before) {
-            g_pass++;
-        }
+    mrs_adrc_reset(&g_adrc);
+    return 0;
+}
+
+static int sample_adrc(long row, const long long *v)
+{
+    mrs_mark_begin();
+    const int32_t out = mrs_adrc_update(&g_adrc, &g_adrc_c, (int32_t)v[0], (int32_t)v[1]);
+    mrs_adrc_predict(&g_adrc, &g_adrc_c, (int32_t)v[2]);
+    mrs_mark_end();
+    check(row, "f_out", out, v[3]);
+    check(row, "xi1", g_adrc.xi1, v[4]);
+    check(row, "xi2", g_adrc.xi2, v[5]);
+    check(row, "xi3", g_adrc.xi3, v[6]);
+    return 0;
+}
+
+static mrs_pid_coeffs_t g_pid_c;
+static mrs_pid_t g_pid;
+
+static int setup_pid(void)
+{
+    mrs_pid_coeffs_t *c = &g_pid_c;
+    if (coef_get("c_p", &c->c_p) || coef_get("c_i", &c->c_i) || coef_get("c_d", &c->c_d) ||
+        coef_get("c_filt", &c->c_filt) || coef_get("c_aw", &c->c_aw) || int_get("f_max", &c->f_max)) {
+        return -1;
     }
-    return r;
+    mrs_pid_reset(&g_pid);
+    return 0;
+}
+
+static int sample_pid(long row, const long long *v)
+{
+    mrs_mark_begin();
+    const int32_t out = mrs_pid_update(&g_pid, &g_pid_c, (int32_t)v[0]);
+    mrs_pid_commit(&g_pid, &g_pid_c, (int32_t)v[1]);
+    mrs_mark_end();
+    check(row, "f_out", out, v[2]);
+    check(row, "f_i", g_pid.f_i, v[3]);
+    check(row, "dq", g_pid.dq, v[4]);
+    return 0;
 }
 
 static int int_get16(const char *name, uint16_t *out)
@@ -308,143 +336,133 @@ static int fill_config(mrs_controller_cfg_t *c)
     return e;
 }
 
-static int run_controller(FILE *f)
+static mrs_controller_cfg_t g_cfg; /* static: like a configuration in flash */
+static mrs_controller_t g_ctrl;
+
+static int setup_controller(void)
 {
-    static mrs_controller_cfg_t cfg; /* static: like a configuration in flash */
-    if (fill_config(&cfg) != 0) {
+    if (fill_config(&g_cfg) != 0) {
         return -1;
     }
-    mrs_controller_t c;
-    if (mrs_controller_init(&c, &cfg) != MRS_OK) {
+    if (mrs_controller_init(&g_ctrl, &g_cfg) != MRS_OK) {
         fprintf(stderr, "mrs_controller_init refused the configuration\n");
         return -1;
     }
-    long long v[MAX_COLS];
-    long row = 0;
-    int r;
-    while ((r = read_row(f, v, 15)) == 1) {
-        row++;
-        const long before = g_fail;
-        mrs_sensors_t in;
-        in.x_rel = (int32_t)v[0];
-        in.v_rel = (int32_t)v[1];
-        in.a_floor = (int32_t)v[3];
-        in.a_seat = (int32_t)v[2];
-        in.sample_age = (uint16_t)v[7];
-        in.cmd_age = (uint16_t)v[8];
-        in.enable = v[9] != 0;
-        if (v[5] != 0) { /* new monitor readings before this sample (outside the step's cost) */
-            const mrs_monitor_t m = {(int32_t)v[4], (uint8_t)v[6]};
-            if (mrs_controller_monitor(&c, &m) != MRS_OK) {
-                fprintf(stderr, "row %ld: mrs_controller_monitor failed\n", row);
-                return -1;
-            }
-        }
-        mrs_output_t out;
-        mrs_mark_begin();
-        const mrs_status_t st = mrs_controller_step(&c, &in, &out);
-        mrs_mark_end();
-        if (st != MRS_OK) {
-            fprintf(stderr, "row %ld: mrs_controller_step failed\n", row);
+    return 0;
+}
+
+static int sample_controller(long row, const long long *v)
+{
+    mrs_sensors_t in;
+    in.x_rel = (int32_t)v[0];
+    in.v_rel = (int32_t)v[1];
+    in.a_floor = (int32_t)v[3];
+    in.a_seat = (int32_t)v[2];
+    in.sample_age = (uint16_t)v[7];
+    in.cmd_age = (uint16_t)v[8];
+    in.enable = v[9] != 0;
+    if (v[5] != 0) { /* new monitor readings before this sample (outside the step's cost) */
+        const mrs_monitor_t m = {(int32_t)v[4], (uint8_t)v[6]};
+        if (mrs_controller_monitor(&g_ctrl, &m) != MRS_OK) {
+            fprintf(stderr, "row %ld: mrs_controller_monitor failed\n", row);
             return -1;
         }
-        check(row, "current", out.current, v[10]);
-        check(row, "f_demand", out.f_demand, v[11]);
-        check(row, "f_desired", out.f_desired, v[12]);
-        check(row, "faults", out.faults, v[13]);
-        check(row, "state", out.state, v[14]);
-        if (g_fail == before) {
-            g_pass++;
-        }
     }
-    return r;
-}
-
-static int run_anfis(FILE *f)
-{
-    int32_t tol = 0;
-    if (int_get("tolerance", &tol) != 0) {
+    mrs_output_t out;
+    mrs_mark_begin();
+    const mrs_status_t st = mrs_controller_step(&g_ctrl, &in, &out);
+    mrs_mark_end();
+    if (st != MRS_OK) {
+        fprintf(stderr, "row %ld: mrs_controller_step failed\n", row);
         return -1;
     }
-    long long v[MAX_COLS];
-    long row = 0;
-    int r;
-    long long worst = 0;
-    while ((r = read_row(f, v, 6)) == 1) {
-        row++;
-        int32_t in[MRS_ANFIS_INPUTS];
-        for (int j = 0; j < MRS_ANFIS_INPUTS; j++) {
-            in[j] = (int32_t)v[j];
-        }
-        mrs_mark_begin();
-        const long long got = mrs_anfis_eval(&mrs_anfis_model_default, in);
-        mrs_mark_end();
-        const long long d = (got > v[5]) ? got - v[5] : v[5] - got;
-        worst = (d > worst) ? d : worst;
-        if (d > tol) {
-            check(row, "current (beyond tolerance)", got, v[5]);
-        } else {
-            g_pass++;
-        }
-    }
-    fprintf(stderr, "anfis: worst |C - model| = %lld LSB (%.6f A), tolerance %ld LSB\n", worst,
-            (double)worst / 65536.0, (long)tol);
-    return r;
+    check(row, "current", out.current, v[10]);
+    check(row, "f_demand", out.f_demand, v[11]);
+    check(row, "f_desired", out.f_desired, v[12]);
+    check(row, "faults", out.faults, v[13]);
+    check(row, "state", out.state, v[14]);
+    return 0;
 }
 
-static int run_lookup(FILE *f)
+static int32_t g_anfis_tol;
+static long long g_anfis_worst;
+
+static int setup_anfis(void)
 {
-    int32_t i_max = 0;
-    if (int_get("i_max", &i_max) != 0) {
+    g_anfis_worst = 0;
+    return int_get("tolerance", &g_anfis_tol);
+}
+
+static int sample_anfis(long row, const long long *v)
+{
+    int32_t in[MRS_ANFIS_INPUTS];
+    for (int j = 0; j < MRS_ANFIS_INPUTS; j++) {
+        in[j] = (int32_t)v[j];
+    }
+    mrs_mark_begin();
+    const long long got = mrs_anfis_eval(&mrs_anfis_model_default, in);
+    mrs_mark_end();
+    const long long d = (got > v[5]) ? got - v[5] : v[5] - got;
+    g_anfis_worst = (d > g_anfis_worst) ? d : g_anfis_worst;
+    if (d > g_anfis_tol) {
+        check(row, "current (beyond tolerance)", got, v[5]);
+    }
+    return 0;
+}
+
+static int32_t g_lookup_imax;
+
+static int setup_lookup(void)
+{
+    return int_get("i_max", &g_lookup_imax);
+}
+
+static int sample_lookup(long row, const long long *v)
+{
+    const mrs_damper_quad_t q = {(int32_t)v[0], (int32_t)v[1], (int32_t)v[2]};
+    const int32_t i_max = g_lookup_imax; /* in a register before the marks, as a caller holds it */
+    const int32_t f_req = (int32_t)v[3];
+    /* volatile: the force at i_max (the range's, formed before the inverse) stays outside the marks */
+    volatile int32_t f_imax = mrs_damper_force(&q, i_max);
+    mrs_mark_begin();
+    const int32_t got = mrs_lookup_inverse(&mrs_anfis_lookup_default, &q, f_imax, i_max, f_req);
+    mrs_mark_end();
+    check(row, "current", got, v[4]);
+    return 0;
+}
+
+static mrs_absmotion_coeffs_t g_abs_c;
+static mrs_absmotion_t g_abs;
+
+static int setup_absmotion(void)
+{
+    if (coef_get("e", &g_abs_c.e) || coef_get("g_a", &g_abs_c.g_a) || coef_get("g_v", &g_abs_c.g_v)) {
         return -1;
     }
-    long long v[MAX_COLS];
-    long row = 0;
-    int r;
-    while ((r = read_row(f, v, 5)) == 1) {
-        row++;
-        const long before = g_fail;
-        const mrs_damper_quad_t q = {(int32_t)v[0], (int32_t)v[1], (int32_t)v[2]};
-        /* volatile: the force at i_max (the range's, formed before the inverse) stays outside the marks */
-        volatile int32_t f_imax = mrs_damper_force(&q, i_max);
-        mrs_mark_begin();
-        const int32_t got = mrs_lookup_inverse(&mrs_anfis_lookup_default, &q, f_imax, i_max, (int32_t)v[3]);
-        mrs_mark_end();
-        check(row, "current", got, v[4]);
-        if (g_fail == before) {
-            g_pass++;
-        }
-    }
-    return r;
+    mrs_absmotion_reset(&g_abs);
+    return 0;
 }
 
-static int run_absmotion(FILE *f)
+static int sample_absmotion(long row, const long long *v)
 {
-    mrs_absmotion_coeffs_t c;
-    if (coef_get("e", &c.e) || coef_get("g_a", &c.g_a) || coef_get("g_v", &c.g_v)) {
-        return -1;
-    }
-    mrs_absmotion_t s;
-    mrs_absmotion_reset(&s);
-    long long v[MAX_COLS];
-    long row = 0;
-    int r;
-    while ((r = read_row(f, v, 5)) == 1) {
-        row++;
-        const long before = g_fail;
-        mrs_mark_begin();
-        mrs_absmotion_update(&s, &c, (int32_t)v[0], (int32_t)v[1]);
-        mrs_mark_end();
-        check(row, "v0", s.v0, v[2]);
-        check(row, "vs", s.vs, v[3]);
-        check(row, "zs", s.zs, v[4]);
-        if (g_fail == before) {
-            g_pass++;
-        }
-    }
-    return r;
+    mrs_mark_begin();
+    mrs_absmotion_update(&g_abs, &g_abs_c, (int32_t)v[0], (int32_t)v[1]);
+    mrs_mark_end();
+    check(row, "v0", g_abs.v0, v[2]);
+    check(row, "vs", g_abs.vs, v[3]);
+    check(row, "zs", g_abs.zs, v[4]);
+    return 0;
 }
 
+/* The kinds of sample file (the ECU's frame files have their own reader, run_ecu). */
+static const runner_t RUNNERS[] = {
+    {"adrc", 7, setup_adrc, sample_adrc},
+    {"pid", 5, setup_pid, sample_pid},
+    {"absmotion", 5, setup_absmotion, sample_absmotion},
+    {"controller", 15, setup_controller, sample_controller},
+    {"anfis", 6, setup_anfis, sample_anfis},
+    {"lookup", 5, setup_lookup, sample_lookup},
+};
 
 /* One frame column: 16 hex digits, or '-' for none. Returns 1, 0 (none) or -1 (malformed). */
 static int parse_frame(const char *tok, uint8_t out[8])
@@ -723,18 +741,16 @@ int main(int argc, char **argv)
         return 2;
     }
     int r;
-    if (strcmp(argv[1], "adrc") == 0 && ncols == 7) {
-        r = run_adrc(f);
-    } else if (strcmp(argv[1], "pid") == 0 && ncols == 5) {
-        r = run_pid(f);
-    } else if (strcmp(argv[1], "absmotion") == 0 && ncols == 5) {
-        r = run_absmotion(f);
-    } else if (strcmp(argv[1], "controller") == 0 && ncols == 15) {
-        r = run_controller(f);
-    } else if (strcmp(argv[1], "anfis") == 0 && ncols == 6) {
-        r = run_anfis(f);
-    } else if (strcmp(argv[1], "lookup") == 0 && ncols == 5) {
-        r = run_lookup(f);
+    const runner_t *k = NULL;
+    for (size_t j = 0; j < sizeof RUNNERS / sizeof RUNNERS[0]; j++) {
+        k = (strcmp(argv[1], RUNNERS[j].kind) == 0 && ncols == RUNNERS[j].ncols) ? &RUNNERS[j] : k;
+    }
+    if (k != NULL) {
+        r = run_rows(f, k);
+        if (k->setup == setup_anfis) {
+            fprintf(stderr, "anfis: worst |C - model| = %lld LSB (%.6f A), tolerance %ld LSB\n", g_anfis_worst,
+                    (double)g_anfis_worst / 65536.0, (long)g_anfis_tol);
+        }
     } else if (strcmp(argv[1], "ecu") == 0 && ncols == 6) {
         r = run_ecu(f, MARK_PERIOD);
     } else if (strcmp(argv[1], "ecu-status") == 0 && ncols == 6) {
