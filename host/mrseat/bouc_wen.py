@@ -99,10 +99,9 @@ class BoucWenParams:
         values = {"c0_poly": self.c0_poly, "alpha_poly": self.alpha_poly, "k0": self.k0, "x0": self.x0,
                   "beta": self.beta, "gamma": self.gamma, "n": self.n, "A": self.A, "current_max": self.current_max,
                   "tau": self.tau, "coil_resistance": self.coil_resistance}
-        for key, v in values.items():
+        for key, v in values.items():  # the preset files' check, whatever made the parameters
             for x in (v if isinstance(v, (tuple, list)) else (v,)):
-                if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x) or abs(x) > 1e9:
-                    raise InputError(f"Bouc-Wen {key} must be a finite number of physical size, got {x!r}")
+                presets.finite(x, f"Bouc-Wen {key}")
         if len(self.c0_poly) != 3 or len(self.alpha_poly) != 3:
             raise InputError("Bouc-Wen c0_poly and alpha_poly are three coefficients each (p0 + p1 I + p2 I^2)")
         if not 0 < self.n <= 10:

@@ -20,7 +20,6 @@ the unit of ``alpha_b``). :func:`load` reads one by shipped name (``1997``) or p
 """
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -56,9 +55,7 @@ class SpencerParams:
 
     def __post_init__(self):
         for k in NAMES:
-            v = getattr(self, k)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or abs(v) > 1e9:
-                raise presets.PresetError(f"Spencer {k} must be a finite number of physical size, got {v!r}")
+            v = presets.finite(getattr(self, k), f"Spencer {k}")  # the preset files' check
             if k != "x0" and v < 0:  # stiffnesses, dampings and gains: what the identification's box allows
                 raise presets.PresetError(f"Spencer {k} must be >= 0, got {v:g}")
         if not (self.n > 0 and self.eta > 0 and self.A > 0):
