@@ -42,8 +42,8 @@ if(MRS_BUILD_PYTHON)
        ${CMAKE_CURRENT_SOURCE_DIR}/firmware/port/host/*.h)
   add_custom_command(
     OUTPUT ${_ffi_c}
-    COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/host/mrseat/_ffi_build.py ${_ffi_c}
-    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/mrseat/_ffi_build.py ${_mrs_public_headers}
+    COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/src/mrseat/_ffi_build.py ${_ffi_c}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/mrseat/_ffi_build.py ${_mrs_public_headers}
     COMMENT "Generating the cffi wrapper for mrseat._firmware")
   Python_add_library(_firmware MODULE WITH_SOABI ${_ffi_c})
   target_link_libraries(_firmware PRIVATE mrs::port_host mrs::firmware)

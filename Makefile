@@ -24,7 +24,7 @@ bench: $(FULL)
 
 setup: $(CORE)
 
-C_SOURCES := $(shell find firmware -name "*.[ch]" -o -name CMakeLists.txt) host/mrseat/_ffi_build.py
+C_SOURCES := $(shell find firmware -name "*.[ch]" -o -name CMakeLists.txt) src/mrseat/_ffi_build.py
 
 $(CORE): pyproject.toml CMakeLists.txt $(C_SOURCES)
 	bash tools/setup-system.sh core

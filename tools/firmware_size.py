@@ -1,6 +1,6 @@
 """Check and measure the cross-compiled firmware core.
 
-    python -m mrseat.tools.firmware_size BUILD_DIR [--nm arm-none-eabi-nm] [--size arm-none-eabi-size]
+    python -m tools.firmware_size BUILD_DIR [--nm arm-none-eabi-nm] [--size arm-none-eabi-size]
 
 For every object of the ``mrs_firmware`` library in BUILD_DIR:
 

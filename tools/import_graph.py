@@ -1,7 +1,7 @@
-"""The package's import graph by layer: ``python -m mrseat.tools.import_graph [--inner]``.
+"""The package's import graph by layer: ``python -m tools.import_graph [--inner]``.
 
-Every module of ``mrseat`` (``host/mrseat``, ``hil/`` as ``mrseat.hil``, ``tools/`` as ``mrseat.tools``)
-gets a layer; an import of a module in a higher layer is an upward import. Prints the edges between
+Every module of the package (``src/mrseat``: the folder is the import path) and of the checkout's
+development tools (``tools/``, imported as ``tools``, not in the wheel) gets a layer; an import of a module in a higher layer is an upward import. Prints the edges between
 layers (``--inner``: also the imports inside functions, with their count), the upward ones, and the
 imports inside functions that do not say why they are not at the top (a comment on the line or above
 the block); exits 1 when there is either. The test ``tests/house/test_layers.py`` runs the same check.
@@ -14,8 +14,9 @@ Layers, bottom to top (a module may import its own layer and those below):
 2. the firmware binding and its twins, controllers, the actuation delay, ANFIS, the damper driver, the
    compiled closed loop (kernel: it steps the models and the firmware)
 3. scenario, simulation, study, tune, design, identification, ANFIS loop training, report
-4. the HIL (nodes, runner, faults, guest)
-5. tools (generators, cost, results) and the CLI
+4. the HIL (nodes, runner, faults)
+5. the firmware generators (``mrseat.gen``) and the CLI
+6. the checkout's development tools (``tools``: vectors, cost, results, benches, the guest)
 """
 from __future__ import annotations
 
@@ -25,7 +26,7 @@ import sys
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-ROOTS = {"mrseat": REPO / "host" / "mrseat", "mrseat.hil": REPO / "hil", "mrseat.tools": REPO / "tools"}
+ROOTS = {"mrseat": REPO / "src" / "mrseat", "tools": REPO / "tools"}
 
 LAYERS = {
     0: ["mrseat", "mrseat.errors", "mrseat.fixedpoint", "mrseat.fxtables", "mrseat.coefdesign", "mrseat.presets",
@@ -38,7 +39,8 @@ LAYERS = {
         "mrseat.preview",
         "mrseat.anfis.loop", "mrseat.report"],
     4: ["mrseat.hil"],
-    5: ["mrseat.tools", "mrseat.cli", "mrseat.__main__"],
+    5: ["mrseat.gen", "mrseat.cli", "mrseat.__main__"],
+    6: ["tools"],
 }
 
 
@@ -83,13 +85,13 @@ def imports(mod: str, path: Path):
                 target = ".".join(base + ([n.module] if n.module else []))
             else:
                 target = n.module or ""
-            if not target.startswith("mrseat"):
+            if not target.startswith(("mrseat", "tools")):
                 continue
             names = [target + "." + a.name for a in n.names]
             yield from ((t, id(n) in inner_nodes) for t in names)
         elif isinstance(n, ast.Import):
             for a in n.names:
-                if a.name.startswith("mrseat"):
+                if a.name.startswith(("mrseat", "tools")):
                     yield a.name, id(n) in inner_nodes
 
 

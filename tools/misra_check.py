@@ -1,6 +1,6 @@
 """MISRA C:2012 check of the firmware with cppcheck's misra addon, against a committed deviations list.
 
-    python -m mrseat.tools.misra_check [--deviations firmware/misra-deviations.txt] [--cppcheck cppcheck]
+    python -m tools.misra_check [--deviations firmware/misra-deviations.txt] [--cppcheck cppcheck]
 
 Runs ``cppcheck --addon=misra --std=c99 --platform=arm32-wchar_t4`` over ``firmware/src``,
 ``firmware/generated`` and every ``firmware/port/*`` (headers through ``-I``), then matches each
@@ -97,7 +97,7 @@ def check(findings: list[Finding], devs: list[Deviation]) -> list[Finding]:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m mrseat.tools.misra_check", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m tools.misra_check", description=__doc__.splitlines()[0])
     ap.add_argument("--deviations", type=Path, default=FIRMWARE / "misra-deviations.txt")
     ap.add_argument("--cppcheck", default="cppcheck")
     a = ap.parse_args(argv)

@@ -1,4 +1,4 @@
-"""Regenerate the measured results the documents show: ``python -m mrseat.tools.results``.
+"""Regenerate the measured results the documents show: ``python -m tools.results``.
 
 Runs the shipped studies (``mrseat simulate --config NAME``, ``mrseat/data/studies/``) into
 ``results/<NAME>/`` and writes, from their ``results.json``:
@@ -85,7 +85,7 @@ def floors_summary(doc: dict) -> str:
 
 def study_markdown(name: str, doc: dict, level: str = "##") -> str:
     out = [f"{level} `{name}`: {doc['study'].get('study', {}).get('name', name)}", "",
-           f"`mrseat simulate --config {name}` (mrseat {doc['mrseat_version']}; `python -m mrseat.tools.results "
+           f"`mrseat simulate --config {name}` (mrseat {doc['mrseat_version']}; `python -m tools.results "
            f"--only {name}` regenerates this section).", ""]
     summary = floors_summary(doc) if len(doc["cases"]) > 1 else ""
     if summary:
@@ -134,7 +134,7 @@ def damper_markdown() -> str:
     lines += ["", f"I_max {s['current_max_A']:g} A into a {s['coil_resistance_ohm']:g} Ω coil; response time (63 % of "
               f"a current step, the coil and its driver) {1e3 * s['response_time_s']:g} ms; force on a steady stroke "
               "(the hysteresis at saturation, mid-stroke), from `mrseat/data/damper_mr.json` (written by "
-              "`python -m mrseat.tools.results`)."]
+              "`python -m tools.results`)."]
     return "\n".join(lines)
 
 
@@ -159,7 +159,7 @@ def write_docs(root: Path = ROOT, names=STUDIES) -> list[str]:
     if not docs:
         raise SystemExit("no results/<study>/results.json to write from: run without --from-results first")
     text = ["# Results", "",
-            "Measured by `python -m mrseat.tools.results`, which runs each shipped study (`mrseat/data/studies/`) "
+            "Measured by `python -m tools.results`, which runs each shipped study (`mrseat/data/studies/`) "
             "and writes this page and the README's results block. Mean ± sd over the seeds; a_w is the ISO 2631-1 "
             "Wk-weighted operator acceleration, SEAT = a_w(seat surface) / a_w(floor) (ISO 10326-1's pad, on the "
             "cushion; SEAT frame on the suspended frame), P damper the mean power the damper takes from the seat "

@@ -7,7 +7,7 @@
 #     gcc-arm-none-eabi, libnewlib-arm-none-eabi   the cross-compile gate for Cortex-M4/M0+
 #     clang, libclang-rt-14-dev                    the libFuzzer target
 #     qemu-system-arm, cppcheck                    the on-target tests and cost, the MISRA check
-#     qemu-system-x86                              the SocketCAN guest (python -m mrseat.hil.guest)
+#     qemu-system-x86                              the SocketCAN guest (python -m tools.guest)
 #     rt-tests                                     the real-time bench's machine baseline (oslat, cyclictest)
 #     chromium, chromium-driver                    the headless browser the live view's test drives
 #

@@ -1,6 +1,6 @@
 """The STM32G474 image's bounds for a safety review: time of the complete period, stack, flash and RAM.
 
-    python -m mrseat.tools.stm32_bounds [--image ELF] [--doc docs/target.md]
+    python -m tools.stm32_bounds [--image ELF] [--doc docs/target.md]
 
 Builds the image (``cmake --preset stm32g474``'s configuration, in a temporary folder) unless ``--image`` is
 given, then prints three tables (and with ``--doc`` writes them into the page between its markers):
@@ -40,7 +40,7 @@ from pathlib import Path
 
 from mrseat import pil
 from mrseat.errors import MrseatError
-from mrseat.tools import target_cost, vectors
+from tools import target_cost, vectors
 
 REPO = Path(__file__).resolve().parents[1]
 CPU_HZ = 170e6
@@ -50,7 +50,7 @@ PERIPH_WS = 3
 ENTRY, EXIT = 12, 10
 REFILL = 3
 EXC_FRAME = 32  # bytes: r0-r3, r12, lr, pc, xpsr
-BEGIN, END = "<!-- stm32-bounds: begin (python -m mrseat.tools.stm32_bounds --doc docs/target.md) -->", \
+BEGIN, END = "<!-- stm32-bounds: begin (python -m tools.stm32_bounds --doc docs/target.md) -->", \
     "<!-- stm32-bounds: end -->"
 
 
@@ -301,7 +301,7 @@ def render(mem: dict, st: dict, tm: dict, mods: dict | None) -> str:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m mrseat.tools.stm32_bounds", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m tools.stm32_bounds", description=__doc__.splitlines()[0])
     ap.add_argument("--image", type=Path, default=None, help="the image (default: build one in a temporary folder)")
     ap.add_argument("--doc", type=Path, default=None, help="write the tables into this page between its markers")
     a = ap.parse_args(argv)

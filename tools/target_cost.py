@@ -1,6 +1,6 @@
 """Measure the firmware on the emulated targets: instructions per step, flash and RAM per module.
 
-    python -m mrseat.tools.target_cost [--build-type Release] [--work DIR] [--doc docs/target.md]
+    python -m tools.target_cost [--build-type Release] [--work DIR] [--doc docs/target.md]
 
 For Cortex-M4 (QEMU mps2-an386) and Cortex-M0+ (the ARMv6-M build, run on QEMU's Cortex-M0 microbit):
 
@@ -57,7 +57,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from mrseat.errors import MrseatError
-from mrseat.tools import firmware_size
+from tools import firmware_size
 
 REPO = Path(__file__).resolve().parents[1]
 VECTORS = REPO / "tests" / "vectors"
@@ -289,7 +289,7 @@ def _group(mod: str) -> str:
 
 
 def render(results: list[TargetCost], build_type: str, compiler: str) -> str:
-    lines = [f"Measured by `python -m mrseat.tools.target_cost` ({compiler}, CMAKE_BUILD_TYPE={build_type}, "
+    lines = [f"Measured by `python -m tools.target_cost` ({compiler}, CMAKE_BUILD_TYPE={build_type}, "
              "QEMU 7.2 instruction trace).", "",
              "Instructions per call (typical = median, worst = maximum over the vector file's samples):", "",
              "| measured | " + " | ".join(f"{r.cpu}, typical | worst" for r in results) + " | budget |",
@@ -341,7 +341,7 @@ def write_readme(readme: Path, table: str) -> None:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m mrseat.tools.target_cost", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m tools.target_cost", description=__doc__.splitlines()[0])
     ap.add_argument("--build-type", default="Release", help="CMAKE_BUILD_TYPE of the measured build")
     ap.add_argument("--work", type=Path, default=None, help="build folder (default: a temporary one)")
     ap.add_argument("--cpu", choices=list(TARGETS), action="append", help="only this target (repeatable)")

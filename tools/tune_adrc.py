@@ -1,6 +1,6 @@
 """Grid search behind the ``adrc-tuned`` preset.
 
-    python -m mrseat.tools.tune_adrc [--inverse analytic] [--seed 1] [--duration 10]
+    python -m tools.tune_adrc [--inverse analytic] [--seed 1] [--duration 10]
 
 Runs the ADRC chain over a grid of b0 x w0 x wc on one seed of the paper's
 scenario and prints, best first, the operator's unweighted rms acceleration,

@@ -12,7 +12,7 @@
 #include "mrs_frames.h"
 
 #if !defined(MRS_FRAMES_API) || (MRS_FRAMES_API != 1)
-#error "mrs_frames.h has another codec interface: regenerate it (python -m mrseat.tools.dbc_codegen)"
+#error "mrs_frames.h has another codec interface: regenerate it (python -m mrseat.gen.dbc)"
 #endif
 
 bool mrs_canio_cfg_ok(const mrs_canio_cfg_t *cfg)

@@ -8,7 +8,7 @@
 
 #include "mrs_tables.h"
 
-/* One byte of CRC-8 SAE J1850: a lookup in the generated 256-byte table (tools/gen_tables.py). */
+/* One byte of CRC-8 SAE J1850: a lookup in the generated 256-byte table (src/mrseat/gen/tables.py). */
 static inline uint8_t crc8_step(uint8_t crc, uint8_t byte)
 {
     return mrs_tab_crc8_j1850[(uint8_t)(crc ^ byte)];

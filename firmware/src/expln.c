@@ -8,7 +8,7 @@
 #include "mrs_tables.h"
 
 #if MRS_TABLES_FORMAT != 2
-#error "mrs_tables.h has another format: regenerate with python -m mrseat.tools.gen_tables"
+#error "mrs_tables.h has another format: regenerate with python -m mrseat.gen.tables"
 #endif
 
 /* Linear interpolation of a 257-entry table at index i + w / 2^wbits. */
@@ -31,7 +31,7 @@ int32_t mrs_exp_neg_q30(int32_t x_q24)
     const uint32_t f = (uint32_t)x_q24 & 0xFFFFFFu;
     const int32_t fr = interp(mrs_tab_exp_frac_q30, f >> 16, (int32_t)(f & 0xFFFFu), 16u);
     if (n == 0u) {
-        return fr; /* exp(-0) = 2^30 exactly (gen_tables): the product would return fr */
+        return fr; /* exp(-0) = 2^30 exactly (mrseat.gen.tables): the product would return fr */
     }
     return (int32_t)mrs_rshift_round_s64((int64_t)mrs_tab_exp_int_q30[n] * (int64_t)fr, 30u);
 }

@@ -21,7 +21,7 @@ int32_t mrs_mac_shift_s32(int32_t acc, int32_t a, int32_t b, uint32_t shift)
  * floor(sqrt(x)) for x < 2^32: normalise to m = x 2^s in [2^30, 2^32) (s even), seed from the generated
  * table at m >> 24, one Newton step, one correction. The integer Newton step never lands below
  * floor(sqrt(m)) from any positive seed ((r + m / r) / 2 >= sqrt(m)); from these seeds it lands at most
- * one above (tools/gen_tables.py), and floor(sqrt(x)) = floor(sqrt(m)) >> (s / 2).
+ * one above (src/mrseat/gen/tables.py), and floor(sqrt(x)) = floor(sqrt(m)) >> (s / 2).
  */
 uint32_t mrs_isqrt_u32(uint32_t x)
 {

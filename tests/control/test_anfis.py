@@ -11,10 +11,11 @@ from mrseat.anfis import data, validate
 from mrseat.anfis.model import ANFIS, ModelFileError, load, save
 from mrseat.anfis.train import train
 from mrseat.bouc_wen import BoucWenParams
-from mrseat.tools import anfis_codegen
+from mrseat.gen import anfis as anfis_gen
+from mrseat.gen.contract import sync
 
 REPO = Path(__file__).resolve().parents[2]
-MODEL = REPO / "host" / "mrseat" / "data" / "anfis_paper.npz"
+MODEL = REPO / "src" / "mrseat" / "data" / "anfis_paper.npz"
 DP = BoucWenParams.preset()
 
 
@@ -77,7 +78,7 @@ def test_generated_code_compiles_with_firmware_flags(tmp_path):
     tr, _ = data.white_noise_set(DP, seed=1, hysteresis_input=True).split()
     m = ANFIS.clusters(tr.U, 6, 1.5, tr.names, seed=1)
     train(m, tr.U[:2000], tr.y[:2000], epochs=3)
-    anfis_codegen.write(anfis_codegen.compile_model(m, DP.z_sat, "t.npz"), tmp_path)
+    sync(anfis_gen.compile_model(m, DP.z_sat, "t.npz"), tmp_path)
     flags = ["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Wconversion", "-Wshadow", "-Werror"]
     r = subprocess.run(["gcc", *flags, f"-I{REPO}/firmware/include", f"-I{tmp_path}", "-c",
                         str(tmp_path / "mrs_anfis_model.c"), "-o", str(tmp_path / "m.o")], capture_output=True, text=True)

@@ -11,10 +11,10 @@ from mrseat.anfis.loop import analytic_current
 from mrseat.anfis.model import ANFIS, ModelFileError, load, save
 from mrseat.anfis.train import TrainingDataError, check_size, train
 from mrseat.bouc_wen import BoucWenParams
-from mrseat.tools import anfis_codegen
+from mrseat.gen import anfis as anfis_gen
 
 REPO = Path(__file__).resolve().parents[2]
-LOOP_MODEL = REPO / "host" / "mrseat" / "data" / "anfis_loop.npz"
+LOOP_MODEL = REPO / "src" / "mrseat" / "data" / "anfis_loop.npz"
 DP = BoucWenParams.preset("table2")
 
 
@@ -63,7 +63,7 @@ def test_shipped_loop_model_was_trained_in_the_loop():
 
 def test_lookup_vectors_through_cffi_and_the_twin():
     v = _rows("lookup_default.csv")
-    t = anfis_codegen.lookup_table(load(LOOP_MODEL), DP.current_max)
+    t = anfis_gen.lookup_table(load(LOOP_MODEL), DP.current_max)
     i_max = coefdesign.damper_coeffs(DP)["i_max"]
     table = firmware.lib.mrs_anfis_lookup_default_get()
     q = firmware.ffi.new("mrs_damper_quad_t *")
@@ -77,14 +77,14 @@ def test_lookup_vectors_through_cffi_and_the_twin():
 
 def test_lookup_tables_are_small():
     """(Their freshness: tests/house/test_generated.py.)"""
-    n_u, n_rho = anfis_codegen.LOOKUP_GRID
-    assert 2 * n_u * n_rho <= 8192 and firmware.lib.MRS_ANFIS_LOOKUP_FORMAT == anfis_codegen.LOOKUP_FORMAT
+    n_u, n_rho = anfis_gen.LOOKUP_GRID
+    assert 2 * n_u * n_rho <= 8192 and firmware.lib.MRS_ANFIS_LOOKUP_FORMAT == anfis_gen.LOOKUP_FORMAT
 
 
 def test_lookup_follows_the_network():
     """The table's current against the network's on interior demands: a force error below 0.5 %."""
     m = load(LOOP_MODEL)
-    t = anfis_codegen.lookup_table(m, DP.current_max)
+    t = anfis_gen.lookup_table(m, DP.current_max)
     dc = coefdesign.damper_coeffs(DP)
     demands = _interior_demands(np.random.default_rng(5), 0.08)
     err, ref = [], []

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 from conftest import need
-from mrseat.tools import firmware_size
+from tools import firmware_size
 
 REPO = Path(__file__).resolve().parents[2]
 ARM = shutil.which("arm-none-eabi-gcc")

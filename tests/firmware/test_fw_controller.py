@@ -30,7 +30,7 @@ def read_controller(name):
 
 @pytest.mark.parametrize("law", ["adrc", "pid", "comfort", "sky"])
 def test_controller_vectors_through_cffi(law):
-    from mrseat.tools.vectors import controller_vector_config
+    from tools.vectors import controller_vector_config
 
     v = read_controller(f"controller_{law}.csv")
     cfg = controller_vector_config(law)
@@ -69,7 +69,7 @@ SAMPLE = st.tuples(
 
 
 def _sky_idle_cfg(slew):
-    from mrseat.tools.vectors import SKY_VECTOR_SETTINGS
+    from tools.vectors import SKY_VECTOR_SETTINGS
 
     return coefdesign.controller_config("sky", DP.with_(tau=0.010), T, sky=SKY_VECTOR_SETTINGS, lag_comp=True,
                                         play=0.06e-3, idle=True, slew=slew)

@@ -33,7 +33,7 @@ def test_image_builds_within_budget(image):
     says where every section went."""
     for name in ("mrseat_stm32g474.hex", "mrseat_stm32g474.bin", "mrseat_stm32g474.elf.map"):
         assert (image.parent / name).stat().st_size > 0
-    from mrseat.tools import stm32_bounds
+    from tools import stm32_bounds
 
     mem = stm32_bounds.memory(image)
     assert mem["flash"] <= 64 * 1024 and mem["ram"] <= 16 * 1024, mem
@@ -47,7 +47,7 @@ def test_pil_equals_host_ecu_on_the_vectors(image):
     unknown frames (the short ones pass, as on the part, and the ECU refuses them)."""
     from mrseat.firmware import ffi, lib
     from mrseat.pil import EmulatedEcu
-    from mrseat.tools import vectors
+    from tools import vectors
 
     emu = EmulatedEcu(image)
     e = _host_ecu()
@@ -240,7 +240,7 @@ def test_bounds_of_the_image(image):
     """The safety review's figures: the worst stack from the image's call graph fits the linker script's
     2 KiB and agrees with the compiler's -fstack-usage where both exist (the code's figure is never below
     it); the period's time bound is computed over the whole vector sequence."""
-    from mrseat.tools import stm32_bounds
+    from tools import stm32_bounds
 
     st = stm32_bounds.stack(image)
     assert st["stack"] == 2048 and 0 < st["worst"] <= st["stack"]
@@ -249,16 +249,16 @@ def test_bounds_of_the_image(image):
     assert su and all(n <= st["graph"][f]["own"] for f, n in su.items() if f in st["graph"])
     tm = stm32_bounds.timing(image)
     assert tm["periods"] == 1200 and tm["median"] < tm["worst"] < 170e6 * 500e-6
-    from mrseat.tools import target_cost
+    from tools import target_cost
 
     table = stm32_bounds.render(stm32_bounds.memory(image), st, tm,
                                 target_cost.map_sizes(Path(str(image) + ".map")))
     doc = (REPO / "docs" / "target.md").read_text()
-    assert table in doc, "docs/target.md's STM32G474 tables are stale: python -m mrseat.tools.stm32_bounds --doc docs/target.md"
+    assert table in doc, "docs/target.md's STM32G474 tables are stale: python -m tools.stm32_bounds --doc docs/target.md"
 
 
 def test_stack_analysis_refuses_recursion_and_indirect_calls():
-    from mrseat.tools import stm32_bounds
+    from tools import stm32_bounds
 
     g = {"a": {"own": 8, "calls": {"b"}, "indirect": False}, "b": {"own": 4, "calls": {"a"}, "indirect": False}}
     with pytest.raises(stm32_bounds.BoundsError, match="recursion: a -> b -> a"):

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from conftest import need
-from mrseat.tools import misra_check, qemu_run, target_cost, vectors
+from tools import misra_check, qemu_run, target_cost, vectors
 
 REPO = Path(__file__).resolve().parents[2]
 VEC = REPO / "tests" / "vectors"

@@ -27,7 +27,7 @@ PERIODS = 600  # 0.3 s at 2 kHz
 @pytest.mark.slow
 def test_two_processes_over_vcan0_in_the_guest(tmp_path):
     need("qemu-system-x86_64", "apt-get")
-    from mrseat.hil.guest import run
+    from tools.guest import run
 
     out = tmp_path / "guest"
     out.mkdir()

@@ -117,7 +117,7 @@ def test_realtime_mode_reports_timing(tmp_path):
 def test_the_hil_runs_the_shipped_chain_by_default():
     from mrseat.cli import build_parser
     from mrseat.controllers import SHIPPED
-    from mrseat.tools.config_codegen import DEFAULT_LAW
+    from mrseat.gen.config import DEFAULT_LAW
 
     p = build_parser()
     assert p.parse_args(["hil", "run"]).controller == SHIPPED == DEFAULT_LAW

@@ -35,12 +35,12 @@ def test_profile1_crc_matches_autosar_e2e_and_c(payload, data_id, counter):
 
 
 def test_generated_seeds_are_the_data_ids_crc():
-    """MRS_FRAME_<F>_E2E_SEED (dbc_codegen) is the CRC of the Data ID's two bytes, in C and in Python."""
+    """MRS_FRAME_<F>_E2E_SEED (mrseat.gen.dbc) is the CRC of the Data ID's two bytes, in C and in Python."""
     import re
 
-    from mrseat.tools import dbc_codegen
+    from mrseat.gen import dbc as dbc_gen
 
-    hdr = dbc_codegen.render()["mrs_frames.h"]  # the committed file is this (its staleness test)
+    hdr = dbc_gen.render()["mrs_frames.h"]  # the committed file is this (its staleness test)
     seeds = {m.group(1): int(m.group(2), 16) for m in re.finditer(r"#define MRS_FRAME_(\w+)_E2E_SEED 0x([0-9A-F]+)u", hdr)}
     db = frames.database()
     assert set(seeds) == {m.name.upper() for m in db.messages}

@@ -1,6 +1,6 @@
 """HIL over real SocketCAN vcan0. Needs a kernel with CAN: run it in the QEMU guest,
 
-    python -m mrseat.hil.guest --out guest-out -- .venv/bin/python -m pytest tests/hil/test_hil_socketcan.py
+    python -m tools.guest --out guest-out -- .venv/bin/python -m pytest tests/hil/test_hil_socketcan.py
 
 (tests/hil/test_guest.py does so in CI). Outside such a kernel these tests skip and say so.
 """
@@ -9,7 +9,7 @@ import pytest
 from mrseat.hil.runner import run_lockstep, vcan0_up
 from mrseat.simulate import Scenario
 
-GUEST_CMD = ("needs SocketCAN vcan0 (this kernel has none): run python -m mrseat.hil.guest --out guest-out -- "
+GUEST_CMD = ("needs SocketCAN vcan0 (this kernel has none): run python -m tools.guest --out guest-out -- "
              ".venv/bin/python -m pytest tests/hil/test_hil_socketcan.py")
 pytestmark = pytest.mark.skipif(not vcan0_up(), reason=GUEST_CMD)
 

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import mrseat
 
-SKIP = ("mrseat.cli", "mrseat.tools", "mrseat.hil", "mrseat._")
+SKIP = ("mrseat.cli", "mrseat.hil", "mrseat._", "mrseat.gen.__main__")
 SQUEEZED = re.compile(r"^\s+[a-z_][a-z_0-9, ]* : \S.*?\S {2,}\S", re.M)
 
 

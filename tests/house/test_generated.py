@@ -1,9 +1,13 @@
 """Every generated file (firmware tables, frames codec, ANFIS tables, the image's configuration, the vector
-files) is what its generator writes today: one command checks them all (python -m mrseat.tools.regenerate)."""
+files) is what its generator writes today: one command checks them all (python -m tools.regenerate)."""
 import re
 
 import pytest
-from mrseat.tools import regenerate
+from mrseat import gen
+from mrseat.gen import tables
+from mrseat.gen.contract import checkout
+
+from tools import regenerate
 
 
 def test_every_generated_file_is_fresh(capsys):
@@ -14,10 +18,10 @@ def test_a_stale_file_is_named(tmp_path, monkeypatch, capsys):
     """The check compares for real: one changed byte in a copy of the tables is caught and named."""
     gen = tmp_path / "generated"
     gen.mkdir()
-    for name, text in regenerate.gen_tables.render().items():
+    for name, text in tables.render().items():
         (gen / name).write_text(text)
     (gen / "mrs_tables.c").write_text((gen / "mrs_tables.c").read_text().replace("0x", "0X", 1))
-    monkeypatch.setattr(regenerate, "GENERATORS", (("gen_tables", regenerate.gen_tables.render, gen),))
+    monkeypatch.setattr(regenerate, "generators", lambda: (("tables", tables.render, gen),))
     monkeypatch.setattr(regenerate, "REPO", tmp_path)
     assert regenerate.main(["--check"]) == 1
     assert "mrs_tables.c" in capsys.readouterr().out
@@ -40,9 +44,9 @@ def test_the_configuration_carries_version_hash_and_layout_guard():
 
 
 def test_every_format_guard_has_an_error_in_the_c():
-    """Each format guard regenerate's docstring names is tested by an #if ... #error in a C file that
+    """Each format guard mrseat.gen's docstring names is tested by an #if ... #error in a C file that
     includes its header: a stale generated file cannot compile, as the docstring says."""
-    doc = regenerate.__doc__.split("format guard", 1)[1].split(";")[0]
+    doc = gen.__doc__.split("format guard", 1)[1].split(";")[0]
     guards = re.findall(r"``(MRS_[A-Z_]+)``", doc)
     assert len(guards) == 5, guards
     c_files = [p for d in ("src", "generated", "include") for p in (regenerate.REPO / "firmware" / d).rglob("*.[ch]")]

@@ -1,11 +1,7 @@
 """The package's layers point one way (tools/import_graph.py: data at the bottom, the CLI on top): no
 module imports one of a higher layer, at the top or inside a function, and nothing below the tools
 imports a generator at run time."""
-import sys
-from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tools"))
-import import_graph  # noqa: E402
+from tools import import_graph
 
 
 def test_every_module_has_a_layer():

@@ -68,7 +68,7 @@ def _scenario(kind: str, tmp_path, duration: float = 2.0) -> Scenario:
 
 
 def _narrow_seat(tmp_path):
-    doc = json.loads((VECTORS.parents[1] / "host" / "mrseat" / "data" / "seat_table4.json").read_text())
+    doc = json.loads((VECTORS.parents[1] / "src" / "mrseat" / "data" / "seat_table4.json").read_text())
     doc["end_stops"] = {"enabled": True, "travel_limit": {"value": 0.004, "unit": "m"},
                         "stiffness": {"value": 2.0e5, "unit": "N/m"}}
     path = tmp_path / "narrow.json"

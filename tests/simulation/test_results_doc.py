@@ -2,7 +2,7 @@
 import json
 
 from mrseat.scenario import Scenario
-from mrseat.tools import results
+from tools import results
 
 
 def _doc(tmp_path):

@@ -1,7 +1,7 @@
 """The comfort goals, measured: reads the shipped studies' results and prints each goal beside its figure, met or
 not (a benchmark, not a test: what is missed is printed as MISS with its figure).
 
-    python -m mrseat.tools.results            # first: runs the shipped studies into results/
+    python -m tools.results            # first: runs the shipped studies into results/
     python tools/bench/bench_goals.py [--law fw-sky-adapt] [--results results]
 
 The studies run the fixed-point chains over the CAN frames (``frames = true``), 3 seeds x 60 s.
@@ -93,7 +93,7 @@ def main(argv=None) -> int:
             goal("paper: fw-lqg <= -30 % a_w vs passive 0 A", aw <= 0.7 * p0, f"{100 * (aw / p0 - 1):+.1f} %")
             t, t0 = _v(res, "fw-lqg", "travel_rms"), _v(res, "passive", "travel_rms")
             goal("paper: travel no worse than passive", t <= t0, f"{1e3 * t:.2f} vs {1e3 * t0:.2f} mm")
-    print("\n".join(lines) if lines else "no results found: run python -m mrseat.tools.results first")
+    print("\n".join(lines) if lines else "no results found: run python -m tools.results first")
     return 0
 
 

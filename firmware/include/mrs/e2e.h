@@ -2,7 +2,7 @@
  * @file e2e.h
  * @brief End-to-end protection of CAN frames, AUTOSAR E2E Profile 1 style (DOMAIN.md section 6).
  *
- * Frame layout (host/mrseat/data/mrseat.dbc): byte 0 the CRC, the low nibble of byte 1 the
+ * Frame layout (src/mrseat/data/mrseat.dbc): byte 0 the CRC, the low nibble of byte 1 the
  * alive counter 0..14, the rest data. CRC-8 SAE J1850 (polynomial 0x1D,
  * MSB first); Profile 1 runs it with start value 0x00 and no final XOR over
  * the Data ID's low byte, its high byte, then the frame bytes 1..len-1.
@@ -142,7 +142,7 @@ uint8_t mrs_crc8_j1850(const uint8_t *d, size_t n, uint8_t start, uint8_t xorout
 
 /**
  * The Profile 1 CRC over data_id's low and high byte: the start of every frame's CRC for that Data ID.
- * The *_seeded calls take it instead of the Data ID (host/mrseat/data/mrseat.dbc's IDs have theirs generated as
+ * The *_seeded calls take it instead of the Data ID (src/mrseat/data/mrseat.dbc's IDs have theirs generated as
  * MRS_FRAME_<F>_E2E_SEED): two table look-ups fewer per frame wherever the compiler cannot fold them
  * (the unity build on target does).
  */

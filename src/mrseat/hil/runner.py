@@ -41,7 +41,7 @@ from mrseat.plant import Plant
 from mrseat.simulate import Scenario, history
 
 VCAN_HELP = ("set it up with: sudo modprobe vcan && sudo ip link add dev vcan0 type vcan && "
-             "sudo ip link set up vcan0 (hil/setup-vcan.sh), or use -i virtual")
+             "sudo ip link set up vcan0 (tools/setup-vcan.sh), or use -i virtual")
 
 
 def vcan0_up() -> bool:

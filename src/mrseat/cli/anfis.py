@@ -325,25 +325,26 @@ def run_compile(a) -> int:
     from ..anfis.inverse import INPUT_KINDS
     from ..anfis.model import load
     from ..bouc_wen import BoucWenParams
-    from mrseat.tools import anfis_codegen
+    from ..gen import anfis as anfis_gen
+    from ..gen.contract import sync
 
     m = load(a.model)
     p = BoucWenParams.preset(a.damper)
     loop_model = tuple(m.input_names) in INPUT_KINDS.values()
     form = a.form or ("lookup" if loop_model else "rules")
     if form == "lookup":
-        grid = anfis_codegen.LOOKUP_GRID
+        grid = anfis_gen.LOOKUP_GRID
         if a.grid:
             try:
                 grid = tuple(int(t) for t in a.grid.split(","))
             except ValueError:
-                raise anfis_codegen.CompileError(f"--grid takes two counts, e.g. 49,31, got {a.grid!r}") from None
+                raise anfis_gen.CompileError(f"--grid takes two counts, e.g. 49,31, got {a.grid!r}") from None
             if len(grid) != 2:
-                raise anfis_codegen.CompileError(f"--grid takes two counts, e.g. 49,31, got {a.grid!r}")
-        files = anfis_codegen.compile_lookup(m, p.current_max, a.model.name, *grid)
+                raise anfis_gen.CompileError(f"--grid takes two counts, e.g. 49,31, got {a.grid!r}")
+        files = anfis_gen.compile_lookup(m, p.current_max, a.model.name, *grid)
     else:
-        files = anfis_codegen.compile_model(m, p.z_sat, a.model.name)
-    stale = anfis_codegen.write(files, a.out, check=a.check)
+        files = anfis_gen.compile_model(m, p.z_sat, a.model.name)
+    stale = sync(files, a.out, check=a.check)
     if a.check:
         if stale:
             print("error: stale ANFIS tables (regenerate with mrseat anfis compile): " + ", ".join(stale),

@@ -5,6 +5,6 @@
 - :mod:`.train` -- hybrid learning (regularised least squares + adaptive gradient steps)
 - :mod:`.validate` -- the paper's Fig. 7 validation flow
 
-The C code generator is :mod:`mrseat.tools.anfis_codegen`.
+The C code generator is :mod:`mrseat.gen.anfis`.
 """
 from .model import ANFIS, load, save  # noqa: F401

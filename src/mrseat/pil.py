@@ -20,7 +20,7 @@ this port uses, from RM0440 as ``firmware/port/stm32g4/regs.h`` states them:
   its put index and TXBAR, the protocol status (error passive, bus-off: :meth:`Stm32g4.bus_state`);
 - IWDG: the key register and the reload; the counter runs down at 8 kHz of emulated time (the period's
   length each period) and a reset follows when it reaches 0 (:attr:`Stm32g4.watchdog_resets`);
-- DWT: CYCCNT counts the instructions executed (the cycle bound is in :mod:`mrseat.tools.stm32_bounds`).
+- DWT: CYCCNT counts the instructions executed (the cycle bound is in :mod:`tools.stm32_bounds`).
 
 Exception entry is modelled as a call: the tick's handler runs on the idle loop's stack with the return
 address set to the idle loop's ``wfi`` (an AAPCS handler, as every Cortex-M4 handler is, needs nothing

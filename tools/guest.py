@@ -11,7 +11,7 @@ This machine's kernel has no CAN. This module boots a Debian kernel in
   ``vcan0``, runs the command chrooted into the host root, and powers off;
 - timeouts on every step and a clear error when one fails.
 
-    python -m mrseat.hil.guest [--out DIR] [--timeout 600] -- COMMAND ...
+    python -m tools.guest [--out DIR] [--timeout 600] -- COMMAND ...
 
 The command runs with ``/out`` as the writable folder (the host's ``--out``) and its exit status
 is reported back. DOMAIN.md section 6 says what is known to work.
@@ -225,7 +225,7 @@ def run(command: list[str], out: Path, cwd: Path | None = None, timeout: float =
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m mrseat.hil.guest", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m tools.guest", description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=Path("guest-out"), help="writable folder shared with the guest")
     ap.add_argument("--timeout", type=float, default=900)
     ap.add_argument("command", nargs=argparse.REMAINDER, help="-- COMMAND ARGS...")

@@ -79,7 +79,7 @@ class ControlContext:
         nominal seat parameters
     frames : bool
         sensors and commands pass through the HIL's CAN frame scaling
-        (host/mrseat/data/mrseat.dbc), so an offline run matches the HIL bit for bit; the
+        (src/mrseat/data/mrseat.dbc), so an offline run matches the HIL bit for bit; the
         plausibility-only readings (FORCE frame) then come at the monitor rate
         (:data:`mrseat.frames.MONITOR_RATE`), not every period
     input_limits : dict or None

@@ -124,7 +124,7 @@ OTHER_NAMES = ("passive", "passive-max", "passive-best", "passive-ref", "onoff-s
 #: the preview limit's settings (mrseat.preview): the current's knots [s], the window [s], the part of it applied
 #: before the next [s], the optimiser's iterations per window
 PREVIEW_DEFAULTS = {"knot": 0.02, "horizon": 1.5, "stride": 0.5, "max_iter": 40}
-#: the shipped firmware chain: the ECU image's configuration (tools/config_codegen.py), the HIL's and the demo's
+#: the shipped firmware chain: the ECU image's configuration (src/mrseat/gen/config.py), the HIL's and the demo's
 #: default
 SHIPPED = "fw-sky-adapt"
 #: the names that changed (issue 26), refused with the new one

@@ -11,6 +11,7 @@ Subpackages and modules, one idea each:
 - :mod:`mrseat.simulate` -- the offline closed loop and the comparison report
 - :mod:`mrseat.fixedpoint` -- integer model of the firmware arithmetic
 - :mod:`mrseat.firmware` -- cffi binding of the C firmware
-- :mod:`mrseat.hil`, :mod:`mrseat.tools` -- CAN HIL and code generators
+- :mod:`mrseat.hil` -- CAN hardware-in-the-loop
+- :mod:`mrseat.gen` -- the firmware's generated C (``python -m mrseat.gen --out DIR``)
 """
 __version__ = "0.1.0"

@@ -345,7 +345,7 @@ def _cell(x: int, lo: int, hi: int, k: int, n: int) -> tuple[int, int]:
 
 
 def lookup_inverse(t: dict, q, f_imax: int, i_max: int, f_desired: int) -> int:
-    """Twin of ``mrs_lookup_inverse``; ``t`` as :func:`mrseat.tools.anfis_codegen.lookup_table` makes it,
+    """Twin of ``mrs_lookup_inverse``; ``t`` as :func:`mrseat.gen.anfis.lookup_table` makes it,
     ``f_imax`` the force at i_max (the range's, :func:`damper_range`)."""
     _, b, c = q
     span = fx.sub_sat_s32(f_imax, c)

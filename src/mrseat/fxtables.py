@@ -1,5 +1,5 @@
 """The firmware's constant math tables as integers: what ``firmware/generated/mrs_tables.c`` holds
-(written by ``python -m mrseat.tools.gen_tables``) and what the bit-exact twins (:mod:`mrseat.fxcontrol`)
+(written by ``python -m mrseat.gen.tables``) and what the bit-exact twins (:mod:`mrseat.fxcontrol`)
 compute with. Q2.30 values rounded to nearest:
 
 - ``mrs_tab_exp_int_q30[k] = exp(-k)`` for k = 0..EXP_INT_N-1;

@@ -1,4 +1,4 @@
-"""The CAN frames of the HIL, from the one DBC file ``host/mrseat/data/mrseat.dbc`` (cantools).
+"""The CAN frames of the HIL, from the one DBC file ``src/mrseat/data/mrseat.dbc`` (cantools).
 
 Each frame is E2E-protected (:mod:`.e2e`) with the Data ID equal to its CAN
 identifier. Integer scaling, resolution and range per signal are in the DBC:

@@ -1,0 +1,104 @@
+"""Writing generated files, or checking that the committed ones are fresh (STYLE.md sections 5-6).
+
+Every generator (:mod:`mrseat.gen`, and the checkout's ``tools.vectors`` and ``tools.dbc_docs``) renders
+its files as text and hands them here: ``sync(files, folder)`` writes them; ``sync(files, folder,
+check=True)`` writes nothing and returns the paths whose content differs (or that are missing), so a CI
+run fails on a stale committed file.
+
+Where the files go: the folder the caller gives (``--out DIR``). Without one, the checkout's
+``firmware/generated``: the checkout is the folder above the package when it holds ``firmware/`` and
+``pyproject.toml`` (an editable install of a clone); an installed wheel has no checkout, and a generator
+asked to write there without ``--out`` refuses with one line (:class:`NoCheckout`).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from mrseat.errors import MrseatError
+
+
+class NoCheckout(MrseatError):
+    """No checkout of the project around the installed package: give the output folder."""
+
+
+def checkout() -> Path:
+    """The checkout the package runs from (the folder holding ``firmware/`` and ``pyproject.toml``).
+
+    Raises :class:`NoCheckout` for an installed wheel."""
+    root = Path(__file__).resolve().parents[3]  # src/mrseat/gen/contract.py -> the checkout
+    if (root / "firmware" / "CMakeLists.txt").is_file() and (root / "pyproject.toml").is_file():
+        return root
+    raise NoCheckout("mrseat is not running from a checkout (no firmware/ beside src/): give the output folder "
+                     "with --out DIR")
+
+
+def firmware_dir() -> Path:
+    """The checkout's ``firmware/generated`` (:func:`checkout`)."""
+    return checkout() / "firmware" / "generated"
+
+
+def sync(files: dict[str, str], folder: Path, check: bool = False) -> list[str]:
+    """Write ``{name: text}`` into ``folder``; with ``check``, return the stale paths instead.
+
+    Parameters
+    ----------
+    files : dict of str to str
+        file name -> content
+    folder : Path
+        where they go (made if missing)
+    check : bool
+        compare only: write nothing
+    """
+    folder = Path(folder)
+    stale = []
+    for name, text in files.items():
+        p = folder / name
+        if check:
+            if not p.exists() or p.read_text() != text:
+                stale.append(str(p))
+        else:
+            folder.mkdir(parents=True, exist_ok=True)
+            p.write_text(text)
+    return stale
+
+
+def generator_main(module: str, doc: str, render, argv=None, default_dir=firmware_dir) -> int:
+    """The command line every generator shares: ``[--out DIR] [--check]``.
+
+    Parameters
+    ----------
+    module : str
+        the generator's module, for the program name and the regeneration command
+    doc : str
+        its docstring: the first line is the help's description
+    render : callable
+        ``render()`` gives ``{name: text}``
+    argv : list of str, optional
+        the arguments (default: the command line's)
+    default_dir : callable
+        the folder without ``--out`` (default: the checkout's ``firmware/generated``; outside a checkout it
+        refuses with one line, exit 2)
+
+    Without ``--check`` the files are written into the folder; with it nothing is written and a stale or
+    missing file exits 1 with the regeneration command.
+    """
+    ap = argparse.ArgumentParser(prog=f"python -m {module}", description=doc.splitlines()[0])
+    ap.add_argument("--out", type=Path, default=None,
+                    help="output folder (default: the checkout's firmware/generated)")
+    ap.add_argument("--check", action="store_true", help="fail if a file differs from what would be generated")
+    a = ap.parse_args(argv)
+    try:
+        folder = a.out or default_dir()
+        files = render()
+        stale = sync(files, folder, check=a.check)
+    except (MrseatError, OSError) as e:
+        print(f"{ap.prog}: error: {e}", file=sys.stderr)
+        return 2
+    if stale:
+        print(f"error: stale generated files (regenerate with: python -m {module}): " + ", ".join(stale),
+              file=sys.stderr)
+        return 1
+    print(f"{folder}: up to date" if a.check else f"wrote {', '.join(files)} to {folder}")
+    return 0
