@@ -10,7 +10,7 @@ from __future__ import annotations
 import hashlib
 from pathlib import Path
 
-from mrseat import frames
+from mrseat.can import frames
 from mrseat.gen.contract import generator_main
 
 GENERATOR_VERSION = 1

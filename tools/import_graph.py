@@ -6,16 +6,19 @@ layers (``--inner``: also the imports inside functions, with their count), the u
 imports inside functions that do not say why they are not at the top (a comment on the line or above
 the block); exits 1 when there is either. The test ``tests/house/test_layers.py`` runs the same check.
 
-Layers, bottom to top (a module may import its own layer and those below):
+Layers, bottom to top (a module may import its own layer and those below); a folder is one layer, and a
+module's layer is its longest listed prefix:
 
-0. data: errors, fixed-point arithmetic, tables and coefficient design, presets, the DBC codec and E2E
-   sender, record reading, staged outputs, Ctrl-C (interrupts), the scenario fields' ranges, presets and words
-1. models: damper, seat, tractor, road, sensors, plant, metrics
-2. the firmware binding and its twins, controllers, the actuation delay, ANFIS, the damper driver, the
-   compiled closed loop (kernel: it steps the models and the firmware)
-3. scenario, simulation, study, tune, design, identification, ANFIS loop training, report
-4. the HIL (nodes, runner, faults)
-5. the firmware generators (``mrseat.gen``) and the CLI
+0. the base: errors, presets, staged outputs, records, Ctrl-C, the scenario fields' ranges, presets and
+   words, where runs run (workers), numba's switch (jit); the CAN side (``can/``: frames of the DBC, E2E)
+1. the physics (``models/``), the firmware from Python (``fw/``: fixed point, tables, coefficients, the
+   binding, the twins, the image in the loop), the comfort measures (metrics), the ANFIS network
+2. the actuator path (``actuator/``), the compiled loop (``kernel/``), the controllers (``controllers/``),
+   the ANFIS inverse the controllers use
+3. the studies: scenario, simulation, study, tune, design, seat test, identification, the preview limit,
+   report, the ANFIS training (``training/``)
+4. the HIL (``hil/``)
+5. the firmware generators (``gen/``) and the CLI (``cli/``)
 6. the checkout's development tools (``tools``: vectors, cost, results, benches, the guest)
 """
 from __future__ import annotations
@@ -29,15 +32,12 @@ REPO = Path(__file__).resolve().parents[1]
 ROOTS = {"mrseat": REPO / "src" / "mrseat", "tools": REPO / "tools"}
 
 LAYERS = {
-    0: ["mrseat", "mrseat.errors", "mrseat.fixedpoint", "mrseat.fxtables", "mrseat.coefdesign", "mrseat.presets",
-        "mrseat.frames", "mrseat.e2e", "mrseat.records", "mrseat.outputs", "mrseat.interrupts", "mrseat._ffi_build", "mrseat.jit", "mrseat.ranges", "mrseat.scenario_presets"],
-    1: ["mrseat.bouc_wen", "mrseat.damper_kernels", "mrseat.spencer", "mrseat.seat", "mrseat.person", "mrseat.tractor", "mrseat.road",
-        "mrseat.floor_record", "mrseat.sensors", "mrseat.plant", "mrseat.metrics"],
-    2: ["mrseat.firmware", "mrseat.pil", "mrseat.fxcontrol", "mrseat.controllers", "mrseat.actuation", "mrseat.anfis",
-        "mrseat.damper_driver", "mrseat.kernel"],
-    3: ["mrseat.scenario", "mrseat.simulate", "mrseat.study", "mrseat.tune", "mrseat.design", "mrseat.seat_test", "mrseat.identify",
-        "mrseat.preview",
-        "mrseat.anfis.loop", "mrseat.report"],
+    0: ["mrseat", "mrseat.checkout", "mrseat.errors", "mrseat.presets", "mrseat.outputs", "mrseat.records", "mrseat.interrupts",
+        "mrseat.ranges", "mrseat.scenario_presets", "mrseat.workers", "mrseat.jit", "mrseat._ffi_build", "mrseat.can"],
+    1: ["mrseat.models", "mrseat.fw", "mrseat.metrics", "mrseat.anfis.model"],
+    2: ["mrseat.actuator", "mrseat.kernel", "mrseat.controllers", "mrseat.anfis"],
+    3: ["mrseat.scenario", "mrseat.simulate", "mrseat.study", "mrseat.tune", "mrseat.design", "mrseat.seat_test",
+        "mrseat.identify", "mrseat.preview", "mrseat.report", "mrseat.training"],
     4: ["mrseat.hil"],
     5: ["mrseat.gen", "mrseat.cli", "mrseat.__main__"],
     6: ["tools"],

@@ -9,7 +9,7 @@ the command and a hash of its input; no timestamps, so regeneration is byte-iden
 generator              writes                                       from
 =====================  ===========================================  ====================================
 mrseat.gen (5)         firmware/generated/ (see :mod:`mrseat.gen`)  the package's data and the twins
-vectors                tests/vectors/*.csv                          the bit-exact twins (mrseat.fxcontrol)
+vectors                tests/vectors/*.csv                          the bit-exact twins (mrseat.fw.twins)
 dbc_docs               docs/hil.md (its frames block)               mrseat/data/mrseat.dbc
 =====================  ===========================================  ====================================
 

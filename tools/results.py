@@ -123,8 +123,8 @@ def study_markdown(name: str, doc: dict, level: str = "##") -> str:
 def damper_markdown() -> str:
     """The shipped MR damper's specification as a supplier builds to it (:func:`mrseat.design.damper_spec`)."""
     # the models on first use: rewriting the documents from results/ loads no numerical code
-    from mrseat.bouc_wen import BoucWenParams
     from mrseat.design import damper_spec
+    from mrseat.models.bouc_wen import BoucWenParams
     from mrseat.scenario import DRIVER_TAU
 
     s = damper_spec(BoucWenParams.preset("mr").with_(tau=DRIVER_TAU))

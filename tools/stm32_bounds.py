@@ -7,7 +7,7 @@ given, then prints three tables (and with ``--doc`` writes them into the page be
 
 - **Time**: the ECU vector sequence (``tests/vectors/ecu_frames.csv``: 1200 periods of the shipped chain in
   the closed loop on the tractor floor, the image's configuration, faults and recoveries included) run on
-  the emulated part (:mod:`mrseat.pil`); every instruction of every TIM6 interrupt is decoded (capstone) and charged its
+  the emulated part (:mod:`mrseat.fw.pil`); every instruction of every TIM6 interrupt is decoded (capstone) and charged its
   worst case on the Cortex-M4 (Arm's Cortex-M4 TRM, instruction timing) -- ALU and multiplies (long ones too)
   1 cycle, divides 12, loads and stores 2 (LDRD/STRD 3) and 1 where the TRM lets a single load or store
   pipeline behind the one before it (not after a store with a register offset, not when its address
@@ -38,8 +38,8 @@ import sys
 import tempfile
 from pathlib import Path
 
-from mrseat import pil
 from mrseat.errors import MrseatError
+from mrseat.fw import pil
 from tools import target_cost, vectors
 
 REPO = Path(__file__).resolve().parents[1]

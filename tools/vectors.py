@@ -9,7 +9,7 @@
 - ``adrc_<preset>.csv``, ``pid_table3.csv``, ``absmotion.csv``: controller
   sequences. Lines ``#coef NAME M SH`` and ``#int NAME V`` give the
   coefficients; then a header row and one row a sample: the inputs, then the
-  expected outputs of the bit-exact integer model (:mod:`mrseat.fxcontrol`).
+  expected outputs of the bit-exact integer model (:mod:`mrseat.fw.twins`).
   Read by ``firmware/tests/test_controllers.c`` and ``tests/firmware/test_fxcontrol.py``;
 - ``controller_<law>.csv``: the whole ``mrs_controller_step`` with injected faults
   (stale samples, implausible values, a command timeout, a disabled spell); the
@@ -28,23 +28,24 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
-from mrseat import coefdesign, frames, fxcontrol
-from mrseat import fixedpoint as fx
-from mrseat.anfis.data import white_noise_set
 from mrseat.anfis.inverse import end_current
 from mrseat.anfis.model import load
-from mrseat.bouc_wen import BoucWenParams
-from mrseat.coefdesign import Coef, ecu_config
+from mrseat.can import frames
+from mrseat.can.frames import frame_values
 from mrseat.controllers.comfort import lqg_gains, skyhook_gains
 from mrseat.controllers.laws import ADRC_PRESETS, PID_PRESETS
-from mrseat.firmware import Ecu
-from mrseat.frames import frame_values
+from mrseat.fw import coefficients, twins
+from mrseat.fw import fixedpoint as fx
+from mrseat.fw.binding import Ecu
+from mrseat.fw.coefficients import Coef, ecu_config
 from mrseat.gen.anfis import lookup_table
 from mrseat.gen.config import T_CONTROL, c_initialiser, default_config
 from mrseat.gen.contract import generator_main
-from mrseat.plant import Plant
+from mrseat.models.bouc_wen import BoucWenParams
+from mrseat.models.plant import Plant
+from mrseat.models.seat import SeatParams
 from mrseat.scenario import Scenario
-from mrseat.seat import SeatParams
+from mrseat.training.data import white_noise_set
 
 GENERATOR_VERSION = 2
 SEED = 20250214
@@ -243,11 +244,11 @@ def _coef_lines(coeffs: dict) -> str:
 
 def render_adrc(preset: str) -> str:
     p = ADRC_PRESETS[preset]
-    c = coefdesign.adrc_coeffs(p["b0"], p["w0"], p["wc"], T_VEC)
+    c = coefficients.adrc_coeffs(p["b0"], p["w0"], p["wc"], T_VEC)
     rng = random.Random(SEED + hash_name(preset))
     y = _walk(rng, N_SEQ, 14, 1 << 27)  # up to 62 mm, steps of tens of um
     r = [0 if rng.random() < 0.9 else rng.randint(-(1 << 24), 1 << 24) for _ in range(N_SEQ)]
-    m = fxcontrol.FxADRC(c)
+    m = twins.FxADRC(c)
     rows = ["y,r,f_applied,f_out,xi1,xi2,xi3"]
     for k in range(N_SEQ):
         f = m.update(y[k], r[k])
@@ -262,10 +263,10 @@ def render_adrc(preset: str) -> str:
 
 def render_pid() -> str:
     p = PID_PRESETS["table3"]
-    c = coefdesign.pid_coeffs(p["kp"], p["ki"], p["kd"], T_VEC)
+    c = coefficients.pid_coeffs(p["kp"], p["ki"], p["kd"], T_VEC)
     rng = random.Random(SEED + 7)
     y = _walk(rng, N_SEQ, 13, 1 << 27)
-    m = fxcontrol.FxPID(c)
+    m = twins.FxPID(c)
     rows = ["y,f_applied,f_out,f_i,dq"]
     for k in range(N_SEQ):
         f = m.update(y[k])
@@ -277,11 +278,11 @@ def render_pid() -> str:
 
 
 def render_absmotion() -> str:
-    c = coefdesign.absmotion_coeffs(0.2, T_VEC)
+    c = coefficients.absmotion_coeffs(0.2, T_VEC)
     rng = random.Random(SEED + 11)
     v = _walk(rng, N_SEQ, 12, 1 << 21)  # relative velocity, Q11.20: up to 2 m/s
     a = _walk(rng, N_SEQ, 13, 1 << 22)  # floor acceleration, Q15.16: up to 64 m/s^2
-    m = fxcontrol.FxAbsMotion(c)
+    m = twins.FxAbsMotion(c)
     rows = ["v_rel,a_floor,v0,vs,zs"]
     for k in range(N_SEQ):
         m.update(v[k], a[k])
@@ -305,13 +306,13 @@ def controller_vector_config(law: str) -> dict:
     and the idle rule (the shipped chain's; the comfort vectors run without it)."""
 
     if law == "sky":
-        return coefdesign.controller_config("sky", BoucWenParams.preset("table2").with_(tau=0.010), T_VEC,
+        return coefficients.controller_config("sky", BoucWenParams.preset("table2").with_(tau=0.010), T_VEC,
                                             sky=SKY_VECTOR_SETTINGS, lag_comp=True, play=0.06e-3, idle=True, slew=0.25)
     if law != "comfort":
-        return coefdesign.controller_config(law, BoucWenParams.preset("table2"), T_VEC, slew=0.25)
+        return coefficients.controller_config(law, BoucWenParams.preset("table2"), T_VEC, slew=0.25)
     seat = SeatParams.preset("table4")
     gains = lqg_gains(seat, 1e-6, 100.0)
-    return coefdesign.controller_config("comfort", BoucWenParams.preset("table2").with_(tau=0.010), T_VEC,
+    return coefficients.controller_config("comfort", BoucWenParams.preset("table2").with_(tau=0.010), T_VEC,
                                         comfort=gains, seat=seat, lag_comp=True, play=0.06e-3, slew=0.25)
 
 
@@ -341,7 +342,7 @@ def render_controller(law: str) -> str:
     aseat = _walk(rng, n, 13, 1 << 23, spikes=False)
     rows = ["x_rel,v_rel,a_seat,a_floor,force,monitor,weight,sample_age,cmd_age,enable,current,f_demand,f_desired,"
             "faults,state"]
-    m = fxcontrol.FxController(cfg)
+    m = twins.FxController(cfg)
     age = cmd = 0
     for k in range(n):
         xr, vr, a1, a0, fm = xs[k], v[k], aseat[k], af[k], rng.randint(-(1 << 26), 1 << 26)
@@ -407,7 +408,7 @@ def render_lookup() -> str:
     the damper quadratic of the motion, the demand, the twin's current (exact: C must equal it)."""
 
     p = BoucWenParams.preset("table2")
-    dc = coefdesign.damper_coeffs(p)
+    dc = coefficients.damper_coeffs(p)
     t = lookup_table(load(resources.files("mrseat") / "data" / "anfis_loop.npz"),
                      p.current_max)
     rng = random.Random(SEED + hash_name("lookup"))
@@ -416,14 +417,14 @@ def render_lookup() -> str:
         x, v, zeta = rng.gauss(0, 0.01), rng.gauss(0, 0.1), rng.uniform(-1, 1)
         if rng.random() < 0.05:  # near rest: the envelope's span vanishes
             v, zeta = rng.gauss(0, 1e-4), rng.gauss(0, 1e-3)
-        qd = fxcontrol.damper_motion(dc, round(x * 2**24), round(v * 2**20), round(zeta * 2**30))
-        lo, hi = sorted((qd[2], fxcontrol.damper_force(qd, dc["i_max"])))
+        qd = twins.damper_motion(dc, round(x * 2**24), round(v * 2**20), round(zeta * 2**30))
+        lo, hi = sorted((qd[2], twins.damper_force(qd, dc["i_max"])))
         if hi - lo < 2:
             continue
         f = rng.randint(lo + 1, hi - 1)
         if end_current(p, x, v, zeta * p.z_sat, f / 2**16) is not None and rng.random() < 0.9:
             continue
-        rows.append(",".join(str(w) for w in (*qd, f, fxcontrol.lookup_inverse(t, qd, fxcontrol.damper_force(qd, dc["i_max"]),
+        rows.append(",".join(str(w) for w in (*qd, f, twins.lookup_inverse(t, qd, twins.damper_force(qd, dc["i_max"]),
                                                                            dc["i_max"], f))))
     return (_banner("lookup", f"mrs_anfis_lookup_default (anfis_loop.npz), {N_SEQ} interior demands on random motions")
             + f"#int i_max {dc['i_max']}\n" + "\n".join(rows) + "\n")
@@ -492,11 +493,11 @@ def render_ecu(law: str | None = None) -> str:
     Table 2 damper, 10 ms driver) and the image's
     firmware configuration (mrs_ecu_config_default) at 2 kHz, the plant's SENSOR frames (every period) and
     FORCE frames (every frames.monitor_every periods, 20 at 2 kHz, after the period's CURRENT: row k + 1's
-    force column) encoded as on the bus (src/mrseat/frames.py, E2E Profile 1), with the faults of
+    force column) encoded as on the bus (src/mrseat/can/frames.py, E2E Profile 1), with the faults of
     :func:`_ecu_faults` on the way. A cell holds '-' (no frame) or frames separated by '|', each with
     optional form prefixes ('x' extended identifier, 'r' remote, 'u' the unknown identifier 0x555) and
     its bytes in hex (the data length is their count). The expected CURRENT and STATUS frames come from
-    the C ECU of the host build through cffi (:class:`mrseat.firmware.Ecu`), fed in the HIL ECU node's
+    the C ECU of the host build through cffi (:class:`mrseat.fw.binding.Ecu`), fed in the HIL ECU node's
     order (mrseat/hil/nodes.py: the FORCE frame, SENSOR, the period, STATUS every 200 periods).
     """
 

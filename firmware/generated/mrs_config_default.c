@@ -5,7 +5,7 @@
  * play, analytic inverse, MR seat's damper and seat as built (80 kg), T = 0.5 ms (2 kHz), the
  * supervisor's input limits at the
  * SENSOR fields' ends of scale and the accelerometers' full scale; the ECU's E2E
- * receivers and state machines (mrseat.coefdesign.E2E_DEFAULTS), STATUS at 10 Hz. */
+ * receivers and state machines (mrseat.fw.coefficients.E2E_DEFAULTS), STATUS at 10 Hz. */
 #include "mrs_config_default.h"
 
 #include "mrs_anfis_lookup.h"

@@ -48,12 +48,12 @@ from pathlib import Path
 
 import numpy as np
 
-from .bouc_wen import BoucWenParams
 from .controllers import ControllerSpec, law_parameters
-from .controllers.firmware import FW_TWINS
+from .controllers.c_chain import FW_TWINS
 from .errors import InputError
-from .plant import force_envelope
-from .seat import SeatParams
+from .models.bouc_wen import BoucWenParams
+from .models.plant import force_envelope
+from .models.seat import SeatParams
 from .simulate import CasePlan, RunMemo, run_plans
 from .study import Case, Study
 from .workers import Workers, auto_jobs

@@ -9,12 +9,12 @@ I [A] and force F [N]. :func:`fit_level` fits, by bounded nonlinear least square
 to one test; :func:`identify` fits every level, then the current dependence of c0 and alpha as
 quadratics (Table 2's form, ``numpy.polyfit``) and the shared beta, gamma, k0, x0 as medians over
 the levels (``mode="levels"``), or refines all of them jointly over every test from that start
-(``mode="joint"``). The result is a :class:`mrseat.bouc_wen.BoucWenParams`, written as a damper preset
+(``mode="joint"``). The result is a :class:`mrseat.models.bouc_wen.BoucWenParams`, written as a damper preset
 file that the plant, the ANFIS data generator and the firmware's limiter and inverse read.
 
 Assumptions, stated because they change what a fit means:
 
-- n = 1 (Table 2's value; the hysteresis update is then exact, :mod:`mrseat.bouc_wen`).
+- n = 1 (Table 2's value; the hysteresis update is then exact, :mod:`mrseat.models.bouc_wen`).
 - alpha and A are **not separately identifiable** for n = 1: z = A w(x; beta, gamma) is linear in A,
   so only the product alpha A reaches the force. A is held at a given value (default Table 2's
   55.237) and alpha carries the product; a fit that also freed A would wander along that valley.
@@ -36,9 +36,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import bouc_wen, presets, spencer
-from .bouc_wen import BoucWenParams, simulate_force
-from .damper_kernels import bouc_wen_force, bouc_wen_states
+from . import presets
+from .models import bouc_wen, spencer
+from .models.bouc_wen import BoucWenParams, simulate_force
+from .models.damper_recursions import bouc_wen_force, bouc_wen_states
 from .records import MIN_SAMPLES, RecordError, read_columns
 
 # Table 1: parameter ranges (the identification's default bounds); units mm, N, s.
@@ -350,7 +351,7 @@ class DrivenFit:
     held-out end of the record (``check_fraction``), the model run over the whole record."""
 
     model: str
-    params: object  # BoucWenParams or mrseat.spencer.SpencerParams
+    params: object  # BoucWenParams or mrseat.models.spencer.SpencerParams
     fit: dict
     check: dict
     seconds: float
@@ -530,7 +531,7 @@ def write_driven(rec: Record, fits: list[DrivenFit], out: Path, source: str, com
 
     ``command_unit`` is the record's command: ``A`` (a coil current) or ``V`` (the driver's voltage). A
     voltage-driven fit is labelled so (its "current" entries in V, ``command: voltage``), and the plant
-    refuses it as a damper (:meth:`mrseat.bouc_wen.BoucWenParams.preset`): it takes a current."""
+    refuses it as a damper (:meth:`mrseat.models.bouc_wen.BoucWenParams.preset`): it takes a current."""
     if command_unit not in ("A", "V"):
         raise IdentifyError(f"the command unit is A or V, got {command_unit!r}")
     out = Path(out)

@@ -1,7 +1,7 @@
 """numba, or the decorator that changes nothing: one place that says whether the compiled paths run.
 
 numba is a core dependency (docs/dependencies.md): it compiles the closed loop (:mod:`mrseat.kernel`) and
-the identification's force recursions (:mod:`mrseat.damper_kernels`). On a platform without its wheel the
+the identification's force recursions (:mod:`mrseat.models.damper_recursions`). On a platform without its wheel the
 same functions run as Python (:data:`COMPILED` False), about 30-50 times slower, and the commands that
 depend on them say so in one line (:data:`MISSING`).
 """

@@ -208,7 +208,7 @@ def evaluate(hist, fs: float, *, travel_limit: float, coil_resistance: float,
     hist : mapping with arrays ``a1`` (operator), ``a_seat`` (the suspended frame), ``a_floor``,
         ``x_rel``, ``force``, ``current``, all sampled at ``fs``, and optionally ``a_surface`` (the seat surface,
         where ISO 10326-1 puts the pad: the cushion's top; the frame's without one), ``e_damper`` and ``e_in``
-        (cumulative damper work [J], see :mod:`mrseat.plant`).
+        (cumulative damper work [J], see :mod:`mrseat.models.plant`).
     fs : float
         sample rate [Hz]
     travel_limit : float

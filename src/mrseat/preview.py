@@ -39,7 +39,7 @@ from .controllers.base import Command, Controller
 from .errors import InputError
 from .kernel import JIT, njit
 from .kernel.plant import NOUT, O_A1, O_XREL, disc_array, plant_arrays, plant_step, state_array
-from .plant import Plant
+from .models.plant import Plant
 
 #: the current's knots [s], the window [s], the part of it applied before the next [s], the optimiser's iterations
 #: per window (the row's parameters: ``[controllers.X] law = "preview-limit"`` may change them)

@@ -1,7 +1,7 @@
 """Reading measured records: the named columns of a CSV file (a rig test, a floor record, a damper
 measurement) as float arrays with their sample rate, every row checked (numeric, finite, complete).
 Used by the identification (:mod:`mrseat.identify`) and the ANFIS training on measured data
-(:mod:`mrseat.anfis.data`)."""
+(:mod:`mrseat.training.data`)."""
 from __future__ import annotations
 
 import csv
@@ -44,7 +44,7 @@ def read_columns(path, cols: list[str], t_col: str | None = "t", fs: float | Non
     keeps the samples from t0 to t1 after the record's first sample. The columns in ``screen_cols``
     are screened (:func:`screen`): each finding is a :class:`RecordWarning` (``strict``: a
     RecordError). Raises RecordError with the file and line on a missing column, a non-numeric row or
-    fewer than ``min_samples``. Also read by :func:`mrseat.anfis.data.from_csv`.
+    fewer than ``min_samples``. Also read by :func:`mrseat.training.data.from_csv`.
     """
     path = Path(path)
     try:

@@ -10,7 +10,7 @@ options override a preset's values:
 ==================  ===========================================================
 ``tractor``         the default: a medium (5.5 t) unsuspended tractor on an
                     ISO 8608 class D track at 3 m/s (10.8 km/h, field work),
-                    the floor under the seat from :mod:`mrseat.tractor`
+                    the floor under the seat from :mod:`mrseat.models.tractor`
                     (floor a_w about 1.6 m/s^2), 10 ms driver lag, real
                     sensors, end stops on
 ``tractor-light``   the same with the light (3 t) tractor
@@ -24,7 +24,7 @@ options override a preset's values:
 ==================  ===========================================================
 
 Assumptions of the realistic presets, each stated where it is modelled:
-the tractor (:mod:`mrseat.tractor`), the sensors (:mod:`mrseat.sensors`), and
+the tractor (:mod:`mrseat.models.tractor`), the sensors (:mod:`mrseat.models.sensors`), and
 the current driver: a first-order lag of **10 ms**, the middle of the 5-30 ms
 DOMAIN.md section 8 gives for an MR coil and its driver (a seat damper's coil
 of a few hundred mH on 5 ohm under a current-regulated PWM driver rises in a
@@ -39,18 +39,18 @@ import math
 from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
 
-from . import floor_record, road
-from . import frames as frames_codec
-from .bouc_wen import BoucWenParams
+from .can import frames as frames_codec
 from .controllers import ControlContext
 from .errors import InputError
-from .person import PersonParams
+from .models import floor_record, road
+from .models.bouc_wen import BoucWenParams
+from .models.person import PersonParams
+from .models.seat import SeatParams
+from .models.sensors import SensorChain, SensorParams
+from .models.tractor import TractorParams, tractor_floor
 from .ranges import SCENARIO_RANGES, out_of_range
-from .seat import SeatParams
 from .scenario_presets import (DRIVER_TAU, IDEAL_CHOICES, IDEAL_PARTS, INPUT_KINDS,  # noqa: F401 (names of
                                PRESET_NOTES, PRESETS)  # this module since they were: tests and callers read them here)
-from .sensors import SensorChain, SensorParams
-from .tractor import TractorParams, tractor_floor
 
 
 
@@ -81,7 +81,7 @@ class Scenario:
     floor_class : int
         ISO 5007 class 1-3
     floor_file : str or None
-        measured floor record (input ``csv``, see :mod:`mrseat.floor_record`)
+        measured floor record (input ``csv``, see :mod:`mrseat.models.floor_record`)
     duration : float or None
         [s]; None only with a floor record: its whole length
     fs : float
@@ -105,7 +105,7 @@ class Scenario:
     seat : str
         seat preset name or file
     person : str
-        the seated person: a person preset name or file (:mod:`mrseat.person`), or ``seat``: the seat preset's
+        the seated person: a person preset name or file (:mod:`mrseat.models.person`), or ``seat``: the seat preset's
         own body (the paper's Table 4 carries one; a seat as built carries none and needs a person)
     spring_rate : float or None
         the suspension spring [N/m] instead of the seat preset's (the weight adjustment keeps the seat at
@@ -385,7 +385,7 @@ class Scenario:
         return json.dumps(d, sort_keys=True, default=str)
 
     def excitation(self, seed: int) -> road.Excitation:
-        """The base (cab-floor) input of run ``seed``: displacement [m] at the input rate (:mod:`mrseat.road`)."""
+        """The base (cab-floor) input of run ``seed``: displacement [m] at the input rate (:mod:`mrseat.models.road`)."""
         rfs = self.road_fs or self.fs
         dur = self.run_duration
         if self.input == "tractor":
@@ -427,7 +427,7 @@ class Scenario:
 
     def input_limits(self) -> dict | None:
         """The inputs' plausibility limits: over frames each SENSOR field's end of scale less one step
-        (:func:`mrseat.frames.input_limits`), and the accelerometers' full scale less two steps of the
+        (:func:`mrseat.can.frames.input_limits`), and the accelerometers' full scale less two steps of the
         firmware's Q15.16 (a reading saturated at the full scale is out of range); the smaller of the two
         where both apply. None with sensors of unlimited range and no frames (the paper preset)."""
         lim = frames_codec.input_limits() if self.frames else {}

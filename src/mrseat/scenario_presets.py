@@ -6,7 +6,7 @@ command line reads them (``mrseat simulate --help``, an option error) without lo
 """
 from __future__ import annotations
 
-#: the sensor parts a scenario can make ideal (mrseat.sensors: accelerometers, deflection, relative velocity)
+#: the sensor parts a scenario can make ideal (mrseat.models.sensors: accelerometers, deflection, relative velocity)
 IDEAL_PARTS = ("accel", "deflection", "velocity")
 INPUT_KINDS = ("tractor", "iso8608", "iso5007", "csv", "sweep", "bump")
 #: what ``ideal`` may name: sensor parts, all sensors, the driver lag, the end stops, or all of them

@@ -5,11 +5,11 @@
 
 ISO 5007:2003 (agricultural wheeled tractors, operator's seat, laboratory measurement of transmitted
 vibration, after ISO 10326-1) measures a seat on a vibration platform in two tests; both are run here on
-the simulated seat, operator and damper of :mod:`mrseat.plant` with the controller in the loop:
+the simulated seat, operator and damper of :mod:`mrseat.models.plant` with the controller in the loop:
 
 1. **Simulated input vibration** (its clause 6.5): the platform reproduces the floor of a tractor class
    (class 1 up to 3 600 kg, class 2 3 600-6 500 kg, class 3 over 6 500 kg: the PSDs of
-   :func:`mrseat.road.iso5007_psd`), with a light and a heavy test person. Each class and person is run
+   :func:`mrseat.models.road.iso5007_psd`), with a light and a heavy test person. Each class and person is run
    ``runs`` times (the three trials of ISO 10326-1; here three random-phase realisations of the floor, the
    seeds 0, 1, 2), ``duration`` seconds each, with the controller, with the same seat passive at 0 A
    (the coil off) and with ``passive-ref`` (the best linear passive seat of the same stroke, tuned per class
@@ -31,7 +31,7 @@ class boundaries and the clause titles are public; the PSDs are DOMAIN.md sectio
   ratio seat over platform with ISO 2631-1's Wk; a resonance (damping) test; evaluation of vertical
   vibration only, through the seat;
 - assumed: the class PSDs as DOMAIN.md gives them; 55 kg and 98 kg operators modelled by the scenario's
-  person (the seated person as measured by default, :mod:`mrseat.person`; the standard uses people, and an
+  person (the seated person as measured by default, :mod:`mrseat.models.person`; the standard uses people, and an
   inert mass for the damping test: here the heavy operator model); three runs of 60 s; the damping test's
   amplitude (20 mm, 40 mm peak to peak) and frequencies (0.5-4 Hz); the seat surface is the cushion's top
   (the frame on a seat without a cushion); the suspension starts at mid-travel, moving with the platform;
@@ -53,11 +53,11 @@ from scipy.integrate import trapezoid
 from scipy.signal import welch
 
 from . import __version__, presets
-from .bouc_wen import BoucWenParams
 from .design import damper_spec
 from .errors import InputError
 from .metrics import wk_weighting
-from .road import iso5007_psd
+from .models.bouc_wen import BoucWenParams
+from .models.road import iso5007_psd
 from .scenario import Scenario
 from .simulate import CasePlan, run_plans
 from .workers import Workers, auto_jobs

@@ -10,7 +10,7 @@ The loop: at t = k/fs the controller reads the sensors (the scenario's sensor
 chain on the plant's true state) and returns a command, which the plant holds
 over [t, t + 1/fs) (after ``delay`` whole periods if one is set: the HIL's frame
 transmission time). The plant steps with its own sub-steps (see
-:mod:`mrseat.plant`). Metrics are taken on the true state and leave out the
+:mod:`mrseat.models.plant`). Metrics are taken on the true state and leave out the
 first ``settle`` seconds (start from rest).
 
 What a scenario is, and its presets (the realistic tractor floor by default,
@@ -31,22 +31,22 @@ import numpy as np
 from tqdm import tqdm
 
 from . import kernel, metrics, preview
-from .actuation import ActuationDelay
+from .actuator.delay import ActuationDelay
 from .controllers import Controller, ControllerSpec, build
 from .controllers.optimal import floor_model
 from .errors import InputError
 from .jit import MISSING
 from .kernel import loop as kernel_loop
 from .kernel.laws import compiled_form
-from .plant import Plant
+from .models.plant import Plant
+from .models.seat import SeatParams
 from .scenario import Scenario, ScenarioError  # noqa: F401  (ScenarioError: re-exported for callers)
-from .seat import SeatParams
 from .workers import Workers, auto_jobs
 
 HISTORY_CHANNELS = ("t", "z0", "x_rel", "v_rel", "a1", "a_seat", "a_floor", "force", "current",
                     "demand", "desired", "e_damper", "e_in", "a_surface", "clipped", "faults")
 #: the closed loop's paths: "compiled" (mrseat.kernel, the default where a controller has a compiled form) and
-#: "reference" (this module's Python loop over mrseat.plant.Plant, what the compiled loop is checked against)
+#: "reference" (this module's Python loop over mrseat.models.plant.Plant, what the compiled loop is checked against)
 PATHS = ("compiled", "reference")
 
 
@@ -61,7 +61,7 @@ def run_closed_loop(sc: Scenario, controller: Controller, seed: int, plant: Plan
 
     ``path`` "compiled" (the default) runs the loop as machine code (:mod:`mrseat.kernel`) when the
     controller has a compiled form and numba is installed, else the reference; "reference" always runs
-    this module's Python loop over ``plant`` (a :class:`~mrseat.plant.Plant`: both paths give the same
+    this module's Python loop over ``plant`` (a :class:`~mrseat.models.plant.Plant`: both paths give the same
     history, bit for bit).
     """
     if path not in PATHS:
@@ -139,7 +139,7 @@ def _loop(n, nd, frac, step, pstep, read, dt, s, outs, cmds, clips):
 
 def history(outs, cmds, n, clips=None) -> dict:
     """The time history (:data:`HISTORY_CHANNELS`) of ``n`` periods from the plant's samples ``outs``
-    (:class:`~mrseat.plant.PlantOutput`, the truth at each period's end), the commands that acted ``cmds``
+    (:class:`~mrseat.models.plant.PlantOutput`, the truth at each period's end), the commands that acted ``cmds``
     (:class:`~mrseat.controllers.Command`) and the readings' clipped signals ``clips`` (bit masks, or None)."""
     return {
         "t": np.fromiter((o.t for o in outs), float, n),

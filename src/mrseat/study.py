@@ -13,7 +13,7 @@
     preset = "tractor"
     duration = 60
     seeds = 3
-    [scenario.sensors]                   # sensor errors changed from the defaults (mrseat.sensors)
+    [scenario.sensors]                   # sensor errors changed from the defaults (mrseat.models.sensors)
     accel_noise = 0.004
 
     [scenarios.track]                    # named cases, each on top of the base (optional)

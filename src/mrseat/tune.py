@@ -43,8 +43,8 @@ from pathlib import Path
 from . import __version__
 from .controllers import LAW_FORMAT, ControllerSpec, build
 from .errors import InputError
+from .models.plant import Plant
 from .scenario import Scenario
-from .plant import Plant
 from .simulate import CasePlan, cached_excitation, evaluate_run, run_closed_loop, run_plans
 from .study import Study
 from .workers import Workers, check_address, dask_client

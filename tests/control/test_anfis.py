@@ -6,13 +6,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from mrseat import firmware
-from mrseat.anfis import data, validate
 from mrseat.anfis.model import ANFIS, ModelFileError, load, save
-from mrseat.anfis.train import train
-from mrseat.bouc_wen import BoucWenParams
+from mrseat.fw import binding
 from mrseat.gen import anfis as anfis_gen
 from mrseat.gen.contract import sync
+from mrseat.models.bouc_wen import BoucWenParams
+from mrseat.training import data, validate
+from mrseat.training.train import train
 
 REPO = Path(__file__).resolve().parents[2]
 MODEL = REPO / "src" / "mrseat" / "data" / "anfis_paper.npz"
@@ -68,7 +68,7 @@ def test_c_tables_match_python_on_the_whole_checking_set():
     _, ck = data.white_noise_set(DP, seed=0).split()
     gains = np.array([2.0**24, 2.0**20, 2.0**20, 2.0**16, 2.0**16])
     Uq = np.round(ck.U * gains)
-    y_c = firmware.anfis_default_eval(Uq) / 2**16
+    y_c = binding.anfis_default_eval(Uq) / 2**16
     y_py = m.predict(Uq / gains)
     assert np.max(np.abs(y_c - y_py)) < 2e-3  # A; measured 5e-5
 

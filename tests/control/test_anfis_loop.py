@@ -5,13 +5,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from mrseat import coefdesign, firmware, fxcontrol
 from mrseat.anfis.inverse import LOOP_INPUTS, RHO_RANGE, end_current, loop_inputs
-from mrseat.anfis.loop import analytic_current
 from mrseat.anfis.model import ANFIS, ModelFileError, load, save
-from mrseat.anfis.train import TrainingDataError, check_size, train
-from mrseat.bouc_wen import BoucWenParams
+from mrseat.fw import coefficients, binding, twins
 from mrseat.gen import anfis as anfis_gen
+from mrseat.models.bouc_wen import BoucWenParams
+from mrseat.training.loop import analytic_current
+from mrseat.training.train import TrainingDataError, check_size, train
 
 REPO = Path(__file__).resolve().parents[2]
 LOOP_MODEL = REPO / "src" / "mrseat" / "data" / "anfis_loop.npz"
@@ -38,7 +38,7 @@ def _interior_demands(rng, v_sd):
 def test_envelope_inputs_give_the_models_inverse():
     """u and rho carry everything the current depends on: the root of u = rho s^2 + (1 - rho) s is the
     analytic inverse's current."""
-    from mrseat.plant import current_for_force
+    from mrseat.models.plant import current_for_force
 
     demands = _interior_demands(np.random.default_rng(2), 0.1)
     for _ in range(200):
@@ -64,35 +64,35 @@ def test_shipped_loop_model_was_trained_in_the_loop():
 def test_lookup_vectors_through_cffi_and_the_twin():
     v = _rows("lookup_default.csv")
     t = anfis_gen.lookup_table(load(LOOP_MODEL), DP.current_max)
-    i_max = coefdesign.damper_coeffs(DP)["i_max"]
-    table = firmware.lib.mrs_anfis_lookup_default_get()
-    q = firmware.ffi.new("mrs_damper_quad_t *")
+    i_max = coefficients.damper_coeffs(DP)["i_max"]
+    table = binding.lib.mrs_anfis_lookup_default_get()
+    q = binding.ffi.new("mrs_damper_quad_t *")
     for a, b, c, f, want in v[:1500]:
         q.a, q.b, q.c = int(a), int(b), int(c)
-        f_imax = fxcontrol.damper_force((int(a), int(b), int(c)), i_max)
-        assert firmware.lib.mrs_damper_force(q, i_max) == f_imax
-        assert firmware.lib.mrs_lookup_inverse(table, q, f_imax, i_max, int(f)) == want
-        assert fxcontrol.lookup_inverse(t, (int(a), int(b), int(c)), f_imax, i_max, int(f)) == want
+        f_imax = twins.damper_force((int(a), int(b), int(c)), i_max)
+        assert binding.lib.mrs_damper_force(q, i_max) == f_imax
+        assert binding.lib.mrs_lookup_inverse(table, q, f_imax, i_max, int(f)) == want
+        assert twins.lookup_inverse(t, (int(a), int(b), int(c)), f_imax, i_max, int(f)) == want
 
 
 def test_lookup_tables_are_small():
     """(Their freshness: tests/house/test_generated.py.)"""
     n_u, n_rho = anfis_gen.LOOKUP_GRID
-    assert 2 * n_u * n_rho <= 8192 and firmware.lib.MRS_ANFIS_LOOKUP_FORMAT == anfis_gen.LOOKUP_FORMAT
+    assert 2 * n_u * n_rho <= 8192 and binding.lib.MRS_ANFIS_LOOKUP_FORMAT == anfis_gen.LOOKUP_FORMAT
 
 
 def test_lookup_follows_the_network():
     """The table's current against the network's on interior demands: a force error below 0.5 %."""
     m = load(LOOP_MODEL)
     t = anfis_gen.lookup_table(m, DP.current_max)
-    dc = coefdesign.damper_coeffs(DP)
+    dc = coefficients.damper_coeffs(DP)
     demands = _interior_demands(np.random.default_rng(5), 0.08)
     err, ref = [], []
     while len(err) < 1500:
         x, v, zeta, z, f, _, _ = next(demands)
         i_nn = float(m.predict(np.array([loop_inputs(DP, x, v, zeta, f)]))[0])
-        qd = fxcontrol.damper_motion(dc, round(x * 2**24), round(v * 2**20), round(zeta * 2**30))
-        i_fx = fxcontrol.lookup_inverse(t, qd, fxcontrol.damper_force(qd, dc["i_max"]), dc["i_max"],
+        qd = twins.damper_motion(dc, round(x * 2**24), round(v * 2**20), round(zeta * 2**30))
+        i_fx = twins.lookup_inverse(t, qd, twins.damper_force(qd, dc["i_max"]), dc["i_max"],
                                         round(f * 2**16)) / 2**16
         err.append(DP.force(1e3 * x, 1e3 * v, z, i_fx) - DP.force(1e3 * x, 1e3 * v, z, i_nn))
         ref.append(f - DP.force(1e3 * x, 1e3 * v, z, 0.0))

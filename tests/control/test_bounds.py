@@ -4,8 +4,8 @@ import pytest
 from mrseat.controllers import make
 from mrseat.controllers.optimal import lqr_gain, wk_state_space
 from mrseat.metrics import wk_weighting
+from mrseat.models.seat import SeatParams
 from mrseat.scenario import Scenario
-from mrseat.seat import SeatParams
 from mrseat.simulate import compare, evaluate_run, run_closed_loop
 
 SEMI_ACTIVE = ("passive", "passive-1.5", "skyhook", "skyhook-exact", "groundhook-exact", "hybrid", "pid-exact",

@@ -6,8 +6,8 @@ import pytest
 from mrseat.controllers import make
 from mrseat.controllers.comfort import DriverLagInverse, Play, lqg_gains, skyhook_gains
 from mrseat.controllers.optimal import lqr_gain
+from mrseat.models.seat import SeatParams
 from mrseat.scenario import Scenario
-from mrseat.seat import SeatParams
 from mrseat.simulate import evaluate_run, run_closed_loop
 
 

@@ -3,11 +3,11 @@ import math
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
-from mrseat.bouc_wen import BoucWenParams
 from mrseat.controllers import ControlContext, UnknownControllerError, make, names
 from mrseat.controllers.laws import ADRCLaw
 from mrseat.controllers.limiter import SemiActiveLimiter
-from mrseat.seat import SeatParams
+from mrseat.models.bouc_wen import BoucWenParams
+from mrseat.models.seat import SeatParams
 
 DP = BoucWenParams.preset()
 
@@ -78,8 +78,8 @@ def test_pid_antiwindup_keeps_integrator_bounded():
 
 @pytest.mark.parametrize("name", [n for n in names() if n not in ("passive-<I>", "passive-best", "passive-ref", "preview-limit")] + ["passive-0.7"])
 def test_every_named_controller_runs(name):
-    from mrseat.plant import Plant
-    from mrseat.road import iso8608
+    from mrseat.models.plant import Plant
+    from mrseat.models.road import iso8608
 
     c = make(name)
     ctx = ControlContext(5e-4, DP, SeatParams())

@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
-from mrseat import fixedpoint as fx
-from mrseat.firmware import lib
+from mrseat.fw import fixedpoint as fx
+from mrseat.fw.binding import lib
 
 VEC = Path(__file__).resolve().parents[1] / "vectors" / "fixed_ops.csv"
 I32 = st.integers(fx.INT32_MIN, fx.INT32_MAX)

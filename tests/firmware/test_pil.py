@@ -1,4 +1,4 @@
-"""The STM32G474 image in the loop (mrseat.pil): built from the port with -Werror, run on its emulated part.
+"""The STM32G474 image in the loop (mrseat.fw.pil): built from the port with -Werror, run on its emulated part.
 
 Needs arm-none-eabi-gcc (the image) and unicorn (the emulator). CI sets MRS_REQUIRE=1 (conftest.need): a
 missing tool fails there; elsewhere these tests skip and say how to install it.
@@ -15,13 +15,13 @@ VEC = REPO / "tests" / "vectors"
 @pytest.fixture(scope="module")
 def image(tmp_path_factory):
     need("arm-none-eabi-gcc", "cmake", modules=("unicorn",))
-    from mrseat import pil
+    from mrseat.fw import pil
 
     return pil.build_image(tmp_path_factory.mktemp("stm32g474"), REPO)
 
 
 def _host_ecu():
-    from mrseat.firmware import ffi, lib
+    from mrseat.fw.binding import ffi, lib
 
     e = ffi.new("mrs_ecu_t *")
     assert lib.mrs_ecu_init(e, ffi.addressof(lib.mrs_ecu_config_default)) == lib.MRS_OK
@@ -45,8 +45,8 @@ def test_pil_equals_host_ecu_on_the_vectors(image):
     emulated part, against the host build's ECU fed the frames the part's filter lets through: every
     CURRENT and STATUS frame, state and faults equal bit for bit; the filter rejects the extended, remote and
     unknown frames (the short ones pass, as on the part, and the ECU refuses them)."""
-    from mrseat.firmware import ffi, lib
-    from mrseat.pil import EmulatedEcu
+    from mrseat.fw.binding import ffi, lib
+    from mrseat.fw.pil import EmulatedEcu
     from tools import vectors
 
     emu = EmulatedEcu(image)
@@ -94,8 +94,8 @@ def test_lockstep_hil_with_the_emulated_ecu_equals_the_host_ecu(image, tmp_path)
 
 
 def test_emulated_ecu_refuses_another_configuration(image):
-    from mrseat.controllers.firmware import FirmwareController
-    from mrseat.pil import PilError, check_configuration
+    from mrseat.controllers.c_chain import FirmwareController
+    from mrseat.fw.pil import PilError, check_configuration
     from mrseat.scenario import Scenario
 
     ctx = Scenario.from_preset("tractor", mass=55.0).replace(frames=True).context()
@@ -110,7 +110,7 @@ class Rest:
     every period, E2E counters running, as the HIL's plant node sends them."""
 
     def __init__(self):
-        from mrseat import frames
+        from mrseat.can import frames
 
         self.frames, self.k, self.ctr = frames, 0, {"SENSOR": 0, "FORCE": 0}
         self.values = {"SENSOR": {"X_rel": 0.0, "V_rel": 0.0, "A_floor": 0.0, "A_seat": 0.0},
@@ -136,7 +136,7 @@ def test_stuck_tick_ends_in_a_watchdog_reset_at_0_A(image):
     """The timer stops (no interrupt): the watchdog, started with the periods and kicked only by completed
     ones, resets the part within its 2 ms (4 periods); the image starts again with the coil at 0 A and
     records the cause (RCC_CSR.IWDGRSTF)."""
-    from mrseat.pil import Stm32g4
+    from mrseat.fw.pil import Stm32g4
 
     emu, plant = Stm32g4(image), Rest()
     plant.run(emu, 50)
@@ -151,7 +151,7 @@ def test_a_hang_in_the_period_is_caught_by_the_watchdog(image):
     """The control step's code in CCM SRAM corrupted into a loop (b .): that period never ends, the next
     ones do not run, the watchdog resets the part within 4 periods, the reset copies the code from flash
     again and the ECU serves periods, from 0 A."""
-    from mrseat.pil import Stm32g4
+    from mrseat.fw.pil import Stm32g4
 
     emu, plant = Stm32g4(image), Rest()
     plant.run(emu, 20)
@@ -168,8 +168,8 @@ def test_bus_off_is_reported_and_recovered(image):
     and STATUS reports MRS_FAULT_BUS_OFF; meanwhile no CURRENT goes out and no SENSOR comes in, so the
     supervisor falls to its fail-safe (the driver's own timeout meanwhile holds its safe current); after the
     recovery both run again."""
-    from mrseat import frames
-    from mrseat.pil import Stm32g4
+    from mrseat.can import frames
+    from mrseat.fw.pil import Stm32g4
 
     emu, plant = Stm32g4(image), Rest()
     plant.run(emu, 300)
@@ -188,7 +188,7 @@ def test_bus_off_is_reported_and_recovered(image):
 
 def test_a_full_rx_fifo_loses_the_frame_as_the_part_does(image):
     """Four frames before a period: RX FIFO 0 holds three, the fourth is lost (IR.RF0L), the ECU takes three."""
-    from mrseat.pil import Stm32g4
+    from mrseat.fw.pil import Stm32g4
 
     emu, plant = Stm32g4(image), Rest()
     plant.run(emu, 30)
@@ -226,7 +226,7 @@ def test_unknown_board_is_one_line(tmp_path):
 
 def test_bad_image_is_one_line(tmp_path):
     need(modules=("unicorn",))
-    from mrseat.pil import PilError, Stm32g4
+    from mrseat.fw.pil import PilError, Stm32g4
 
     with pytest.raises(PilError, match="no image"):
         Stm32g4(tmp_path / "none.elf")

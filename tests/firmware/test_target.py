@@ -22,7 +22,7 @@ def _need(*tools):
 def test_ecu_vectors_through_cffi():
     """The complete period in C (mrs_ecu_period, the image's ECU configuration) on the host equals the
     recorded sequence, frames of the wrong form included."""
-    from mrseat.firmware import ffi, lib
+    from mrseat.fw.binding import ffi, lib
 
     assert (VEC / "ecu_frames.csv").read_text().startswith("# Generated")
     rows = vectors.read_ecu(VEC / "ecu_frames.csv")
@@ -53,7 +53,7 @@ def test_ecu_vectors_through_cffi():
 
 
 def test_ecu_rejects_bad_arguments():
-    from mrseat.firmware import ffi, lib
+    from mrseat.fw.binding import ffi, lib
 
     e = ffi.new("mrs_ecu_t *")
     cfg = ffi.new("mrs_ecu_cfg_t *")
@@ -112,7 +112,7 @@ def test_map_parser_splits_the_unity_object(tmp_path):
 def test_controller_rejects_coefficients_without_their_shared_shift():
     """The paired products (damper terms, estimator, ADRC law) need one shift per group: init refuses others
     (the ADRC's coefficients are checked when the ADRC is the law)."""
-    from mrseat.firmware import ffi, lib
+    from mrseat.fw.binding import ffi, lib
 
     for field in ("damper.alpha_z", "est.g_v", "adrc.f_xi2"):
         cfg = ffi.new("mrs_controller_cfg_t *")

@@ -16,7 +16,7 @@ import can
 import numpy as np
 import pytest
 from conftest import need
-from mrseat import frames
+from mrseat.can import frames
 from mrseat.hil.runner import run_lockstep
 from mrseat.simulate import Scenario
 

@@ -7,7 +7,7 @@ import sys
 import can
 import numpy as np
 import pytest
-from mrseat import frames
+from mrseat.can import frames
 from mrseat.controllers import SHIPPED, make
 from mrseat.hil.runner import run_lockstep, tx_delay
 from mrseat.simulate import Scenario, run_closed_loop

@@ -4,9 +4,10 @@ from pathlib import Path
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
-from mrseat import firmware, frames
+from mrseat.can import frames
+from mrseat.fw import binding
 
-ffi, lib = firmware.ffi, firmware.lib
+ffi, lib = binding.ffi, binding.lib
 GEN = Path(__file__).resolve().parents[2] / "firmware" / "generated"
 
 

@@ -1,13 +1,13 @@
 """Faults on the HIL bus: what the receiver reports, the fail-safe reactions, recovery, no hang."""
 import numpy as np
 import pytest
-from mrseat import coefdesign
+from mrseat.fw import coefficients
 from mrseat.hil.faults import Fault
 from mrseat.hil.runner import run_lockstep
 from mrseat.scenario import Scenario
 
 FS = 2000.0
-SUP = coefdesign.SUPERVISOR_DEFAULTS
+SUP = coefficients.SUPERVISOR_DEFAULTS
 RUN, FAILSAFE = 1, 2
 
 
@@ -86,7 +86,7 @@ def test_plant_applies_safe_current_when_commands_stop():
 def test_recovery_after_a_window_of_corrupt_commands():
     """20 corrupted commands: the driver's E2E state machine goes INVALID and returns to VALID once the
     errors have left its window (8 checks, then 3 OK), so the safe current ends within 8 + 3 periods."""
-    from mrseat.coefdesign import E2E_DEFAULTS
+    from mrseat.fw.coefficients import E2E_DEFAULTS
 
     r = run(Fault("corrupt", ("CURRENT",), 0.3, 0.31), duration=0.6)
     h = r.history
@@ -170,7 +170,7 @@ def test_the_trace_is_what_went_on_the_bus(tmp_path):
     is there with its bad CRC; each frame has its own stamp (CURRENT the SENSOR's plus the transmission time),
     the bus's channel name, and Tx."""
     import can
-    from mrseat import e2e, frames
+    from mrseat.can import e2e, frames
 
     log = tmp_path / "frames.asc"
     sc = Scenario.from_preset("iso5007-1", duration=0.5, ideal=("lag",)).validate()

@@ -5,10 +5,11 @@ import pytest
 from e2e import p01
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from mrseat import e2e, firmware, frames
+from mrseat.can import e2e, frames
+from mrseat.fw import binding
 from mrseat.hil import busload
 
-ffi, lib = firmware.ffi, firmware.lib
+ffi, lib = binding.ffi, binding.lib
 
 
 def c_crc(frame: bytes, data_id: int) -> int:
@@ -83,8 +84,8 @@ def test_receiver_outcomes():
     """The receiver of DOMAIN.md section 9 through cffi: INITIAL, the allowed jump growing with each check
     without new data, replays refused while the genuine stream stays valid, resynchronisation; the state
     machine deciding usability."""
-    from mrseat.coefdesign import E2E_DEFAULTS
-    from mrseat.firmware import E2EReceiver
+    from mrseat.fw.binding import E2EReceiver
+    from mrseat.fw.coefficients import E2E_DEFAULTS
 
     did = 0x110
     tx = _stream(did, 20)
@@ -255,7 +256,7 @@ def test_the_c_receiver_is_the_specification(events, init, sync):
 def test_two_corrupted_frames_cost_what_two_lost_frames_cost():
     """At the damper driver (the plant's CURRENT receiver) as at the ECU: after two corrupted CURRENT frames
     the next genuine one is usable, as after two lost ones; the driver never applies its safe current."""
-    from mrseat.damper_driver import DamperDriver
+    from mrseat.actuator.driver import DamperDriver
 
     cid = frames.message("CURRENT").frame_id
     tx = _stream(cid, 10)
@@ -340,7 +341,7 @@ def test_the_ecu_treats_a_field_at_its_end_of_scale_as_implausible(field, value)
     """A SENSOR field at its end of scale (a saturated sensor, or a value the frame clipped) is a range fault: the
     supervisor holds the fail-safe current, as for a stale sample; two steps inside (the check is symmetric, at
     the smaller end less one step), it is a reading like any. Ideal sensors: the frame's limits alone."""
-    from mrseat.controllers.firmware import FirmwareController
+    from mrseat.controllers.c_chain import FirmwareController
     from mrseat.scenario import Scenario
 
     sc = Scenario.from_preset("iso5007-1", frames=True, ideal=("sensors",)).validate()

@@ -5,7 +5,7 @@ import can
 import numpy as np
 import pytest
 from conftest import need
-from mrseat import frames
+from mrseat.can import frames
 from mrseat.cli import main
 
 

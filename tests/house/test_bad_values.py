@@ -13,14 +13,15 @@ import math
 
 import pytest
 
-from mrseat import controllers, presets, spencer
-from mrseat.bouc_wen import BoucWenParams
+from mrseat import controllers, presets
 from mrseat.cli import build_parser
 from mrseat.errors import MrseatError
-from mrseat.person import PersonParams
+from mrseat.models import spencer
+from mrseat.models.bouc_wen import BoucWenParams
+from mrseat.models.person import PersonParams
+from mrseat.models.seat import SeatParams
+from mrseat.models.tractor import TractorParams
 from mrseat.scenario import Scenario
-from mrseat.seat import SeatParams
-from mrseat.tractor import TractorParams
 
 
 def _options(parser, path=()):

@@ -50,10 +50,10 @@ def test_no_module_takes_a_private_name_of_another():
 
 def test_the_private_check_is_not_vacuous(tmp_path, monkeypatch):
     """A module that imports another's private function, or reads one off a module it imported, is reported."""
-    (tmp_path / "x.py").write_text("from .plant import _hidden\nfrom . import bouc_wen\nbouc_wen._inner(1)\n"
-                                   "from .seat import SeatParams\nbouc_wen.__doc__\n")
+    (tmp_path / "x.py").write_text("from .models.plant import _hidden\nfrom .models import bouc_wen\nbouc_wen._inner(1)\n"
+                                   "from .models.seat import SeatParams\nbouc_wen.__doc__\n")
     real = import_graph.modules()
     monkeypatch.setattr(import_graph, "modules", lambda: {**real, "mrseat.x": tmp_path / "x.py"})
     monkeypatch.setattr(import_graph, "REPO", tmp_path)
     found = {name for f, _, name in import_graph.private_uses() if f == "x.py"}
-    assert found == {"mrseat.plant._hidden", "mrseat.bouc_wen._inner"}, found
+    assert found == {"mrseat.models.plant._hidden", "mrseat.models.bouc_wen._inner"}, found

@@ -10,6 +10,7 @@ import zipfile
 from pathlib import Path
 
 import pytest
+from mrseat import checkout as where
 from mrseat.gen import contract
 
 from conftest import REPO
@@ -53,9 +54,9 @@ def test_the_import_check_sees_a_broken_import(tmp_path):
 def test_outside_a_checkout_the_default_folder_is_refused(tmp_path, monkeypatch, capsys):
     """The generators' default folder is the checkout's firmware/generated; without a checkout, one line."""
     assert contract.firmware_dir() == REPO / "firmware" / "generated"
-    monkeypatch.setattr(contract, "__file__", str(tmp_path / "site-packages" / "mrseat" / "gen" / "contract.py"))
-    with pytest.raises(contract.NoCheckout, match="--out DIR"):
-        contract.checkout()
+    monkeypatch.setattr(where, "__file__", str(tmp_path / "site-packages" / "mrseat" / "checkout.py"))
+    with pytest.raises(where.NoCheckout, match="--out DIR"):
+        where.checkout()
     from mrseat.gen import __main__ as gen_main
     monkeypatch.setattr(gen_main, "firmware_dir", contract.firmware_dir)
     assert gen_main.main([]) == 2

@@ -5,12 +5,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 from mrseat import presets
-from mrseat.bouc_wen import (
-    BoucWenParams,
-    hysteresis_step,
-    peak_force_sine,
-    simulate_force,
-)
+from mrseat.models.bouc_wen import BoucWenParams, hysteresis_step, peak_force_sine, simulate_force
 
 
 @pytest.fixture(scope="module")

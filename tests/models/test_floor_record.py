@@ -4,8 +4,8 @@ import sys
 
 import numpy as np
 import pytest
-from mrseat import floor_record
-from mrseat.floor_record import FloorRecordError
+from mrseat.models import floor_record
+from mrseat.models.floor_record import FloorRecordError
 
 
 def _write(path, t, a, z=None, header="t,a_floor"):

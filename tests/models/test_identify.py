@@ -6,7 +6,7 @@ import sys
 import numpy as np
 import pytest
 from mrseat import identify as idf
-from mrseat.bouc_wen import BoucWenParams, simulate_force
+from mrseat.models.bouc_wen import BoucWenParams, simulate_force
 
 LEVELS = (0.0, 0.3, 0.6, 0.9, 1.2, 1.5)
 
@@ -114,8 +114,8 @@ def test_unwritable_output_fails_before_the_fit(tmp_path):
 
 from pathlib import Path  # noqa: E402
 
-from mrseat import spencer  # noqa: E402
-from mrseat.damper_kernels import bouc_wen_force  # noqa: E402
+from mrseat.models import spencer  # noqa: E402
+from mrseat.models.damper_recursions import bouc_wen_force  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 DYKE = REPO.parent / "shared" / "data" / "dyke-mr-damper" / "ranran_50.csv"

@@ -13,8 +13,8 @@ import json
 import numpy as np
 import pytest
 from mrseat.errors import InputError
-from mrseat.person import PersonParams, apparent_mass, transmissibility
-from mrseat.seat import SeatParams
+from mrseat.models.person import PersonParams, apparent_mass, transmissibility
+from mrseat.models.seat import SeatParams
 
 F = np.linspace(0.5, 20.0, 391)  # [Hz], 0.05 Hz apart
 

@@ -2,10 +2,10 @@ import math
 
 import numpy as np
 import pytest
-from mrseat.bouc_wen import BoucWenParams
-from mrseat.plant import Plant, current_for_force, force_envelope, integrate_reference
-from mrseat.road import bump, sine
-from mrseat.seat import SeatParams
+from mrseat.models.bouc_wen import BoucWenParams
+from mrseat.models.plant import Plant, current_for_force, force_envelope, integrate_reference
+from mrseat.models.road import bump, sine
+from mrseat.models.seat import SeatParams
 
 
 @pytest.mark.parametrize("current", [0.0, 1.0])

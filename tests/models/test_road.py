@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from mrseat import road
+from mrseat.models import road
 from scipy.signal import welch
 
 

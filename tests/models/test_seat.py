@@ -2,7 +2,7 @@ import math
 
 import numpy as np
 import pytest
-from mrseat.seat import SeatParams
+from mrseat.models.seat import SeatParams
 
 
 def analytic_frequencies(m1, ms, k1, ks):
@@ -74,7 +74,7 @@ def test_bad_seat():
 
 
 def test_expm_exact_matches_scipy():
-    from mrseat.seat import expm_exact
+    from mrseat.models.seat import expm_exact
     from scipy.linalg import expm
 
     rng = np.random.default_rng(0)

@@ -3,9 +3,9 @@ import math
 
 import numpy as np
 import pytest
-from mrseat.plant import PlantOutput
+from mrseat.models.plant import PlantOutput
+from mrseat.models.sensors import SensorChain, SensorParams
 from mrseat.scenario import Scenario
-from mrseat.sensors import SensorChain, SensorParams
 from scipy import signal
 
 FS = 2000.0

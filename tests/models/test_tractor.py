@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 from mrseat import metrics
-from mrseat.tractor import TractorParams, floor_psd, tractor_floor
+from mrseat.models.tractor import TractorParams, floor_psd, tractor_floor
 from scipy import signal
 
 

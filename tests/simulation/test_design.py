@@ -4,8 +4,8 @@ import subprocess
 import sys
 
 import pytest
-from mrseat.bouc_wen import BoucWenParams
 from mrseat.design import Design, DesignError, design_study
+from mrseat.models.bouc_wen import BoucWenParams
 from mrseat.study import build
 
 
@@ -14,7 +14,7 @@ def test_design_scales_the_damper_and_the_spring():
     d = Design(0.1, 2.0, 0.7).damper(base)
     assert d.c0_poly[0] == pytest.approx(0.1 * base.c0_poly[0]) and d.alpha_poly[1] == pytest.approx(2 * base.alpha_poly[1])
     assert d.alpha_poly[2] == pytest.approx(2 * base.alpha_poly[2]) and d.k0 == base.k0
-    from mrseat.seat import SeatParams
+    from mrseat.models.seat import SeatParams
 
     assert Design(1, 1, 0.7).seat(SeatParams()).ks == pytest.approx(0.7 * 12350)
 

@@ -14,14 +14,14 @@ import pytest
 import scipy
 from conftest import VECTORS
 from mrseat import kernel
-from mrseat.bouc_wen import BoucWenParams
 from mrseat.controllers import RENAMED, make
 from mrseat.kernel.laws import compiled_form
 from mrseat.kernel.plant import CompiledPlant
-from mrseat.plant import Plant
-from mrseat.road import bump, iso5007
+from mrseat.models.bouc_wen import BoucWenParams
+from mrseat.models.plant import Plant
+from mrseat.models.road import bump, iso5007
+from mrseat.models.seat import SeatParams
 from mrseat.scenario import Scenario
-from mrseat.seat import SeatParams
 from mrseat.simulate import run_closed_loop
 
 pytestmark = pytest.mark.skipif(not kernel.COMPILED, reason="numba's JIT is off: both paths are the reference")
@@ -233,7 +233,7 @@ def test_the_frames_twin_steps_as_the_python_frames_path():
     twin's command, its clipped counts and the driver's outcomes are step_frames' to the last bit."""
     from mrseat.kernel.laws import C_CLIPPED, C_CURRENT, C_DEMAND, C_DESIRED, C_FAULTS, NCMD, control
     from mrseat.kernel.plant import NOUT, O_AFLOOR, O_ASEAT, O_CURRENT, O_FORCE, O_VREL, O_XREL
-    from mrseat.plant import PlantOutput
+    from mrseat.models.plant import PlantOutput
 
     sc = Scenario.from_preset("tractor", duration=1.0).replace(frames=True).validate()
     ctx = sc.context()

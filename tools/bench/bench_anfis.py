@@ -20,11 +20,11 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")  # one core, as the goal says
 
 import numpy as np  # noqa: E402
 
-from mrseat.anfis import validate  # noqa: E402
-from mrseat.anfis.data import white_noise_set  # noqa: E402
 from mrseat.anfis.model import ANFIS  # noqa: E402
-from mrseat.anfis.train import train  # noqa: E402
-from mrseat.bouc_wen import BoucWenParams  # noqa: E402
+from mrseat.models.bouc_wen import BoucWenParams  # noqa: E402
+from mrseat.training import validate  # noqa: E402
+from mrseat.training.data import white_noise_set  # noqa: E402
+from mrseat.training.train import train  # noqa: E402
 
 
 def main(argv=None):

@@ -3,7 +3,7 @@ checking error on one core (issue 17).
 
     python tools/bench/bench_anfis_loop.py [--rounds 2] [--duration 10] [--seeds 3] [--law lqg]
 
-Each structure is trained as the shipped one is (:func:`mrseat.anfis.loop.dagger`: ``--rounds`` DAgger
+Each structure is trained as the shipped one is (:func:`mrseat.training.loop.dagger`: ``--rounds`` DAgger
 rounds of ``--law``'s chain on every case of the ``anfis`` study, tuning seeds, ``--duration`` s each),
 then run in that chain on the same cases with evaluation seeds 0.. ``--seeds``-1 (never a training
 seed). Printed per structure: rules, training time of the last round on one thread and its epoch of the
@@ -42,9 +42,9 @@ def _aw(cases, make_ctrl, seeds):
 
 def main(argv=None) -> int:
     from mrseat.anfis.inverse import LoopInverse
-    from mrseat.anfis.loop import dagger
     from mrseat.controllers import make
     from mrseat.study import build, load
+    from mrseat.training.loop import dagger
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rounds", type=int, default=2)

@@ -18,10 +18,10 @@ import time
 
 import numpy as np
 
-from mrseat import coefdesign, firmware, fxcontrol
-from mrseat.bouc_wen import BoucWenParams
 from mrseat.controllers import make
 from mrseat.controllers.laws import ADRC_PRESETS
+from mrseat.fw import coefficients, binding, twins
+from mrseat.models.bouc_wen import BoucWenParams
 from mrseat.simulate import Scenario, run_closed_loop
 
 
@@ -40,16 +40,16 @@ def main(argv=None):
     print(f"{'law':16s} {'C batch [ns/step]':>18s} {'cffi per step [ns]':>19s} {'Python twin [ns]':>17s}")
     for label, law, preset in (("adrc (tuned)", "adrc", "tuned"), ("adrc (table3)", "adrc", "table3"),
                                ("pid", "pid", None), ("passive", "passive", None)):
-        cfg = coefdesign.controller_config(law, dp, T, adrc=ADRC_PRESETS[preset] if preset else None)
-        c = firmware.Controller(cfg)
-        ins = firmware.ffi.new("mrs_sensors_t[]", n)
+        cfg = coefficients.controller_config(law, dp, T, adrc=ADRC_PRESETS[preset] if preset else None)
+        c = binding.Controller(cfg)
+        ins = binding.ffi.new("mrs_sensors_t[]", n)
         for k in range(n):
             s = ins[k]
             s.x_rel, s.v_rel, s.a_seat, s.a_floor, s.force = (int(col[k]) for col in cols)
             s.enable = True
-        outs = firmware.ffi.new("mrs_output_t[]", n)
+        outs = binding.ffi.new("mrs_output_t[]", n)
         t0 = time.perf_counter()
-        firmware.lib.mrs_controller_run(c._c, ins, n, outs)
+        binding.lib.mrs_controller_run(c._c, ins, n, outs)
         t_batch = (time.perf_counter() - t0) / n
         c.reset()
         lists = [col.tolist() for col in cols]
@@ -59,7 +59,7 @@ def main(argv=None):
         for k in range(m):
             step(lists[0][k], lists[1][k], lists[2][k], lists[3][k], lists[4][k])
         t_cffi = (time.perf_counter() - t0) / m
-        tw = fxcontrol.FxController(cfg)
+        tw = twins.FxController(cfg)
         mt = min(n, 5000)
         t0 = time.perf_counter()
         for k in range(mt):

@@ -5,7 +5,7 @@
 One run, one process, side by side:
 
 - the cost of one model evaluation over the record (best of several): the plant's pure-Python Bouc-Wen recursion
-  (``mrseat.bouc_wen.simulate_force``) against the compiled one (``mrseat.damper_kernels``), and the
+  (``mrseat.models.bouc_wen.simulate_force``) against the compiled one (``mrseat.models.damper_recursions``), and the
   Spencer model's compiled RK4 recursion;
 - the wall time of each fit as ``mrseat identify --mode driven`` runs it (the numba compilation is
   timed apart; it is cached in ``__pycache__`` after the first run). Spencer's Jacobian columns run on
@@ -21,8 +21,8 @@ from pathlib import Path
 import numpy as np
 
 from mrseat import identify as idf
-from mrseat import spencer
-from mrseat.bouc_wen import BoucWenParams, simulate_force
+from mrseat.models import spencer
+from mrseat.models.bouc_wen import BoucWenParams, simulate_force
 
 DEFAULT = Path(__file__).resolve().parents[3] / "shared" / "data" / "dyke-mr-damper" / "ranran_50.csv"
 GOAL_S = 30.0

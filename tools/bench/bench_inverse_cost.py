@@ -55,10 +55,10 @@ def main() -> int:
     if shutil.which("valgrind") is None or shutil.which("gcc") is None:
         print("error: needs gcc and valgrind (apt-get install valgrind)", file=sys.stderr)
         return 2
-    from mrseat import coefdesign
-    from mrseat.bouc_wen import BoucWenParams
+    from mrseat.fw import coefficients
+    from mrseat.models.bouc_wen import BoucWenParams
 
-    c = coefdesign.damper_coeffs(BoucWenParams.preset())
+    c = coefficients.damper_coeffs(BoucWenParams.preset())
     co = lambda k: f"{{{k.m}, {k.sh}u}}"  # noqa: E731
     damper_c = ('#include "mrs/damper.h"\nconst mrs_damper_coeffs_t DAMPER = {{' + ", ".join(co(k) for k in c["c0_v"])
                 + "}, {" + ", ".join(co(k) for k in c["alpha_z"]) + f"}}, {co(c['k0_x'])}, {c['k0_x0']}, {c['i_max']}}};\n")

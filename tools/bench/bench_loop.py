@@ -80,7 +80,7 @@ def per_step(repeat: int) -> list[dict]:
     from mrseat.kernel.laws import compiled_form, fw_step
     from mrseat.kernel.plant import disc_array, plant_arrays, state_array
     from mrseat.kernel.sensors import sensor_arrays
-    from mrseat.plant import Plant
+    from mrseat.models.plant import Plant
     from mrseat.scenario import Scenario
     from mrseat.simulate import run_closed_loop
 

@@ -2,7 +2,7 @@
  * @file ref_passive.c
  * @brief The benchmark's independent C reference: the passive seat's closed loop as a plain C loop.
  *
- * The same physics as mrseat.plant.Plant.step for the Table 4 seat (two nodes) and the paper's Bouc-Wen
+ * The same physics as mrseat.models.plant.Plant.step for the Table 4 seat (two nodes) and the paper's Bouc-Wen
  * damper (n = 1) at a constant coil current behind a first-order driver, with end stops: each control
  * period split into sub-steps, the seat advanced with its exact discrete model (Phi, G_z0, G_v0, G_F: the
  * plant's own matrices, passed in), the damper force by Heun's method with the hysteresis advanced exactly

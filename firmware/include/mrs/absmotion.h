@@ -29,7 +29,7 @@
 extern "C" {
 #endif
 
-/** Estimator coefficients (designed by mrseat.coefdesign). */
+/** Estimator coefficients (designed by mrseat.fw.coefficients). */
 typedef struct {
     mrs_coef_t e;    /**< exp(-wb T) [-]; the shift of g_a and g_v */
     mrs_coef_t g_a;  /**< (1-e)/wb: Q15.16 m/s^2 -> Q4.27 m/s */
@@ -43,7 +43,7 @@ typedef struct {
     int32_t zs; /**< seat absolute displacement estimate (high-passed), Q0.31 m */
 } mrs_absmotion_t;
 
-/** The coefficients are usable: e, g_a and g_v have one shift (mrseat.coefdesign.coef_group). */
+/** The coefficients are usable: e, g_a and g_v have one shift (mrseat.fw.coefficients.coef_group). */
 bool mrs_absmotion_coeffs_ok(const mrs_absmotion_coeffs_t *c);
 
 void mrs_absmotion_reset(mrs_absmotion_t *s);

@@ -26,7 +26,7 @@
  *
  * Scaling and overflow: the states are int32, each in its own format (DOMAIN.md section 5's
  * 32-bit states): xi1 in Q0.31 m like y; xi2 = T y' in Q(-s2).(31+s2) m and xi3 = T^2 f in
- * Q(-s3).(31+s3) m, s2 = xi2_sh and s3 = xi3_sh chosen by mrseat.coefdesign from T and bounds on
+ * Q(-s3).(31+s3) m, s2 = xi2_sh and s3 = xi3_sh chosen by mrseat.fw.coefficients from T and bounds on
  * the seat velocity and the total disturbance (at 2 kHz: s2 = 8, +-3.9 mm, LSB 9e-13 m; s3 = 11
  * or 12). The fine formats matter: with Table 3's observer (w0 T = 0.00425) l3 = 7.6e-8, and in
  * Q0.31 a correction l3 e is below one LSB unless |e| > 3 mm (measured: 35 N output error
@@ -49,7 +49,7 @@
 extern "C" {
 #endif
 
-/** ADRC coefficients (const-able; designed by mrseat.coefdesign). */
+/** ADRC coefficients (const-able; designed by mrseat.fw.coefficients). */
 typedef struct {
     mrs_coef_t l1;         /**< observer gain 1 - beta^3: Q0.31 m of e -> Q0.31 m of xi1 */
     mrs_coef_t l2;         /**< observer gain 1.5 (1-beta)^2 (1+beta): Q0.31 m of e -> xi2's format */

@@ -9,7 +9,7 @@
  *
  * with x the deflection, v the relative velocity, v0 the floor velocity (absmotion.h), F_model the
  * damper's own model force at the present motion and the modelled fluid current (damper.h, the
- * driver model of driver.h). The gains come from mrseat.coefdesign.comfort_coeffs: the LQR of the
+ * driver model of driver.h). The gains come from mrseat.fw.coefficients.comfort_coeffs: the LQR of the
  * clipped-optimal design on that state (mrseat.controllers.comfort, the "lqg" law), or skyhook /
  * hybrid as special cases (g_v = g_v0 = -c_sky, the others 0). No load cell is needed; the seat
  * accelerometer comes every period in the SENSOR frame.
@@ -38,7 +38,7 @@
 extern "C" {
 #endif
 
-/** Comfort-law coefficients (mrseat.coefdesign.comfort_coeffs): two dot products, each of one shift. */
+/** Comfort-law coefficients (mrseat.fw.coefficients.comfort_coeffs): two dot products, each of one shift. */
 typedef struct {
     int32_t q_q;   /**< e_q: Q7.24 m -> Q7.24 m */
     int32_t q_as;  /**< (1 - e_q) ms / k1: Q15.16 m/s^2 -> Q7.24 m */

@@ -72,7 +72,7 @@ extern "C" {
 #define MRS_INVERSE_ANFIS 1u    /**< a compiled ANFIS model (anfis.h); cfg.anfis must be set */
 #define MRS_INVERSE_LOOKUP 2u   /**< the lookup-compiled loop-trained ANFIS (lookup.h); cfg.lookup must be set */
 
-/** Full configuration (const-able; designed by mrseat.coefdesign.controller_config). */
+/** Full configuration (const-able; designed by mrseat.fw.coefficients.controller_config). */
 typedef struct {
     uint8_t law;             /**< MRS_LAW_* */
     uint8_t inverse;         /**< MRS_INVERSE_* */

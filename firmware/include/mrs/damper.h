@@ -43,7 +43,7 @@
 extern "C" {
 #endif
 
-/** Damper model coefficients (mrseat.coefdesign.damper_coeffs). */
+/** Damper model coefficients (mrseat.fw.coefficients.damper_coeffs). */
 typedef struct {
     mrs_coef_t c0_v[3];    /**< c0_k [N s/mm] * 1000: Q11.20 m/s -> Q15.16 N/A^k; shift = alpha_z[k]'s */
     mrs_coef_t alpha_z[3]; /**< alpha_k [N/mm] * z_sat [mm]: Q2.30 zeta -> Q15.16 N/A^k */

@@ -27,7 +27,7 @@
 extern "C" {
 #endif
 
-/** Driver-model coefficients (mrseat.coefdesign.driver_coeffs). */
+/** Driver-model coefficients (mrseat.fw.coefficients.driver_coeffs). */
 typedef struct {
     mrs_coef_t e;     /**< exp(-T / tau) [-]; shares its shift with one_e */
     mrs_coef_t one_e; /**< 1 - e [-] */

@@ -278,7 +278,7 @@ int64_t mrs_div_s64(int64_t n, int64_t d);
 
 /**
  * A real multiplier c held as a mantissa and a right shift: c = m * 2^-sh.
- * Designed in Python (mrseat.coefdesign) so that |m| is as large as fits in
+ * Designed in Python (mrseat.fw.coefficients) so that |m| is as large as fits in
  * 31 bits, which keeps ~31 significant bits for any magnitude of c.
  */
 typedef struct {

@@ -37,7 +37,7 @@
 extern "C" {
 #endif
 
-/** Observer coefficients (mrseat.coefdesign.hysteresis_coeffs). */
+/** Observer coefficients (mrseat.fw.coefficients.hysteresis_coeffs). */
 typedef struct {
     mrs_coef_t k_with;    /**< (gamma + beta) [1/m]: Q7.24 m -> Q7.24 exponent */
     mrs_coef_t k_against; /**< (gamma - beta) [1/m]: Q7.24 m -> Q7.24 exponent */

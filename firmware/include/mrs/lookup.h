@@ -2,7 +2,7 @@
  * @file lookup.h
  * @brief The lookup-compiled ANFIS inverse: a table of the loop-trained network over the envelope inputs.
  *
- * `mrseat anfis compile --form lookup` samples the network trained in the loop (mrseat.anfis.loop) on a
+ * `mrseat anfis compile --form lookup` samples the network trained in the loop (mrseat.training.loop) on a
  * regular grid over its two inputs and writes the table (firmware/generated/mrs_anfis_lookup.c). At the
  * present motion the damper's force is the quadratic F(I) = a I^2 + b I + c of damper.h; with
  * A = a I_max^2, B = b I_max the inputs are

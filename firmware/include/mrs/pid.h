@@ -11,7 +11,7 @@
  *     commit:  F_i += c_i y + c_aw (F_applied - F)
  *
  * with c_p = 1000 kp, c_d = 1000 kd / T, c_i = 1000 ki T, c_aw = T / Tt
- * (scaled to the formats below by mrseat.coefdesign).
+ * (scaled to the formats below by mrseat.fw.coefficients).
  *
  * Scaling and overflow: y and dq Q0.31 m; F, F_i Q15.16 N; 32x32->64 rounded
  * products, saturating sums. The first update sets y_prev = y (no kick).

@@ -8,7 +8,7 @@
  *     void TIM6_DAC_IRQHandler(void) { ...clear the timer flag...; (void)mrs_ecu_service(&ecu, &service); }
  *
  * The period, in this order, the same on every board, in the HIL's ECU node (src/mrseat/hil/nodes.py) and in the
- * offline frames path (mrseat.controllers.firmware), which drive the host build through cffi:
+ * offline frames path (mrseat.controllers.c_chain), which drive the host build through cffi:
  *  1. every frame the CAN controller received since the last period (at most MRS_SERVICE_RX_MAX) goes to
  *     mrs_ecu_rx(), in the order it arrived: the FORCE frame the plant sent after the last CURRENT, then
  *     this period's SENSOR;

@@ -13,7 +13,7 @@
  * with x the deflection, v the relative velocity and v0 the floor velocity (absmotion.h). The semi-active
  * limiter then lets through only what is dissipative: the end zone's force acts while the seat moves
  * toward the stop, and the end zone only brakes: it asks for force only when the seat could not stop before
- * x_stop at the deceleration a_end, and that force grows from 0 (no step where it starts). The gains come from mrseat.coefdesign.sky_coeffs, the law is mrseat's "sky-adapt"
+ * x_stop at the deceleration a_end, and that force grows from 0 (no step where it starts). The gains come from mrseat.fw.coefficients.sky_coeffs, the law is mrseat's "sky-adapt"
  * (mrseat.controllers.comfort.ComfortLaw with skyhook gains and an Adaptation); it needs neither the seat
  * accelerometer nor the body model, which is what makes it cheaper than comfort.h's law.
  *
@@ -50,7 +50,7 @@ typedef struct {
     uint32_t f_sh; /**< the sum's shift, 1..31 */
 } mrs_sky_gains_t;
 
-/** Coefficients (mrseat.coefdesign.sky_coeffs; const-able). */
+/** Coefficients (mrseat.fw.coefficients.sky_coeffs; const-able). */
 typedef struct {
     mrs_sky_gains_t band[MRS_SKY_BANDS]; /**< band 0, then 1..n_edges */
     uint32_t n_edges;                    /**< severity edges in use, 0..3 */

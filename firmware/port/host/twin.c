@@ -8,13 +8,13 @@
 
 #include "mrs_frames.h"
 
-/** mrseat.frames._round_half_away: int(x + 0.5) for x >= 0, else -int(-x + 0.5) (int: toward zero). */
+/** mrseat.can.frames._round_half_away: int(x + 0.5) for x >= 0, else -int(-x + 0.5) (int: toward zero). */
 static int64_t round_half_away(double x)
 {
     return (x >= 0.0) ? (int64_t)(x + 0.5) : -(int64_t)(-x + 0.5);
 }
 
-/** mrseat.frames.to_raw for one field; *clipped set when the value reached an end of the range. */
+/** mrseat.can.frames.to_raw for one field; *clipped set when the value reached an end of the range. */
 static int32_t to_raw(const mrs_twin_signal_t *s, double phys, bool *clipped)
 {
     const int64_t r = round_half_away((phys - s->offset) / s->scale);
@@ -71,7 +71,7 @@ static void force_frame(mrs_twin_t *t, const double *in)
     t->mon_pending = true;
 }
 
-/** mrseat.damper_driver.DamperDriver: take() of the period's CURRENT frame, then period(). */
+/** mrseat.actuator.driver.DamperDriver: take() of the period's CURRENT frame, then period(). */
 static double driver(mrs_twin_t *t, const uint8_t cur[8])
 {
     const mrs_e2e_status_t st = mrs_e2e_p01_check(t->drv_rx, t->drv_rx_cfg, cur, 8u, MRS_FRAME_CURRENT_ID, true);

@@ -2,7 +2,7 @@
  * @file twin.h
  * @brief The offline twin of the HIL's CAN hop, in one call a period (host port, not flashed).
  *
- * What mrseat's frames path does each control period (mrseat.controllers.firmware.FirmwareController
+ * What mrseat's frames path does each control period (mrseat.controllers.c_chain.FirmwareController
  * .step_frames, the readable reference in Python), for the compiled closed loop (mrseat.kernel):
  *
  *  1. the FORCE frame made after the previous period's CURRENT (when one was due) goes to the ECU;
@@ -14,8 +14,8 @@
  *     applies the last usable command, or after timeout periods without one its safe current.
  *
  * The ECU and the driver's receiver are not owned: the twin points at the objects the Python side made
- * (mrseat.firmware.Ecu, mrseat.firmware.E2EReceiver), so their state after a compiled run is the state a
- * reference run leaves. The signal table comes from the DBC (mrseat.frames), filled in by the caller.
+ * (mrseat.fw.binding.Ecu, mrseat.fw.binding.E2EReceiver), so their state after a compiled run is the state a
+ * reference run leaves. The signal table comes from the DBC (mrseat.can.frames), filled in by the caller.
  */
 #ifndef MRS_PORT_HOST_TWIN_H
 #define MRS_PORT_HOST_TWIN_H

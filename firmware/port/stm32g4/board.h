@@ -51,7 +51,7 @@
 #include "mrs/service.h"
 #include "mrs/signals.h"
 
-/** What the periods did (main.c; the PIL emulator and a debugger read it: mrseat.pil). */
+/** What the periods did (main.c; the PIL emulator and a debugger read it: mrseat.fw.pil). */
 extern mrs_service_t mrs_board_service;
 /** Where the ECU's output is (mrs_output_t: current, forces, faults, state), for the emulator and a debugger. */
 extern const mrs_output_t *const mrs_board_out;

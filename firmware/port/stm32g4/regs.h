@@ -4,7 +4,7 @@
  * addresses, offsets, bit positions), and the Cortex-M4's from the ARMv7-M Architecture Reference Manual.
  *
  * No vendor header: each register is a volatile uint32_t at its address, each field a mask or a shift.
- * Only what the port uses is here; the emulator's peripheral models (mrseat.pil) use the same facts.
+ * Only what the port uses is here; the emulator's peripheral models (mrseat.fw.pil) use the same facts.
  */
 #ifndef MRS_STM32G4_REGS_H
 #define MRS_STM32G4_REGS_H

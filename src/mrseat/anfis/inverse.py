@@ -30,7 +30,7 @@ present motion gets that end's current; only a demand strictly inside the envelo
 (:class:`LoopInverse`; the firmware does the same with the limiter's range, controller.c). The driver
 lag is the driver-lag inverse's (the chain's ``lag_comp``), after the inverse, where it matters.
 
-The training in the loop that makes the network: :mod:`mrseat.anfis.loop`.
+The training in the loop that makes the network: :mod:`mrseat.training.loop`.
 """
 from __future__ import annotations
 
@@ -38,10 +38,10 @@ from importlib import resources
 
 import numpy as np
 
-from ..bouc_wen import BoucWenParams
-from ..controllers.base import Command
+from ..actuator.command import Command
 from ..errors import InputError
-from ..plant import force_envelope
+from ..models.bouc_wen import BoucWenParams
+from ..models.plant import force_envelope
 from .model import load
 
 LOOP_INPUTS = ("u [-]", "rho [-]")

@@ -4,7 +4,7 @@
     mrseat anfis train -o MODEL.npz [--mfs 2 | --clusters R] [--epochs 30] [--ridge 1e-4]
                        [--seeds 3] [--hysteresis-input] [--set white-noise|sweep]
     mrseat anfis train --loop -o MODEL.npz [--config STUDY] [--law lqg] [--rounds 3] [--mfs 5,4]
-                       [--kind envelope|state]            # trained in the loop (mrseat.anfis.loop)
+                       [--kind envelope|state]            # trained in the loop (mrseat.training.loop)
     mrseat anfis validate MODEL.npz [--seed 0] [--seeds 1] [--plots DIR]
     mrseat anfis compile MODEL.npz -o firmware/generated/ [--form rules|lookup] [--check]
 """
@@ -60,7 +60,7 @@ def add_parser(sub) -> None:
                         "them, as mrseat identify does)")
     t.add_argument("--loop", action="store_true",
                    help="train the inverse in the loop: DAgger rounds of the law's closed loop on the study's cases, "
-                        "labelled by the exact inverse (mrseat.anfis.loop)")
+                        "labelled by the exact inverse (mrseat.training.loop)")
     t.add_argument("--config", type=Path, default=None, help="with --loop: the study whose cases are run [floors]")
     t.add_argument("--law", default="lqg", help="with --loop: the law whose chain visits the states [lqg]")
     t.add_argument("--rounds", type=count(1, 20), default=3, help="with --loop: DAgger rounds [3]")
@@ -91,7 +91,7 @@ def add_parser(sub) -> None:
 
 def _sets(p, seed, hz, kind="white-noise"):
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
-    from ..anfis import data
+    from ..training import data
 
     if kind == "sweep":
         tr = data.sweep_set(p, seed=seed, hysteresis_input=hz)
@@ -102,8 +102,8 @@ def _sets(p, seed, hz, kind="white-noise"):
 
 def run_data(a) -> int:
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
-    from ..anfis import data
-    from ..bouc_wen import BoucWenParams
+    from ..models.bouc_wen import BoucWenParams
+    from ..training import data
 
     p = BoucWenParams.preset(a.damper)
     a.out.mkdir(parents=True, exist_ok=True)
@@ -122,10 +122,10 @@ def run_train(a) -> int:
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     import numpy as np
 
-    from ..anfis import validate
     from ..anfis.model import ANFIS, is_model_file, save
-    from ..anfis.train import TrainingDataError, check_size, train
-    from ..bouc_wen import BoucWenParams
+    from ..models.bouc_wen import BoucWenParams
+    from ..training import validate
+    from ..training.train import TrainingDataError, check_size, train
 
     if a.epochs < 1 or a.seeds < 1 or a.ridge < 0 or not (a.step > 0):
         raise TrainingDataError("--epochs and --seeds must be >= 1, --ridge >= 0 and --step > 0")
@@ -174,7 +174,7 @@ def run_train(a) -> int:
 
 def _mfs(text, n_inputs: int, default) -> tuple:
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
-    from ..anfis.train import TrainingDataError
+    from ..training.train import TrainingDataError
 
     if text is None:
         return tuple(default) if len(default) == n_inputs else (default[0],) * n_inputs
@@ -191,10 +191,10 @@ def _mfs(text, n_inputs: int, default) -> tuple:
 
 def _train_loop(a, p, mfs) -> int:
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
-    from ..anfis.loop import dagger
     from ..anfis.model import save
-    from ..anfis.train import TrainingDataError
     from ..study import build, load
+    from ..training.loop import dagger
+    from ..training.train import TrainingDataError
 
     if not 1 <= a.rounds <= 20:
         raise TrainingDataError(f"--rounds must be in [1, 20], got {a.rounds}")
@@ -224,10 +224,10 @@ def _train_csv(a, mfs=(2,) * 5) -> int:
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     import numpy as np
 
-    from ..anfis import validate
-    from ..anfis.data import active_span, from_csv, take
     from ..anfis.model import ANFIS, save
-    from ..anfis.train import TrainingDataError, train
+    from ..training import validate
+    from ..training.data import active_span, from_csv, take
+    from ..training.train import TrainingDataError, train
 
     cols = a.columns.split(",")
     scales = a.scales.split(",")
@@ -271,10 +271,10 @@ def run_validate(a) -> int:
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     import numpy as np
 
-    from ..anfis import validate
     from ..anfis.model import load
-    from ..anfis.train import TrainingDataError
-    from ..bouc_wen import BoucWenParams
+    from ..models.bouc_wen import BoucWenParams
+    from ..training import validate
+    from ..training.train import TrainingDataError
 
     if not 1 <= a.seeds <= 100:
         raise TrainingDataError(f"--seeds must be in [1, 100], got {a.seeds}")
@@ -314,7 +314,7 @@ def run_validate(a) -> int:
 def validate_sets(p, seed, hz):
     """The paper's white-noise training and checking halves and its sweep set for one seed."""
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
-    from ..anfis import data
+    from ..training import data
 
     tr, ck = data.white_noise_set(p, seed=seed, hysteresis_input=hz).split()
     return tr, ck, data.sweep_set(p, seed=seed, hysteresis_input=hz)
@@ -324,9 +324,9 @@ def run_compile(a) -> int:
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from ..anfis.inverse import INPUT_KINDS
     from ..anfis.model import load
-    from ..bouc_wen import BoucWenParams
     from ..gen import anfis as anfis_gen
     from ..gen.contract import sync
+    from ..models.bouc_wen import BoucWenParams
 
     m = load(a.model)
     p = BoucWenParams.preset(a.damper)

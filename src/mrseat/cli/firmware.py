@@ -38,17 +38,17 @@ def add_parser(sub) -> None:
 
 def run_design(a) -> int:
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
-    from .. import coefdesign
-    from ..bouc_wen import BoucWenParams
     from ..controllers.laws import ADRC_PRESETS
+    from ..fw import coefficients
+    from ..models.bouc_wen import BoucWenParams
 
     if a.preset not in ADRC_PRESETS:
         raise InputError(f"unknown ADRC preset {a.preset!r}; use one of {', '.join(ADRC_PRESETS)}")
     if not a.fs > 0:
         raise InputError("--fs must be positive")
-    cfg = coefdesign.controller_config(a.law, BoucWenParams.preset(a.damper), 1.0 / a.fs, adrc=ADRC_PRESETS[a.preset])
+    cfg = coefficients.controller_config(a.law, BoucWenParams.preset(a.damper), 1.0 / a.fs, adrc=ADRC_PRESETS[a.preset])
     print(f"mrs_controller_cfg_t for law {a.law}, ADRC preset {a.preset}, {a.fs:g} Hz, damper {a.damper}")
-    print(coefdesign.format_design(cfg))
+    print(coefficients.format_design(cfg))
     return 0
 
 
@@ -95,8 +95,8 @@ class _PeakTracker:
 
 def run_headroom(a) -> int:
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
-    from .. import coefdesign
-    from ..controllers.firmware import FW_NAMES, FirmwareController
+    from ..controllers.c_chain import FW_NAMES, FirmwareController
+    from ..fw import coefficients
     from ..simulate import run_closed_loop
     from .simulate import scenario_from_args
 
@@ -107,6 +107,6 @@ def run_headroom(a) -> int:
     run_closed_loop(sc, tracker, sc.seed)
     print(f"headroom of {a.controller} on {sc.input} {sc.road} at {sc.speed:g} m/s, {sc.run_duration:g} s, seed {sc.seed}"
           " (out.* against their configured limits)")
-    print(coefdesign.format_headroom(coefdesign.headroom_report(tracker.table())))
+    print(coefficients.format_headroom(coefficients.headroom_report(tracker.table())))
     sys.stdout.flush()
     return 0

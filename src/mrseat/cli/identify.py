@@ -108,8 +108,8 @@ def add_parser(sub) -> None:
 
 def _note_uncompiled() -> None:
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
-    from ..damper_kernels import COMPILED
     from ..jit import MISSING
+    from ..models.damper_recursions import COMPILED
 
     if not COMPILED:
         sys.stderr.write(f"mrseat identify: {MISSING}\n")

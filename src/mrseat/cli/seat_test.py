@@ -61,10 +61,10 @@ def _freqs(text: str | None) -> tuple[float, ...] | None:
 
 def run(a) -> int:
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
-    from ..bouc_wen import BoucWenParams
     from ..controllers import make
+    from ..models.bouc_wen import BoucWenParams
+    from ..models.seat import SeatParams
     from ..outputs import Staged
-    from ..seat import SeatParams
     from ..seat_test import SeatTestSpec, steps, write_report
     from ..seat_test import run as run_test
 

@@ -28,9 +28,9 @@ from dataclasses import dataclass, field
 from .. import presets
 from ..errors import InputError
 from .base import Command, ControlContext, Controller
+from .c_chain import FW_TWINS, FirmwareController
 from .chain import ActiveSkyhook, OnOffSkyhook, Passive, SemiActiveChain
 from .comfort import ADAPT_DEFAULTS, DEFAULT_PLAY, Adaptation, ComfortLaw, lqg_law, sky_adapt_gains, skyhook_gains
-from .firmware import FW_TWINS, FirmwareController
 from .glossary import table as _names_table
 from .inverse import INVERSES
 from .laws import ADRC_PRESETS, ADRCLaw, GroundhookLaw, PIDLaw, SkyhookLaw

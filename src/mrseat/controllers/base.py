@@ -1,7 +1,7 @@
 """The controller interface that every float and firmware controller implements.
 
 A controller is reset with a :class:`ControlContext` and then called once per
-control period with the plant's :class:`~mrseat.plant.PlantOutput`; it returns
+control period with the plant's :class:`~mrseat.models.plant.PlantOutput`; it returns
 a :class:`Command` that the loop holds over the next period::
 
     ctrl.reset(ctx)
@@ -21,48 +21,14 @@ and PID laws) is u = -F.
 from __future__ import annotations
 
 import functools
-import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
 
-from ..bouc_wen import BoucWenParams
+from ..actuator.command import Command  # noqa: F401 (the controllers' output, named here too)
 from ..errors import UsageError
-from ..plant import PlantOutput
-from ..seat import SeatParams
-
-
-@dataclass(slots=True)
-class Command:
-    """What a controller asks of the plant for the next period.
-
-    Attributes
-    ----------
-    current : float
-        commanded coil current [A]
-    force : float or None
-        if set, the force [N] to apply exactly (an ideal active
-        actuator: the active bounds); the current is then recorded only
-    demand : float
-        the force law's demanded damper force [N] (nan if none)
-    desired : float
-        the force after the semi-active limiter [N] (nan if none)
-    direct : bool
-        the current reaches the fluid at once, without the driver's lag
-        (the exact inverse's ideal driver)
-    faults : int
-        the firmware supervisor's active fault flags (``MRS_FAULT_*``, supervisor.h; 0 for a float law)
-    clipped : int
-        the inputs the controller got at their end of scale on the way to it (the frames codec's,
-        :data:`mrseat.sensors.CLIP_BITS`; the sensors' own are in the reading)
-    """
-
-    current: float
-    force: float | None = None
-    demand: float = math.nan
-    desired: float = math.nan
-    direct: bool = False
-    faults: int = 0
-    clipped: int = 0
+from ..models.bouc_wen import BoucWenParams
+from ..models.plant import PlantOutput
+from ..models.seat import SeatParams
 
 
 @dataclass(frozen=True)
@@ -81,7 +47,7 @@ class ControlContext:
         sensors and commands pass through the HIL's CAN frame scaling
         (src/mrseat/data/mrseat.dbc), so an offline run matches the HIL bit for bit; the
         plausibility-only readings (FORCE frame) then come at the monitor rate
-        (:data:`mrseat.frames.MONITOR_RATE`), not every period
+        (:data:`mrseat.can.frames.MONITOR_RATE`), not every period
     input_limits : dict or None
         the inputs' ends of scale less a step, where a reading is implausible (the firmware supervisor's range
         limits ``x_limit`` [m], ``v_max`` [m/s], ``a_max`` [m/s^2]; :meth:`mrseat.scenario.Scenario.context`:
@@ -98,7 +64,7 @@ class ControlContext:
 class Controller(ABC):
     """A seat-damper controller: ``reset(ctx)`` then ``step(sensors) -> Command``.
 
-    ``step`` takes a :class:`mrseat.plant.PlantOutput`; anything else is refused with
+    ``step`` takes a :class:`mrseat.models.plant.PlantOutput`; anything else is refused with
     :class:`mrseat.errors.UsageError` naming what it got (every subclass's ``step`` is checked)."""
 
     name: str = "controller"
@@ -112,7 +78,7 @@ class Controller(ABC):
         @functools.wraps(inner)
         def step(self, s, _inner=inner):
             if not isinstance(s, PlantOutput):
-                raise UsageError(f"{type(self).__name__}.step takes the plant's output (mrseat.plant.PlantOutput), "
+                raise UsageError(f"{type(self).__name__}.step takes the plant's output (mrseat.models.plant.PlantOutput), "
                                  f"got {type(s).__name__}")
             return _inner(self, s)
 

@@ -21,7 +21,7 @@ on every case of the floors study (docs/laws.md).
 from __future__ import annotations
 
 from ..errors import InputError
-from ..plant import idles
+from ..models.plant import idles
 from .base import Command, ControlContext, Controller
 from .comfort import DriverLagInverse, Play
 from .estimators import AbsoluteMotion, HysteresisObserver

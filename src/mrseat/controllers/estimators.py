@@ -16,8 +16,8 @@ from __future__ import annotations
 
 import math
 
-from ..bouc_wen import BoucWenParams, hysteresis_n1, hysteresis_step
 from ..errors import InputError
+from ..models.bouc_wen import BoucWenParams, hysteresis_n1, hysteresis_step
 
 SENSING_MODES = ("measured", "ideal")
 

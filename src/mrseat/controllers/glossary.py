@@ -2,13 +2,13 @@
 the demo's report (every row a report shows is defined there).
 
 :func:`describe` also answers for the names made by a rule: ``passive-<I>``, a chain with ``-exact`` or
-``-anfis``, a firmware law ``fw-<law>`` that twins a float law (:data:`mrseat.controllers.firmware.FW_TWINS`).
+``-anfis``, a firmware law ``fw-<law>`` that twins a float law (:data:`mrseat.controllers.c_chain.FW_TWINS`).
 """
 from __future__ import annotations
 
 import re
 
-from .firmware import FW_TWINS
+from .c_chain import FW_TWINS
 
 #: name: what it is (reST inline markup allowed; one sentence or two)
 GLOSSARY = {

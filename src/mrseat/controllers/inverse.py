@@ -3,7 +3,7 @@
 An inverse is pluggable: ``command(f_desired, sensors, z_hat) -> Command``.
 
 - :class:`AnalyticInverse` solves the Bouc-Wen force for the current (a
-  quadratic in I, :func:`~mrseat.plant.current_for_force`) with the
+  quadratic in I, :func:`~mrseat.models.plant.current_for_force`) with the
   hysteresis state from the observer; what a controller without ANFIS can do.
 - :class:`ExactInverse` the physical bound of an inverse (DOMAIN.md section 4):
   at each sample, the current that makes the real damper produce the (already
@@ -24,14 +24,15 @@ from importlib import resources
 
 import numpy as np
 
+from ..anfis.inverse import LoopInverse
 from ..anfis.model import load
-from ..bouc_wen import BoucWenParams
-from ..plant import current_for_force
+from ..models.bouc_wen import BoucWenParams
+from ..models.plant import current_for_force
 from .base import Command
 
 
 class AnalyticInverse:
-    """The inverse of the damper model (:func:`mrseat.plant.current_for_force`) at the measured deflection and
+    """The inverse of the damper model (:func:`mrseat.models.plant.current_for_force`) at the measured deflection and
     rate and the observed hysteresis state: the current [A] for a desired force [N].
     """
 
@@ -96,10 +97,4 @@ class AnfisInverse:
         return Command(i)
 
 
-def _loop_inverse(damper):
-    from ..anfis.inverse import LoopInverse  # inside: mrseat.anfis.inverse imports mrseat.controllers (a cycle)
-
-    return LoopInverse(damper)
-
-
-INVERSES = {"analytic": AnalyticInverse, "exact": ExactInverse, "anfis": AnfisInverse, "anfis-loop": _loop_inverse}
+INVERSES = {"analytic": AnalyticInverse, "exact": ExactInverse, "anfis": AnfisInverse, "anfis-loop": LoopInverse}

@@ -9,8 +9,8 @@ velocity and the observed hysteresis state.
 """
 from __future__ import annotations
 
-from ..bouc_wen import BoucWenParams
-from ..plant import force_envelope
+from ..models.bouc_wen import BoucWenParams
+from ..models.plant import force_envelope
 
 
 class SemiActiveLimiter:

@@ -52,7 +52,7 @@ from scipy import linalg, signal
 
 from .. import metrics
 from ..errors import InputError
-from ..plant import current_for_force
+from ..models.plant import current_for_force
 from .base import Command, ControlContext, Controller
 from .limiter import SemiActiveLimiter
 
@@ -79,7 +79,7 @@ def wk_state_space() -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
 
 def seat_model(seat) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """``(A, B_F, B_v0, C_a1)`` of the 4-state seat model in relative displacements (module docstring), on the
-    seat's 2-DOF design view (:meth:`mrseat.seat.SeatParams.design`)."""
+    seat's 2-DOF design view (:meth:`mrseat.models.seat.SeatParams.design`)."""
     d = seat.design()
     m1, ms, c1, k1, ks = d.m1, d.ms, d.c1, d.k1, d.ks
     A = np.array([

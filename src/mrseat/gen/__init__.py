@@ -11,7 +11,7 @@ checkout: :mod:`mrseat.gen.contract`).
 ======================  ======================================  ======================================
 generator               writes                                  from
 ======================  ======================================  ======================================
-:mod:`.tables`          ``mrs_tables.[ch]``                     :mod:`mrseat.fxtables`
+:mod:`.tables`          ``mrs_tables.[ch]``                     :mod:`mrseat.fw.tables`
 :mod:`.dbc`             ``mrs_frames.[ch]``                     ``mrseat/data/mrseat.dbc``
 :mod:`.anfis` (rules)   ``mrs_anfis_model.[ch]``                ``mrseat/data/anfis_paper.npz``
 :mod:`.anfis` (lookup)  ``mrs_anfis_lookup.[ch]``               ``mrseat/data/anfis_loop.npz``

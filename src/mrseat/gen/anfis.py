@@ -25,8 +25,8 @@ from pathlib import Path
 
 import numpy as np
 from mrseat.anfis.inverse import LOOP_INPUTS, RHO_RANGE, U_RANGE
-from mrseat.coefdesign import CUR_FRAC, FORCE_FRAC, POS_FRAC, VEL_FRAC, coef, q
 from mrseat.errors import InputError
+from mrseat.fw.coefficients import CUR_FRAC, FORCE_FRAC, POS_FRAC, VEL_FRAC, coef, q
 
 GENERATOR_VERSION = 1
 MODEL_FORMAT = 1
@@ -170,7 +170,7 @@ LOOKUP_GRID = (49, 31)  # points along u and along rho: 1 519 entries, 3.0 KiB
 
 
 def lookup_table(model, i_max: float, n_u: int = LOOKUP_GRID[0], n_rho: int = LOOKUP_GRID[1]) -> dict:
-    """The lookup form of a loop-trained network on the envelope inputs (mrseat.anfis.loop): the grid's
+    """The lookup form of a loop-trained network on the envelope inputs (mrseat.training.loop): the grid's
     ranges in Q16, its scales (grid steps per unit, Q16) and s = I / I_max in Q0.16 at every node
     (row-major in rho).
 
@@ -270,7 +270,7 @@ def default_rules() -> dict[str, str]:
     """``mrs_anfis_model.[ch]``: the paper's network (``mrseat/data/anfis_paper.npz``) on the Table 2 damper."""
     # inside: the ANFIS model and the damper presets are only needed when the tables are rendered
     from mrseat.anfis.model import load
-    from mrseat.bouc_wen import BoucWenParams
+    from mrseat.models.bouc_wen import BoucWenParams
 
     path = resources.files("mrseat") / "data" / "anfis_paper.npz"
     return compile_model(load(path), BoucWenParams.preset("table2").z_sat, "anfis_paper.npz")
@@ -280,7 +280,7 @@ def default_lookup() -> dict[str, str]:
     """``mrs_anfis_lookup.[ch]``: the loop-trained network (``mrseat/data/anfis_loop.npz``) in the lookup form."""
     # inside: as default_rules
     from mrseat.anfis.model import load
-    from mrseat.bouc_wen import BoucWenParams
+    from mrseat.models.bouc_wen import BoucWenParams
 
     path = resources.files("mrseat") / "data" / "anfis_loop.npz"
     return compile_lookup(load(path), BoucWenParams.preset("table2").current_max, "anfis_loop.npz")

@@ -7,8 +7,8 @@ run fails on a stale committed file.
 
 Where the files go: the folder the caller gives (``--out DIR``). Without one, the checkout's
 ``firmware/generated``: the checkout is the folder above the package when it holds ``firmware/`` and
-``pyproject.toml`` (an editable install of a clone); an installed wheel has no checkout, and a generator
-asked to write there without ``--out`` refuses with one line (:class:`NoCheckout`).
+``pyproject.toml`` (:mod:`mrseat.checkout`); an installed wheel has no checkout, and a generator asked to
+write there without ``--out`` refuses with one line (:class:`mrseat.checkout.NoCheckout`).
 """
 from __future__ import annotations
 
@@ -16,22 +16,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from mrseat.checkout import NoCheckout, checkout  # noqa: F401 (the generators' refusal, named here too)
 from mrseat.errors import MrseatError
-
-
-class NoCheckout(MrseatError):
-    """No checkout of the project around the installed package: give the output folder."""
-
-
-def checkout() -> Path:
-    """The checkout the package runs from (the folder holding ``firmware/`` and ``pyproject.toml``).
-
-    Raises :class:`NoCheckout` for an installed wheel."""
-    root = Path(__file__).resolve().parents[3]  # src/mrseat/gen/contract.py -> the checkout
-    if (root / "firmware" / "CMakeLists.txt").is_file() and (root / "pyproject.toml").is_file():
-        return root
-    raise NoCheckout("mrseat is not running from a checkout (no firmware/ beside src/): give the output folder "
-                     "with --out DIR")
 
 
 def firmware_dir() -> Path:

@@ -20,9 +20,9 @@ import hashlib
 import sys
 from pathlib import Path
 
-from mrseat import e2e, frames
-from mrseat import fixedpoint as fx
-from mrseat.coefdesign import ACC_FRAC, CUR_FRAC, FORCE_FRAC, POS_FRAC, VEL_FRAC, coef
+from mrseat.can import e2e, frames
+from mrseat.fw import fixedpoint as fx
+from mrseat.fw.coefficients import ACC_FRAC, CUR_FRAC, FORCE_FRAC, POS_FRAC, VEL_FRAC, coef
 from mrseat.gen.contract import generator_main
 
 GENERATOR_VERSION = 7
@@ -38,7 +38,7 @@ Q_FORMATS = {
 
 
 def dbc_path() -> Path:
-    """The DBC file the frames come from (:func:`mrseat.frames.dbc_path`)."""
+    """The DBC file the frames come from (:func:`mrseat.can.frames.dbc_path`)."""
     return frames.dbc_path()
 
 

@@ -24,7 +24,7 @@ import hashlib
 import sys
 from pathlib import Path
 
-from mrseat.fxtables import EXP_INT_N, FRAC_N, ISQRT_SEED_N, TABLES_FORMAT, tables  # noqa: F401  (the values)
+from mrseat.fw.tables import EXP_INT_N, FRAC_N, ISQRT_SEED_N, TABLES_FORMAT, tables  # noqa: F401  (the values)
 from mrseat.gen.contract import generator_main
 
 GENERATOR_VERSION = 2
@@ -37,7 +37,7 @@ def _banner(name: str, body_hash: str) -> str:
 
 
 def render() -> dict[str, str]:
-    """``mrs_tables.h`` and ``.c`` as text: the firmware's shared tables (:mod:`mrseat.fxtables`)."""
+    """``mrs_tables.h`` and ``.c`` as text: the firmware's shared tables (:mod:`mrseat.fw.tables`)."""
     t = tables()
     h = hashlib.sha256(repr(sorted(t.items())).encode()).hexdigest()[:16]
     header = _banner("mrs_tables.h", h) + f"""#ifndef MRS_TABLES_H

@@ -6,7 +6,7 @@
 - :mod:`mrseat.hil.busload` -- bus load of a frame schedule with worst-case bit stuffing
 
 What the HIL shares with the offline loop lives below it in the package: the frames from the one DBC
-(:mod:`mrseat.frames`, ``mrseat/data/mrseat.dbc``), the E2E sender (:mod:`mrseat.e2e`), the damper driver
-(:mod:`mrseat.damper_driver`); the receiver is the firmware's (``firmware/src/e2e.c``). The QEMU guest that
+(:mod:`mrseat.can.frames`, ``mrseat/data/mrseat.dbc``), the E2E sender (:mod:`mrseat.can.e2e`), the damper driver
+(:mod:`mrseat.actuator.driver`); the receiver is the firmware's (``firmware/src/e2e.c``). The QEMU guest that
 proves the SocketCAN path is a tool of the checkout (``python -m tools.guest``).
 """

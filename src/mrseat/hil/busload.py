@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from mrseat import frames
+from mrseat.can import frames
 from mrseat.errors import InputError
 
 

@@ -32,7 +32,7 @@ from collections import deque
 from dataclasses import dataclass, field
 
 import can
-from mrseat import e2e, frames
+from mrseat.can import e2e, frames
 from mrseat.errors import InputError
 
 KINDS = ("drop", "delay", "duplicate", "corrupt", "stuck", "wrong_id", "silence", "replay", "short", "remote",

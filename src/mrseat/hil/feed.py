@@ -24,7 +24,7 @@ from contextlib import contextmanager
 from multiprocessing import resource_tracker, shared_memory
 
 import numpy as np
-from mrseat.e2e import E2EStatus
+from mrseat.can.e2e import E2EStatus
 from mrseat.errors import InputError
 
 #: one row of the feed: what the view shows (SI units; flags and counts as floats)
@@ -41,7 +41,7 @@ FIELDS = (
     "missed",       # deadlines missed so far (real time; 0 in lock-step)
     "latency_us",   # this period's command latency [us] (real time; NaN in lock-step or when missed)
     "e2e_bad",      # CURRENT frames the driver did not use so far (any E2E outcome but OK)
-    "e2e_last",     # the driver's last E2E outcome (mrseat.e2e.E2EStatus)
+    "e2e_last",     # the driver's last E2E outcome (mrseat.can.e2e.E2EStatus)
     "periods",      # periods run so far
 )
 #: header slots

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import can
 import numpy as np
-from mrseat import frames
+from mrseat.can import frames
 from mrseat.errors import InputError, OutputError
 
 MESSAGES = ("SENSOR", "FORCE", "CURRENT", "STATUS")

@@ -1,19 +1,19 @@
 """The two HIL nodes: the plant (the seat and damper, talking like the real damper driver) and the ECU.
 
-Both talk only through CAN frames (:mod:`.frames`), E2E-protected (:mod:`.e2e`):
+Both talk only through CAN frames (:mod:`mrseat.can.frames`), E2E-protected (:mod:`mrseat.can.e2e`):
 
 - :class:`PlantNode` sends SENSOR each period, receives CURRENT as the damper
-  driver does (:class:`mrseat.damper_driver.DamperDriver`: the frame's form, the
+  driver does (:class:`mrseat.actuator.driver.DamperDriver`: the frame's form, the
   C E2E receiver and state machine, its own safe current), applies it after the
-  frame transmission time (:class:`mrseat.actuation.ActuationDelay`, the one the
+  frame transmission time (:class:`mrseat.actuator.delay.ActuationDelay`, the one the
   offline loop uses), and applies its own safe current when commands are
   invalid or missing for more than ``timeout_periods``; after the command,
   every ``monitor_every`` periods (100 Hz by default), it sends FORCE with that
   period's plausibility-only readings;
 - :class:`EcuNode` puts the frames it hears, as they are (form included), into
-  the C ECU (:class:`mrseat.firmware.Ecu`: ``mrs_ecu_rx``, ``mrs_ecu_period``,
+  the C ECU (:class:`mrseat.fw.binding.Ecu`: ``mrs_ecu_rx``, ``mrs_ecu_period``,
   ``mrs_ecu_status``) and sends what it answers: CURRENT each period, STATUS at
-  a lower rate. The offline frames path (``mrseat.controllers.firmware``)
+  a lower rate. The offline frames path (``mrseat.controllers.c_chain``)
   drives the same ECU with the same frames.
 
 Timing is the caller's: the lock-step runner (:mod:`.runner`) calls the nodes
@@ -25,14 +25,14 @@ import copy
 import time
 
 import can
-from mrseat import e2e, frames
-from mrseat.actuation import ActuationDelay
+from mrseat.actuator.delay import ActuationDelay
+from mrseat.actuator.driver import SAFE_CURRENT, DamperDriver
+from mrseat.can import e2e, frames
+from mrseat.can.frames import frame_values
 from mrseat.controllers import Command
-from mrseat.controllers.firmware import FirmwareController
-from mrseat.damper_driver import SAFE_CURRENT, DamperDriver
-from mrseat.frames import frame_values
+from mrseat.controllers.c_chain import FirmwareController
 from mrseat.metrics import RANGE_FAULTS
-from mrseat.sensors import CLIP_BITS
+from mrseat.models.sensors import CLIP_BITS
 from mrseat.simulate import Scenario
 
 
@@ -114,11 +114,11 @@ class PlantNode:
     Parameters
     ----------
     bus : can.BusABC
-    plant : mrseat.plant.Plant
+    plant : mrseat.models.plant.Plant
     sc : Scenario  (control rate, delay)
     tx_delay : float  frame transmission time the command waits [s]
     log : FrameLog
-    sensors : mrseat.sensors.SensorChain or None  what the frames carry of the plant's state
+    sensors : mrseat.models.sensors.SensorChain or None  what the frames carry of the plant's state
         (None: the plant's exact values); the same chain, seed and order as the offline loop's
     """
 
@@ -170,7 +170,7 @@ class PlantNode:
 
     def receive(self, timeout: float) -> float:
         """The current to apply from this period's CURRENT frames (or the fall-back): every frame heard
-        goes to the driver (:class:`mrseat.damper_driver.DamperDriver`); a well-formed CURRENT ends the
+        goes to the driver (:class:`mrseat.actuator.driver.DamperDriver`); a well-formed CURRENT ends the
         wait, after it only what is already queued is taken."""
         wait = timeout
         self.heard = 0  # frames heard this period (a plant on its own notices a silent bus)
@@ -217,7 +217,7 @@ class EcuNode:
         #: SENSOR and CURRENT, so a log shows the command arrive when the plant applies it
         self.reply_delay = float(reply_delay)
         #: the C ECU through cffi, or ``ecu`` given: another with its interface (the emulated STM32G474 image,
-        #: :class:`mrseat.pil.EmulatedEcu`, whose receive outcomes are its own: reported in STATUS, not here)
+        #: :class:`mrseat.fw.pil.EmulatedEcu`, whose receive outcomes are its own: reported in STATUS, not here)
         self.ecu = ecu if ecu is not None else controller.ecu(status_every=status_every)
         self.k = 0
         self.outcomes: dict[str, dict[str, int]] = {"SENSOR": {}, "FORCE": {}, "other": {}}

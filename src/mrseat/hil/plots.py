@@ -5,7 +5,7 @@
 - the current the ECU commanded (the CURRENT frame's value) and the coil current the driver reached [A];
 - the ECU's state (0 init, 1 run, 2 fail-safe) and whether any fault flag was set, and the periods the damper
   driver applied its own safe current (no usable CURRENT);
-- the damper driver's E2E outcome of each period's CURRENT (mrseat.e2e.E2EStatus);
+- the damper driver's E2E outcome of each period's CURRENT (mrseat.can.e2e.E2EStatus);
 - in real time the command latency's histogram against the goal's p99, with the missed deadlines; in lock-step
   the frames each node sent and the bus load, scheduled and measured.
 
@@ -16,7 +16,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from mrseat.e2e import E2EStatus
+from mrseat.can.e2e import E2EStatus
 
 
 def write_hil_plots(folder: Path, hist: dict, stats: dict, fs: float, title: str = "") -> list[Path]:

@@ -56,8 +56,8 @@ from mrseat import interrupts
 from mrseat.controllers import Command
 from mrseat.errors import InputError
 from mrseat.hil.nodes import EcuNode, FrameLog, PlantNode
-from mrseat.hil.runner import HILResult, feed_row, log_channel, open_pair, period_interrupt, run_periods, saturation, \
-    setup_run, tx_delay
+from mrseat.hil.runner import (HILResult, feed_row, log_channel, open_pair, period_interrupt, run_periods,
+    saturation, setup_run, tx_delay)
 from mrseat.simulate import Scenario, history
 from threadpoolctl import threadpool_limits
 

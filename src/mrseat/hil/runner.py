@@ -28,16 +28,18 @@ from pathlib import Path
 
 import can
 import numpy as np
-from mrseat import e2e, frames, interrupts, pil
+from mrseat import interrupts
+from mrseat.can import e2e, frames
 from mrseat.controllers import Command
-from mrseat.controllers.firmware import FW_NAMES, FirmwareController
+from mrseat.controllers.c_chain import FW_NAMES, FirmwareController
 from mrseat.errors import BusError, InputError
+from mrseat.fw import pil
 from mrseat.hil import busload
 from mrseat.hil.faults import FaultyBus
 from mrseat.hil.nodes import EcuNode, FrameLog, PlantNode
 from mrseat.jit import COMPILED
 from mrseat.kernel.plant import CompiledPlant
-from mrseat.plant import Plant
+from mrseat.models.plant import Plant
 from mrseat.simulate import Scenario, history
 
 VCAN_HELP = ("set it up with: sudo modprobe vcan && sudo ip link add dev vcan0 type vcan && "
@@ -409,7 +411,7 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     """Run plant and ECU in lock-step over one bus; returns the history and the bus statistics.
 
     ``ecu``: "host", the C ECU of the host build (cffi), or "stm32g4-emu", the STM32G474 image ``image`` (an
-    ELF; the preset build's by default) on its emulated part (:mod:`mrseat.pil`: processor in the loop).
+    ELF; the preset build's by default) on its emulated part (:mod:`mrseat.fw.pil`: processor in the loop).
 
     ``logs``: frame log paths (the format from each extension). ``faults``
     (:class:`mrseat.hil.faults.Fault`) act on the frames their sender puts on the bus: SENSOR and FORCE

@@ -5,9 +5,9 @@ A study's inner loop is the plant's step, the sensor chain and the controller, 1
 simulated ride at 2 kHz. In Python each step costs 20-50 us, most of it the interpreter around a few
 hundred floating-point operations; compiled, the same operations take about a microsecond. The modules:
 
-- :mod:`.plant`: the plant step (:class:`mrseat.plant.Plant`, operation for operation) on arrays, and
+- :mod:`.plant`: the plant step (:class:`mrseat.models.plant.Plant`, operation for operation) on arrays, and
   :class:`.plant.CompiledPlant`, the same API as ``Plant`` for callers that step it themselves (the HIL);
-- :mod:`.sensors`: the sensor chain (:class:`mrseat.sensors.SensorChain`) on arrays, its noise drawn ahead;
+- :mod:`.sensors`: the sensor chain (:class:`mrseat.models.sensors.SensorChain`) on arrays, its noise drawn ahead;
 - :mod:`.laws`: every controller that has a compiled form, the firmware's C step through a function pointer;
 - :mod:`.loop`: the loop of :func:`mrseat.simulate.run_closed_loop` and what builds its arrays.
 

@@ -7,7 +7,7 @@ A controller's compiled form (:func:`compiled_form`) is three arrays:
   damper model it was designed with, the estimator's, the lag inverse's and the law's coefficients;
 - ``cs`` float64 [:data:`NCS`]: its state (estimator, hysteresis observer, play, driver model, the law's);
 - for the firmware chains, the C controller itself (``mrs_controller_t``, allocated and configured by
-  :class:`mrseat.firmware.Controller`) as a byte view, stepped by ``mrs_controller_step_flat`` through a
+  :class:`mrseat.fw.binding.Controller`) as a byte view, stepped by ``mrs_controller_step_flat`` through a
   function pointer (:data:`FW_STEP`): the C code that runs is the firmware's, nothing is reimplemented.
 
 :func:`control` writes the period's command into ``cmd`` [:data:`NCMD`] (``C_*``): the current [A], the
@@ -26,8 +26,8 @@ import math
 
 import numpy as np
 
-from ..plant import envelope, idles, solve_current
 from . import INLINE, JIT, njit
+from ..models.plant import envelope, idles, solve_current
 from .plant import (O_A1, O_AFLOOR, O_ASEAT, O_CURRENT, O_FORCE, O_HYST, O_V0, O_V1, O_VREL, O_VS, O_XREL, O_Z0, O_Z1,
                     O_ZS, hyst_n1, hyst_rk4)
 
@@ -57,7 +57,7 @@ def _fw_step_pointer():
     """``mrs_controller_step_flat`` as a ctypes function pointer (numba calls it; an argument of the loop, so
     the cached machine code does not depend on where the extension is loaded)."""
     # the binding on first use: numba imports this module to compile it, and needs no firmware for that
-    from ..firmware import ffi, lib
+    from ..fw.binding import ffi, lib
 
     addr = int(ffi.cast("uintptr_t", ffi.addressof(lib, "mrs_controller_step_flat")))
     proto = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p)
@@ -407,7 +407,7 @@ class CompiledForm:
         self.after = None  # called after the run (the controller takes back what the C side counted)
 
     def damper(self, p) -> None:
-        """The damper model the controller is designed with (:class:`mrseat.bouc_wen.BoucWenParams`)."""
+        """The damper model the controller is designed with (:class:`mrseat.models.bouc_wen.BoucWenParams`)."""
         cp = self.cp
         cp[CP_C0A:CP_C0C + 1] = p.c0_poly
         cp[CP_ALA:CP_ALC + 1] = p.alpha_poly

@@ -2,7 +2,7 @@
 
 Per period k: the sensors read the plant's sample (:mod:`.sensors`), the controller computes its command
 (:mod:`.laws`), the actuation delay hands on the command that acts (whole periods through a ring of
-commands, then a fraction of a period with the previous one, as :class:`mrseat.actuation.ActuationDelay`
+commands, then a fraction of a period with the previous one, as :class:`mrseat.actuator.delay.ActuationDelay`
 does), the plant steps (:mod:`.plant`) and the history row k is written: the truth at the end of the
 period and the command that acted over it (the channels of :data:`HISTORY`). No Python object crosses the
 loop.
@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import InputError
-from ..plant import Plant
 from . import INLINE, JIT, njit
+from ..errors import InputError
+from ..models.plant import Plant
 from .laws import (C_CLIPPED, C_CURRENT, C_DEMAND, C_DESIRED, C_DIRECT, C_FAULTS, C_FORCE, C_HAS_FORCE, NCMD, CompiledForm,
                    control, fw_step)
 from .plant import (NOUT, O_CLIP, P_NODES, S_I, O_A1, O_AFLOOR, O_ASEAT, O_ASURF, O_CURRENT, O_ED, O_EIN, O_FORCE, O_T, O_VREL,

@@ -1,15 +1,15 @@
-"""The plant's step compiled: :meth:`mrseat.plant.Plant.step` on arrays, the same operations in the same order.
+"""The plant's step compiled: :meth:`mrseat.models.plant.Plant.step` on arrays, the same operations in the same order.
 
-The arrays (built by :func:`plant_arrays` from a :class:`~mrseat.plant.Plant`):
+The arrays (built by :func:`plant_arrays` from a :class:`~mrseat.models.plant.Plant`):
 
 - ``prm`` float64 [:data:`NPRM`]: the damper, driver, friction, stops and layout (the ``P_*`` indices);
 - ``elem`` float64 [n_elements, 4]: the seat's linear elements ``(i, j, k [N/m], c [N s/m])``, j = -1 the base;
 - ``masses`` float64 [n_nodes] [kg];
 - ``disc`` float64 [ns, ns + 4]: the exact discrete model of one sub-step, columns ``Phi | G_z0 | G_v0 | G_F``
-  (:meth:`mrseat.seat.SeatParams.discretize`), and the driver lag's sub-step coefficients (:func:`disc_array`);
+  (:meth:`mrseat.models.seat.SeatParams.discretize`), and the driver lag's sub-step coefficients (:func:`disc_array`);
 - ``st`` float64 [ns + :data:`NST`]: the state, ``X`` then the ``S_*`` entries;
 - ``out`` float64 [:data:`NOUT`]: the sample at the end of a step, the fields of
-  :class:`~mrseat.plant.PlantOutput` in their order (the ``O_*`` indices).
+  :class:`~mrseat.models.plant.PlantOutput` in their order (the ``O_*`` indices).
 
 :class:`CompiledPlant` wraps them in the reference's API (``step(current, dt, force, sample, direct) ->
 PlantOutput``), for callers that step the plant themselves: the HIL's plant node.
@@ -20,12 +20,12 @@ import math
 
 import numpy as np
 
-from ..bouc_wen import hysteresis_n1, hysteresis_rk4
-from ..errors import InputError
-from ..plant import Plant, PlantOutput
 from . import INLINE, JIT, njit
+from ..errors import InputError
+from ..models.bouc_wen import hysteresis_n1, hysteresis_rk4
+from ..models.plant import Plant, PlantOutput
 
-#: the Bouc-Wen hysteresis steps (mrseat.bouc_wen) compiled with the kernel's options; the laws' observer uses them too
+#: the Bouc-Wen hysteresis steps (mrseat.models.bouc_wen) compiled with the kernel's options; the laws' observer uses them too
 hyst_n1 = njit(**JIT)(hysteresis_n1)
 hyst_rk4 = njit(**JIT)(hysteresis_rk4)
 
@@ -112,7 +112,7 @@ def _hyst(prm, z, dx):
 @njit(**INLINE)
 def plant_step(st, prm, elem, masses, disc, zl, current, dt, force, has_force, direct, sample, out, work):
     """One step of ``dt`` [s] with ``current`` [A] held (or the ideal actuator's ``force`` [N] when
-    ``has_force``): :meth:`mrseat.plant.Plant.step` on the arrays (module docstring); writes ``out``.
+    ``has_force``): :meth:`mrseat.models.plant.Plant.step` on the arrays (module docstring); writes ``out``.
     ``work`` float64 [3 ns] is scratch space (no allocation in the loop)."""
     nn = int(prm[P_NODES])
     ns = 2 * nn
@@ -244,7 +244,7 @@ def plant_step(st, prm, elem, masses, disc, zl, current, dt, force, has_force, d
 
 @njit(**INLINE)
 def output(st, prm, elem, masses, zl, i_now, force, has_force, dt, out, tot):
-    """The sample at the present state (:meth:`mrseat.plant.Plant._output`) into ``out`` (``tot`` float64
+    """The sample at the present state (:meth:`mrseat.models.plant.Plant._output`) into ``out`` (``tot`` float64
     [nodes]: scratch for the node forces)."""
     nn = int(prm[P_NODES])
     ns = 2 * nn
@@ -309,7 +309,7 @@ def output(st, prm, elem, masses, zl, i_now, force, has_force, dt, out, tot):
 
 
 def sample_of(out: np.ndarray) -> PlantOutput:
-    """``out`` as a :class:`~mrseat.plant.PlantOutput`."""
+    """``out`` as a :class:`~mrseat.models.plant.PlantOutput`."""
     o = out.tolist()
     return PlantOutput(o[O_T], o[O_XREL], o[O_VREL], o[O_ASEAT], o[O_AFLOOR], o[O_FORCE], o[O_CURRENT], o[O_Z1],
                        o[O_ZS], o[O_V1], o[O_VS], o[O_A1], o[O_Z0], o[O_V0], o[O_HYST], int(o[O_HITS]), o[O_ED],
@@ -317,7 +317,7 @@ def sample_of(out: np.ndarray) -> PlantOutput:
 
 
 class CompiledPlant:
-    """The reference :class:`~mrseat.plant.Plant`'s API on the compiled step: the same samples, bit for bit,
+    """The reference :class:`~mrseat.models.plant.Plant`'s API on the compiled step: the same samples, bit for bit,
     for callers that step the plant one period at a time (the HIL's plant node)."""
 
     def __init__(self, excitation, seat=None, damper=None, max_substep: float = 2.5e-4):
@@ -330,7 +330,7 @@ class CompiledPlant:
         self.reset()
 
     def reset(self):
-        """Back to t = 0 (:meth:`mrseat.plant.Plant.reset`)."""
+        """Back to t = 0 (:meth:`mrseat.models.plant.Plant.reset`)."""
         self.ref.reset()
         self.st = state_array(self.ref)
 
@@ -353,7 +353,7 @@ class CompiledPlant:
 
     def step(self, current: float, dt: float, force: float | None = None, sample: bool = True,
              direct: bool = False) -> PlantOutput:
-        """:meth:`mrseat.plant.Plant.step`, compiled."""
+        """:meth:`mrseat.models.plant.Plant.step`, compiled."""
         if not dt > 0:
             raise InputError(f"dt must be positive, got {dt}")
         if self.t + dt > self.t_end + 1e-9:

@@ -1,16 +1,16 @@
-"""The sensor chain compiled: :meth:`mrseat.sensors.SensorChain.read` on arrays, the same operations in order.
+"""The sensor chain compiled: :meth:`mrseat.models.sensors.SensorChain.read` on arrays, the same operations in order.
 
 ``sp`` float64 [:data:`NSP`] holds the chain's parameters (the ``SP_*`` indices), ``ss`` float64 [:data:`NSS`]
 its state (``SS_*``: the three biquads' states, the drifts, the previous deflection reading), and ``noise``
 float64 [n, 5] the run's noise drawn ahead from the run's own stream, exactly the rows the reference draws
-one sample at a time (:meth:`mrseat.sensors.SensorChain.noise_rows`).
+one sample at a time (:meth:`mrseat.models.sensors.SensorChain.noise_rows`).
 """
 from __future__ import annotations
 
 import numpy as np
 
-from ..sensors import SensorChain
 from . import INLINE, JIT, njit
+from ..models.sensors import SensorChain
 from .plant import NOUT, O_AFLOOR, O_ASEAT, O_CLIP, O_VREL, O_XREL
 
 (SP_IDEAL, SP_ACC_LP, SP_AB0, SP_AB1, SP_AB2, SP_AA1, SP_AA2, SP_VEL_LP, SP_VB0, SP_VB1, SP_VB2, SP_VA1, SP_VA2,

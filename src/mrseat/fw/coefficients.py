@@ -9,7 +9,7 @@ precision. Signal formats are those of ``firmware/include/mrs/formats.h``.
 
 :func:`quantisation_report` lists each coefficient's relative rounding error;
 :func:`headroom_report` says how close each fixed-point state came to
-saturation on a run (see :mod:`mrseat.fxcontrol`).
+saturation on a run (see :mod:`mrseat.fw.twins`).
 """
 from __future__ import annotations
 
@@ -17,8 +17,8 @@ import math
 from dataclasses import dataclass
 from types import SimpleNamespace
 
-from . import presets
-from .errors import InputError
+from .. import presets
+from ..errors import InputError
 
 # signal formats (fraction bits), mirrored from firmware/include/mrs/formats.h
 POS_FRAC = 24
@@ -533,7 +533,7 @@ def controller_config(law: str, damper, T: float, adrc: dict | None = None, pid:
         "hyst": hysteresis_coeffs(damper, play),
         "damper": damper_coeffs(damper),
         "sup": supervisor_cfg(damper.current_max, T, **supervisor),
-        # the compiled models (pointers, set by mrseat.firmware) for the ANFIS and lookup inverses
+        # the compiled models (pointers, set by mrseat.fw.binding) for the ANFIS and lookup inverses
         "anfis": "default" if inverse == "anfis" else None,
         "lookup": "default" if inverse == "lookup" else None,
     }
@@ -541,7 +541,7 @@ def controller_config(law: str, damper, T: float, adrc: dict | None = None, pid:
 
 def _nominal_seat():
     """Table 4's seat from its data file (``seat_table4.json``): ms, ks, m1, k1, c1 in SI units, what the
-    comfort coefficients need (read here, not through :mod:`mrseat.seat`, which sits a layer above)."""
+    comfort coefficients need (read here, not through :mod:`mrseat.models.seat`, which sits a layer above)."""
 
     p = presets.load("seat", "table4", "mrseat-seat/1")["parameters"]
     return SimpleNamespace(**{k: float(presets.value(p, k, "seat_table4.json")) for k in ("m1", "ms", "c1", "k1", "ks")})

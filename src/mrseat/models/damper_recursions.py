@@ -15,8 +15,8 @@ import math
 
 import numpy as np
 
+from ..jit import COMPILED, njit  # noqa: F401  (COMPILED: read by the identify command)
 from .bouc_wen import hysteresis_n1
-from .jit import COMPILED, njit  # noqa: F401  (COMPILED: read by the identify command)
 
 
 # the plant's exact n = 1 update, compiled as it is (one source for both)

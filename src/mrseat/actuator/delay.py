@@ -11,13 +11,13 @@ from __future__ import annotations
 import math
 from collections import deque
 
-from .controllers.base import Command
-from .errors import InputError
+from ..errors import InputError
+from .command import Command
 
 
 class ActuationDelay:
     """Commands in flight. ``advance(cmd, pstep, dt)`` issues ``cmd`` and steps the plant one period
-    (``pstep(current, dt, force, sample, direct)``, :meth:`mrseat.plant.Plant.step`) with what acts;
+    (``pstep(current, dt, force, sample, direct)``, :meth:`mrseat.models.plant.Plant.step`) with what acts;
     returns the plant's output and the command that acted at the end of the period."""
 
     def __init__(self, periods: int = 0, fraction: float = 0.0, idle: Command | None = None):

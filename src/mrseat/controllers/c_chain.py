@@ -16,20 +16,20 @@ Offline, every period's force and seat acceleration go to the supervisor (a
 seat wired to the ECU). With ``frames`` (the HIL's twin) the readings travel as
 the HIL's do: the plant's SENSOR frame every period and its FORCE frame at the
 monitor rate (sampled in period k, heard before period k + 1's SENSOR) go into
-the C ECU (:class:`mrseat.firmware.Ecu`: frame checks, E2E, the conversions,
+the C ECU (:class:`mrseat.fw.binding.Ecu`: frame checks, E2E, the conversions,
 the controller, the CURRENT frame), the command is what its CURRENT frame
 carries -- the same ECU the HIL's ECU node drives, so the two are equal bit for
 bit.
 """
 from __future__ import annotations
 
-from .. import coefdesign
-from .. import frames as fr
-from ..damper_driver import DamperDriver, FramesTwin
+from ..actuator.driver import DamperDriver, FramesTwin
+from ..can import frames as fr
+from ..can.frames import frame_values, monitor_every
 from ..errors import InputError
-from ..firmware import Controller as FwController
-from ..firmware import Ecu
-from ..frames import frame_values, monitor_every
+from ..fw import coefficients
+from ..fw.binding import Controller as FwController
+from ..fw.binding import Ecu
 from .base import Command, ControlContext, Controller
 from .comfort import ADAPT_DEFAULTS, Adaptation, lqg_gains, sky_adapt_gains, skyhook_gains
 from .laws import ADRC_PRESETS
@@ -52,13 +52,13 @@ FW_NAMES = {  # name: (firmware law, ADRC preset or the float law it twins, inve
 FW_TWINS = {"fw-lqg": "lqg", "fw-skyhook": "skyhook-lc", "fw-hybrid": "hybrid-lc", "fw-adrc-sky": "adrc-sky",
             "fw-lqg-anfis": "lqg", "fw-sky-adapt": "sky-adapt"}
 
-_SP = 2.0**coefdesign.POS_FRAC
-_SV = 2.0**coefdesign.VEL_FRAC
-_SA = 2.0**coefdesign.ACC_FRAC
-_SF = 2.0**coefdesign.FORCE_FRAC
-_INV_I = 1.0 / 2.0**coefdesign.CUR_FRAC
+_SP = 2.0**coefficients.POS_FRAC
+_SV = 2.0**coefficients.VEL_FRAC
+_SA = 2.0**coefficients.ACC_FRAC
+_SF = 2.0**coefficients.FORCE_FRAC
+_INV_I = 1.0 / 2.0**coefficients.CUR_FRAC
 
-#: a SENSOR field the codec clipped, as the reading's bit (mrseat.sensors.CLIP_BITS)
+#: a SENSOR field the codec clipped, as the reading's bit (mrseat.models.sensors.CLIP_BITS)
 _FIELD_BITS = {"SENSOR.X_rel": 1, "SENSOR.V_rel": 2, "SENSOR.A_seat": 4, "SENSOR.A_floor": 8}
 
 
@@ -68,7 +68,7 @@ def _q(x: float, s: float) -> int:
 
 
 def sky_settings(p: dict, seat) -> dict:
-    """The adaptive skyhook's settings for :func:`mrseat.coefdesign.sky_coeffs` from the float law's parameters
+    """The adaptive skyhook's settings for :func:`mrseat.fw.coefficients.sky_coeffs` from the float law's parameters
     ``p`` (sky-adapt's) on ``seat``: the gain sets per band, the adaptation, and the mass scale as an affine
     function of the weight setting (the suspended mass over that at ``mass_ref``; none with mass_ref 0)."""
     a = Adaptation.of(p)
@@ -84,7 +84,7 @@ def sky_settings(p: dict, seat) -> dict:
 
 class FirmwareController(Controller):
     """A firmware chain by name (:data:`FW_NAMES`); ``params`` are the twinned float law's parameters
-    (the comfort laws), ``supervisor`` overrides of :data:`mrseat.coefdesign.SUPERVISOR_DEFAULTS`."""
+    (the comfort laws), ``supervisor`` overrides of :data:`mrseat.fw.coefficients.SUPERVISOR_DEFAULTS`."""
 
     def __init__(self, name: str, params: dict | None = None, **supervisor):
         if name not in FW_NAMES:
@@ -106,31 +106,31 @@ class FirmwareController(Controller):
 
     def supervision(self, ctx: ControlContext) -> dict:
         """The supervisor settings: the context's input limits (a reading at its end of scale is implausible),
-        then what this controller was given (:data:`mrseat.coefdesign.SUPERVISOR_DEFAULTS` for the rest)."""
+        then what this controller was given (:data:`mrseat.fw.coefficients.SUPERVISOR_DEFAULTS` for the rest)."""
         return {**(ctx.input_limits or {}), **self.supervisor}
 
     def config(self, ctx: ControlContext) -> dict:
-        """The C controller's configuration (:func:`mrseat.coefdesign.controller_config`) for this law and preset on
+        """The C controller's configuration (:func:`mrseat.fw.coefficients.controller_config`) for this law and preset on
         the context's damper, seat and period.
         """
         sup = self.supervision(ctx)
         if self.fw_name not in FW_TWINS:
             adrc = ADRC_PRESETS[self.preset] if self.law == "adrc" else None
-            return coefdesign.controller_config(self.law, ctx.damper, ctx.dt, adrc=adrc, inverse=self.inverse,
+            return coefficients.controller_config(self.law, ctx.damper, ctx.dt, adrc=adrc, inverse=self.inverse,
                                                 **sup)
         p = self.law_params()
         extra = {"f_corner": p["f_corner"], "lag_comp": bool(p["lag_comp"]), "play": float(p["play"]),
                  "idle": bool(p.get("idle", False)), "seat": ctx.seat}
         twin = FW_TWINS[self.fw_name]
         if twin == "sky-adapt":
-            return coefdesign.controller_config("sky", ctx.damper, ctx.dt, inverse=self.inverse,
+            return coefficients.controller_config("sky", ctx.damper, ctx.dt, inverse=self.inverse,
                                                 sky=sky_settings(p, ctx.seat), **extra, **sup)
         if any(p.get(k, v) != v for k, v in ADAPT_DEFAULTS.items()):
             raise InputError(f"{self.fw_name}: the comfort law in C does not adapt (severity bands, end zone, mass): "
                              "fw-sky-adapt does")
         if twin == "adrc-sky":
             adrc = {"b0": p["b0"], "w0": p["w0"], "c_ref": p["c_ref"], "gamma": p["gamma"]}
-            return coefdesign.controller_config("adrc", ctx.damper, ctx.dt, adrc=adrc, inverse=self.inverse,
+            return coefficients.controller_config("adrc", ctx.damper, ctx.dt, adrc=adrc, inverse=self.inverse,
                                                 **extra, **sup)
         if twin == "lqg":
             gains = lqg_gains(ctx.seat, p["r"], p["q_travel"], p["floor_hz"], p["floor_zeta"])
@@ -138,7 +138,7 @@ class FirmwareController(Controller):
             gains = skyhook_gains(p["c_sky"])
         else:
             gains = skyhook_gains(p["c_sky"], p["c_gnd"], p["a"])
-        return coefdesign.controller_config("comfort", ctx.damper, ctx.dt, comfort=gains, inverse=self.inverse,
+        return coefficients.controller_config("comfort", ctx.damper, ctx.dt, comfort=gains, inverse=self.inverse,
                                             **extra, **sup)
 
     def reset(self, ctx: ControlContext) -> None:
@@ -160,10 +160,10 @@ class FirmwareController(Controller):
             self._step = self.fw.step
 
     def ecu(self, status_every: int | None = None):
-        """A C ECU (:class:`mrseat.firmware.Ecu`) running this chain (after :meth:`reset`), with the E2E
+        """A C ECU (:class:`mrseat.fw.binding.Ecu`) running this chain (after :meth:`reset`), with the E2E
         defaults and a STATUS frame every ``status_every`` periods (default: 10 Hz)."""
 
-        ecfg = coefdesign.ecu_config(self._dt)
+        ecfg = coefficients.ecu_config(self._dt)
         if status_every is not None:
             ecfg["status_every"] = max(1, int(status_every))
         return Ecu(self._cfg, ecfg)
@@ -178,7 +178,7 @@ class FirmwareController(Controller):
     def compiled_form(self):
         """The compiled form after :meth:`reset` (:mod:`mrseat.kernel.laws`): this C controller itself, stepped
         through its flat entry point; over frames the C ECU and damper driver this reset made, stepped by the
-        frames twin (:class:`mrseat.damper_driver.FramesTwin`: :meth:`step_frames` in C), which leaves the
+        frames twin (:class:`mrseat.actuator.driver.FramesTwin`: :meth:`step_frames` in C), which leaves the
         clipped-signal counts here and the driver's state in the driver after the run."""
         # inside: mrseat.kernel imports numba, which the reference path never needs
         from ..kernel import laws
@@ -210,7 +210,7 @@ class FirmwareController(Controller):
     def step_frames(self, values: dict) -> Command:
         """One period as the HIL's ECU sees it: the FORCE frame sent after the previous period's CURRENT
         (when it was due), this period's SENSOR frame, the ECU's period; the command is what the damper
-        driver makes of the CURRENT frame (:class:`mrseat.damper_driver.DamperDriver`)."""
+        driver makes of the CURRENT frame (:class:`mrseat.actuator.driver.DamperDriver`)."""
 
         if self._mon_pending is not None:
             self._ecu.rx(fr.message("FORCE").frame_id, self._mon_pending)

@@ -44,9 +44,9 @@ from dataclasses import asdict, dataclass, fields, replace
 
 import numpy as np
 
-from .errors import InputError
+from ..errors import InputError
+from ..scenario_presets import IDEAL_PARTS  # the parts SensorChain can make ideal, in the scenario's words
 from .plant import PlantOutput
-from .scenario_presets import IDEAL_PARTS  # the parts SensorChain can make ideal, in the scenario's words
 
 SENSOR_STREAM = 0x5E5  # the second word of every run's sensor-noise seed
 G = 9.80665  # m/s^2 per g

@@ -25,8 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
-from . import presets
-from .damper_kernels import spencer_force
+from .. import presets
+from .damper_recursions import spencer_force
 
 NAMES = ("alpha_a", "alpha_b", "c0a", "c0b", "c1a", "c1b", "k0", "k1", "x0", "gamma", "beta", "A", "n", "eta")
 UNITS = ("N/mm", "N/(mm V)", "N s/mm", "N s/(mm V)", "N s/mm", "N s/(mm V)", "N/mm", "N/mm", "mm", "1/mm^n",

@@ -2,7 +2,7 @@
 
 **Data that covers the loop, with the exact inverse as the teacher** (DAgger, Ross et al. 2011): round 0
 runs the chain with the analytic inverse on the study's cases (tuning seeds) and records every interior
-sample: its inputs at the true state, labelled with the exact current (:func:`mrseat.plant.
+sample: its inputs at the true state, labelled with the exact current (:func:`mrseat.models.plant.
 current_for_force` at the true state: what the damper really needed), and the inputs the controller saw
 (measured sensors, observed hysteresis); each next round runs the chain with the network just trained,
 records the states *it* visits, labels them the same way, adds them and retrains. The network is trained
@@ -21,14 +21,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..bouc_wen import BoucWenParams
+from ..actuator.command import Command
+from ..anfis.inverse import INPUT_KINDS, LOOP_INPUTS, STATE_INPUTS, LoopInverse, end_current, loop_inputs
+from ..anfis.model import ANFIS
 from ..controllers import make
-from ..controllers.base import Command
 from ..errors import InputError
-from ..plant import current_for_force
+from ..models.bouc_wen import BoucWenParams
+from ..models.plant import current_for_force
 from ..simulate import run_closed_loop
-from .inverse import INPUT_KINDS, LOOP_INPUTS, STATE_INPUTS, LoopInverse, end_current, loop_inputs
-from .model import ANFIS
 from .train import train
 
 #: the share of a run's samples the data keeps at most (every k-th interior sample)

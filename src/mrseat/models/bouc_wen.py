@@ -37,8 +37,8 @@ from pathlib import Path
 
 import numpy as np
 
-from . import presets
-from .errors import InputError
+from .. import presets
+from ..errors import InputError
 
 DAMPER_FORMAT = "mrseat-damper/1"
 
@@ -226,7 +226,7 @@ def hysteresis_step(p: BoucWenParams, z: float, dx: float) -> float:
 def hysteresis_n1(A: float, beta: float, gamma: float, z: float, dx: float) -> float:
     """Exact n = 1 update of the hysteresis state ``z`` over a monotonic ``dx`` (any length unit, A and
     gamma, beta in its inverse); at most one zero crossing. Plain floats: the compiled loop and the
-    identification's recursions run this same function (:mod:`mrseat.kernel`, :mod:`mrseat.damper_kernels`).
+    identification's recursions run this same function (:mod:`mrseat.kernel`, :mod:`mrseat.models.damper_recursions`).
 
     On each side of z = 0, dz/dx = A - k z with k = gamma sgn(dx) + beta sgn(z),
     so z(u) = A/k + (z - A/k) e^(-k u). Moving against the sign of z, z reaches

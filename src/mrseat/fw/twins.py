@@ -1,7 +1,7 @@
 """Bit-exact integer models of the firmware controllers (``firmware/src/*.c``).
 
 Each class is the Python twin of one C module and performs the same integer
-operations in the same order, using :mod:`mrseat.fixedpoint` (which is itself
+operations in the same order, using :mod:`mrseat.fw.fixedpoint` (which is itself
 checked against the C arithmetic bit for bit). They generate the vector files
 in ``tests/vectors/`` and serve as the executable specification of the C.
 
@@ -9,16 +9,16 @@ in ``tests/vectors/`` and serve as the executable specification of the C.
 - :class:`FxAbsMotion` -- ``absmotion.c``: absolute motion from the floor accelerometer
 - :class:`FxPID` -- ``pid.c``: PID with filtered derivative and back-calculation
 
-Coefficients are dicts from :mod:`mrseat.coefdesign` (``Coef`` values).
+Coefficients are dicts from :mod:`mrseat.fw.coefficients` (``Coef`` values).
 """
 from __future__ import annotations
 
 import math
 
 from . import fixedpoint as fx
-from . import fxtables
-from .coefdesign import V0_FRAC, VEL_FRAC, Coef
-from .errors import InputError
+from . import tables
+from ..errors import InputError
+from .coefficients import V0_FRAC, VEL_FRAC, Coef
 
 
 def mul_coef(x: int, c: Coef) -> int:
@@ -133,7 +133,7 @@ class FxPID:
 
 # -- exp / log tables (expln.c) --------------------------------------------------
 def _tables():
-    return fxtables.tables()
+    return tables.tables()
 
 
 _T = None
@@ -600,7 +600,7 @@ LAW_PASSIVE, LAW_ADRC, LAW_PID, LAW_COMFORT, LAW_SKY = 0, 1, 2, 3, 4
 
 
 class FxController:
-    """Twin of ``mrs_controller_step``; cfg from :func:`mrseat.coefdesign.controller_config`."""
+    """Twin of ``mrs_controller_step``; cfg from :func:`mrseat.fw.coefficients.controller_config`."""
 
     def __init__(self, cfg: dict):
         self.cfg = cfg

@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import InputError
+from ..errors import InputError
 
 #: ISO 8608 geometric-mean Gd(n0) at n0 = 0.1 cycle/m [m^3]
 ISO8608_GD = {

@@ -21,7 +21,7 @@ operator of body mass M [kg]:
   ``damping_ratio`` [-]: k1 = m1 (2 pi f)^2, c1 = 2 zeta m1 (2 pi f).
 
 Every operator mass scales the masses, stiffness and damping together (the same normalised apparent mass),
-as :meth:`mrseat.seat.SeatParams.with_operator_mass` does. :func:`apparent_mass` and :func:`transmissibility`
+as :meth:`mrseat.models.seat.SeatParams.with_operator_mass` does. :func:`apparent_mass` and :func:`transmissibility`
 give the model's frequency response for the checks (``tests/models/test_person.py``).
 """
 from __future__ import annotations
@@ -32,8 +32,8 @@ from pathlib import Path
 
 import numpy as np
 
-from . import presets
-from .errors import InputError
+from .. import presets
+from ..errors import InputError
 
 PERSON_FORMAT = "mrseat-person/1"
 

@@ -38,7 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError
+from ..errors import InputError
 from .road import Excitation
 
 MIN_RATE = 100.0  # Hz

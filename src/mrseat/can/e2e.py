@@ -8,8 +8,8 @@ seeds: they are needed before the C extension exists) and the HIL plant's sender
 ``firmware/src/e2e.c`` through cffi and against the ``autosar-e2e`` package.
 
 The receiver (MaxDeltaCounter, INITIAL, resynchronisation, the E2E state machine) exists once, in C:
-the ECU's through :class:`mrseat.firmware.Ecu`, the damper driver's through
-:class:`mrseat.firmware.E2EReceiver`. :class:`E2EStatus` names their outcomes.
+the ECU's through :class:`mrseat.fw.binding.Ecu`, the damper driver's through
+:class:`mrseat.fw.binding.E2EReceiver`. :class:`E2EStatus` names their outcomes.
 """
 from __future__ import annotations
 

@@ -7,7 +7,7 @@ band-limited to 0-2 Hz, 0.75 A +- 0.5 A (1 sd), clipped to 0-1.5 A; 2 kHz for
 sweep 0.1-2 Hz whose amplitude grows from 10 to 40 mm over 30 s at 100 Hz,
 with five random current arrays (15 000 points). Velocity is the analytic
 derivative of the band-limited displacement; force from the Bouc-Wen model
-(:func:`mrseat.bouc_wen.simulate_force`).
+(:func:`mrseat.models.bouc_wen.simulate_force`).
 
 Inputs (paper): x(k) [m], x'(k) [m/s], x'(k-1) [m/s], f(k) [N], f(k-1) [N];
 output I(k) [A]. With ``hysteresis_input=True`` the third input is the
@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..bouc_wen import BoucWenParams, simulate_force
+from ..models.bouc_wen import BoucWenParams, simulate_force
 from ..records import read_columns
 
 INPUT_NAMES = ("x [m]", "v [m/s]", "v(k-1) [m/s]", "f [N]", "f(k-1) [N]")

@@ -27,8 +27,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from tqdm import tqdm
 
+from ..anfis.model import ANFIS
 from ..errors import InputError
-from .model import ANFIS
 
 #: largest design matrix (samples x rules x (inputs + 1) doubles) a training may build [bytes]
 MAX_DESIGN_BYTES = 2 * 1024**3

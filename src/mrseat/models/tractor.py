@@ -58,8 +58,8 @@ from pathlib import Path
 
 import numpy as np
 
-from . import presets
-from .errors import InputError
+from .. import presets
+from ..errors import InputError
 from .road import ISO8608_GD, ISO8608_N0, Excitation, iso8608_psd
 
 TRACTOR_FORMAT = "mrseat-tractor/1"

@@ -11,7 +11,7 @@ A seat as a supplier builds it adds, each optional (0 leaves it out, and the Tab
   surface, where the person sits and where ISO 10326-1 puts the accelerometer pad: a third node, the surface,
   of mass ``m0 + cushion_mass`` (the person's part that moves with the seat, and the foam's top);
 - the person's **part that moves with the seat** ``m0`` [kg] (the thighs and pelvis: Fairley and Griffin's
-  model, :mod:`mrseat.person`); without a cushion it rides on the frame;
+  model, :mod:`mrseat.models.person`); without a cushion it rides on the frame;
 - **guide and linkage friction** of ``friction`` [N] between the frame and the floor, besides the damper: a
   Dahl model, dw/dx = (1 - w sgn(x')) / ``friction_slip``, F = friction w (a friction force that builds up
   over the pre-sliding displacement ``friction_slip`` [m] and then slides; rate-independent, integrated
@@ -49,8 +49,8 @@ from pathlib import Path
 
 import numpy as np
 
-from . import presets
-from .errors import InputError
+from .. import presets
+from ..errors import InputError
 
 SEAT_FORMAT = "mrseat-seat/1"
 SEAT_FORMATS = ("mrseat-seat/1", "mrseat-seat/2")
@@ -237,7 +237,7 @@ class SeatParams:
     @classmethod
     def _from_v2(cls, data: dict, origin: str) -> "SeatParams":
         """A seat as built (``mrseat-seat/2``): suspension, stroke and stops, friction, cushion; no person (the
-        scenario puts one on it, :mod:`mrseat.person`) -- until then a placeholder 80 kg Table 4 body."""
+        scenario puts one on it, :mod:`mrseat.models.person`) -- until then a placeholder 80 kg Table 4 body."""
         sec = lambda k: data.get(k, {}) if isinstance(data.get(k, {}), dict) else {}  # noqa: E731
         susp, stroke, cush = sec("suspension"), sec("stroke"), sec("cushion")
         n = lambda s, k, d=None: presets.number(s, k, origin) if (k in s or d is None) else d  # noqa: E731

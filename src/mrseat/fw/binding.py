@@ -2,11 +2,11 @@
 
 ``ffi`` and ``lib`` are the raw cffi objects; the declarations live in one
 place, ``mrseat/_ffi_build.py``, mirroring ``firmware/include/mrs/``. Formats
-are read from C here, never copied; :mod:`mrseat.coefdesign` checks that its
+are read from C here, never copied; :mod:`mrseat.fw.coefficients` checks that its
 own copies agree at import.
 
 The classes below are the thin checked layer: they own the C state and
-coefficient structs, take coefficient dicts from :mod:`mrseat.coefdesign`,
+coefficient structs, take coefficient dicts from :mod:`mrseat.fw.coefficients`,
 and offer per-sample calls (``update``/``predict``) and batch calls over numpy
 int32 arrays (one C call for a whole sequence).
 """
@@ -14,17 +14,17 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errors import InputError
+from ..errors import InputError
 
 try:
-    from ._firmware import ffi, lib
+    from .._firmware import ffi, lib
 except ImportError as exc:  # pragma: no cover - only on a broken install
     raise ImportError(
         "mrseat's C extension is missing; reinstall with: pip install -e '.[test]' "
         f"(it is built by CMake during the install) [{exc}]"
     ) from None
 
-from . import coefdesign
+from . import coefficients
 
 FIXED_ABI_VERSION = lib.MRS_FIXED_ABI_VERSION
 FORMATS = {
@@ -33,8 +33,8 @@ FORMATS = {
     "V0": lib.MRS_V0_FRAC_BITS,
 }
 for _k, _v in FORMATS.items():
-    if getattr(coefdesign, f"{_k}_FRAC") != _v:  # pragma: no cover - a build/source mismatch
-        raise ImportError(f"mrseat.coefdesign {_k}_FRAC disagrees with formats.h ({_v}); rebuild")
+    if getattr(coefficients, f"{_k}_FRAC") != _v:  # pragma: no cover - a build/source mismatch
+        raise ImportError(f"mrseat.fw.coefficients {_k}_FRAC disagrees with formats.h ({_v}); rebuild")
 
 
 class FirmwareError(InputError):
@@ -42,7 +42,7 @@ class FirmwareError(InputError):
 
 
 def _set_coef(dst, v, name: str):
-    if not isinstance(v, coefdesign.Coef):
+    if not isinstance(v, coefficients.Coef):
         raise FirmwareError(f"{name} must be a Coef, got {type(v).__name__}")
     if not (-(2**31) < v.m < 2**31 and 0 <= v.sh <= 62):
         raise FirmwareError(f"coefficient {name} out of range: {v}")
@@ -222,7 +222,7 @@ class AbsMotion:
 
 class Controller:
     """The whole C controller (``controller.h``) with a configuration from
-    :func:`mrseat.coefdesign.controller_config`.
+    :func:`mrseat.fw.coefficients.controller_config`.
 
     ``step(...)`` takes one sensor sample in the Q formats of ``formats.h`` and
     returns ``(current, f_demand, f_desired, faults, state)``; ``run(...)`` does
@@ -333,8 +333,8 @@ RX_FORM_ERRORS = {"WRONG_DLC": lib.MRS_RX_WRONG_DLC, "EXTENDED": lib.MRS_RX_EXTE
 class Ecu:
     """The C ECU (``ecu.h``): frames in, the period's CURRENT frame out, STATUS when due.
 
-    ``Ecu(controller_cfg, ecu_cfg)`` takes :func:`mrseat.coefdesign.controller_config`'s and
-    :func:`mrseat.coefdesign.ecu_config`'s dicts. Per period: :meth:`rx` for each frame received (any form:
+    ``Ecu(controller_cfg, ecu_cfg)`` takes :func:`mrseat.fw.coefficients.controller_config`'s and
+    :func:`mrseat.fw.coefficients.ecu_config`'s dicts. Per period: :meth:`rx` for each frame received (any form:
     ``extended``/``remote`` flags, ``data`` of any length; the C side checks it), then :meth:`period`
     (sample, controller step, CURRENT frame) and, when it says so, :meth:`status`. This is the one ECU: the
     HIL's ECU node and the offline frames path both drive it.

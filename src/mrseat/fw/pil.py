@@ -34,7 +34,8 @@ import struct
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .errors import InputError
+from ..checkout import checkout
+from ..errors import InputError
 
 FLASH, FLASH_SIZE = 0x08000000, 512 * 1024
 SRAM, SRAM_SIZE = 0x20000000, 96 * 1024
@@ -462,7 +463,7 @@ class EmulatedEcu:
     period, a reset) and whether a STATUS frame went out, ``status`` that frame, ``out`` the ECU's output."""
 
     def __init__(self, image: str | Path, period_us: float = 500.0):
-        from . import frames  # the DBC's identifiers (cantools: loaded when a PIL run starts)
+        from ..can import frames  # the DBC's identifiers (cantools: loaded when a PIL run starts)
 
         self.emu = Stm32g4(image, period_us)
         self.ids = {n: frames.message(n).frame_id for n in ("CURRENT", "STATUS")}
@@ -497,11 +498,11 @@ DEFAULT_IMAGE = Path("build-stm32g474") / "firmware" / "mrseat_stm32g474.elf"
 
 
 def check_configuration(host_ecu) -> None:
-    """Refuse (:class:`PilError`) when the host ECU ``host_ecu`` (:class:`mrseat.firmware.Ecu`, built for the
+    """Refuse (:class:`PilError`) when the host ECU ``host_ecu`` (:class:`mrseat.fw.binding.Ecu`, built for the
     run's scenario and controller) is not configured as the image is (``mrs_ecu_config_default``, compiled
     in): lock-step equality is a claim about the same configuration."""
     # the host build through cffi: only to compare configurations
-    from .firmware import ffi, lib
+    from .binding import ffi, lib
 
     n = ffi.offsetof("mrs_controller_cfg_t", "anfis")  # the table pointers differ by address, not content
     mine = bytes(ffi.buffer(host_ecu._cfg))[:n]
@@ -520,7 +521,7 @@ def build_image(build_dir: str | Path, repo: str | Path | None = None) -> Path:
     (CMake and the Arm GNU toolchain); its ELF."""
     import subprocess  # a build tool's helper: only when an image is built
 
-    repo = Path(repo) if repo else Path(__file__).resolve().parents[2]
+    repo = Path(repo) if repo else checkout()
     b = Path(build_dir)
     for cmd in (["cmake", "-S", str(repo), "-B", str(b), f"-DCMAKE_TOOLCHAIN_FILE={repo}/firmware/cmake/arm-none-eabi.cmake",
                  "-DMRS_CPU=cortex-m4", "-DMRS_BOARD=stm32g4", "-DMRS_BUILD_TESTS=OFF", "-DCMAKE_BUILD_TYPE=Release"],

@@ -42,8 +42,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
 from .bouc_wen import BoucWenParams, hysteresis_n1, hysteresis_step
-from .errors import InputError
 from .road import Excitation
 from .seat import SeatParams
 
@@ -97,7 +97,7 @@ class PlantOutput:
         acceleration of the seat surface [m/s^2], where ISO 10326-1 puts the pad between the cushion
         and the person (the frame's own without a cushion)
     clipped : int
-        a sensor reading's signals at their end of scale (:data:`mrseat.sensors.CLIP_BITS`; the plant's
+        a sensor reading's signals at their end of scale (:data:`mrseat.models.sensors.CLIP_BITS`; the plant's
         own samples: 0)
     """
 
@@ -134,7 +134,7 @@ class Plant:
     excitation : Excitation
         base displacement input; the plant stops at its end
     seat : SeatParams
-        the seat and the person (:mod:`mrseat.seat`)
+        the seat and the person (:mod:`mrseat.models.seat`)
     damper : BoucWenParams
         the damper and its driver
     max_substep : float

@@ -1,5 +1,5 @@
 """The firmware's constant math tables as integers: what ``firmware/generated/mrs_tables.c`` holds
-(written by ``python -m mrseat.gen.tables``) and what the bit-exact twins (:mod:`mrseat.fxcontrol`)
+(written by ``python -m mrseat.gen.tables``) and what the bit-exact twins (:mod:`mrseat.fw.twins`)
 compute with. Q2.30 values rounded to nearest:
 
 - ``mrs_tab_exp_int_q30[k] = exp(-k)`` for k = 0..EXP_INT_N-1;
@@ -7,14 +7,14 @@ compute with. Q2.30 values rounded to nearest:
   i = 0..256 (linear interpolation between entries: error below 1.9e-6 relative);
 - ``mrs_tab_isqrt_seed[i] = round(sqrt((i + 64.5) 2^24))`` (at most 65535) for i = 0..191: the seed of
   the integer square root of a normalised 32-bit value, taken at m >> 24 = i + 64;
-- ``mrs_tab_crc8_j1850``: CRC-8 SAE J1850 of each byte value (E2E Profile 1, :func:`mrseat.e2e.crc8_table`).
+- ``mrs_tab_crc8_j1850``: CRC-8 SAE J1850 of each byte value (E2E Profile 1, :func:`mrseat.can.e2e.crc8_table`).
 """
 from __future__ import annotations
 
 import math
 from functools import lru_cache
 
-from .e2e import crc8_table
+from ..can.e2e import crc8_table
 
 #: bumped when a table's meaning changes: ``MRS_TABLES_FORMAT`` in the generated header
 TABLES_FORMAT = 2

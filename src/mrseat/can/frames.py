@@ -40,7 +40,7 @@ from pathlib import Path
 import cantools
 
 from . import e2e
-from .errors import InputError
+from ..errors import InputError
 
 DBC_NAME = "mrseat.dbc"
 #: Hz: the FORCE frame's default rate (the plausibility-only readings; SENSOR and CURRENT go every period)
@@ -166,7 +166,7 @@ def input_limits() -> dict[str, float]:
 
 
 def frame_values(s, weight: float = 0.0) -> dict:
-    """The physical values a plant output ``s`` (:class:`mrseat.plant.PlantOutput`: SI units) puts into its
+    """The physical values a plant output ``s`` (:class:`mrseat.models.plant.PlantOutput`: SI units) puts into its
     SENSOR and FORCE frames, by signal name (each frame takes its own): X_rel [m], V_rel [m/s], A_seat and
     A_floor [m/s^2], Force [N], I_meas [A], and the seat's weight adjustment ``weight`` [kg] as W_setting."""
     return {"X_rel": s.x_rel, "V_rel": s.v_rel, "A_seat": s.a_seat, "Force": s.force, "A_floor": s.a_floor,

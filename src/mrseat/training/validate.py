@@ -9,11 +9,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..bouc_wen import BoucWenParams
-from ..plant import current_for_force
+from ..anfis.inverse import INPUT_KINDS, end_current, loop_inputs
+from ..anfis.model import ANFIS
+from ..models.bouc_wen import BoucWenParams
+from ..models.plant import current_for_force
 from .data import DataSet
-from .inverse import INPUT_KINDS, end_current, loop_inputs
-from .model import ANFIS
 
 
 def forces(p: BoucWenParams, d: DataSet, current: np.ndarray) -> np.ndarray:
@@ -60,7 +60,7 @@ def loop_currents(p: BoucWenParams, model: ANFIS, d: DataSet) -> np.ndarray:
 
 
 def is_loop_model(model: ANFIS) -> bool:
-    """Whether a network takes one of the loop's input sets (:mod:`mrseat.anfis.loop`) rather than the paper's."""
+    """Whether a network takes one of the loop's input sets (:mod:`mrseat.training.loop`) rather than the paper's."""
     return tuple(model.input_names) in INPUT_KINDS.values()
 
 

@@ -3,12 +3,12 @@
 What the driver does with the frames it hears in one control period (:meth:`DamperDriver.take` for each,
 then :meth:`DamperDriver.period`): a frame on CURRENT's identifier of the wrong form (remote, extended
 identifier, a length other than 8) is refused and counted, never decoded; one of the right form goes
-through the C E2E Profile 1 receiver and state machine (:class:`mrseat.firmware.E2EReceiver`, the
+through the C E2E Profile 1 receiver and state machine (:class:`mrseat.fw.binding.E2EReceiver`, the
 image's defaults); the last usable one of the period sets the current (its ``Mode`` 0: 0 A). With no
 usable command for more than ``timeout_periods`` periods the driver applies its own ``safe_current``.
 
 Both the HIL's plant node (:mod:`mrseat.hil.nodes`) and the offline frames path
-(:meth:`mrseat.controllers.firmware.FirmwareController.step_frames`) use it, which keeps the two equal
+(:meth:`mrseat.controllers.c_chain.FirmwareController.step_frames`) use it, which keeps the two equal
 bit for bit. :class:`FramesTwin` is that frames path in one C call a period (``firmware/port/host/twin.c``),
 for the compiled closed loop: it drives this driver's own C receiver and the ECU it is given, so both are
 left as a reference run leaves them (the outcome counts, kept in C there, are :attr:`FramesTwin.outcomes`).
@@ -17,9 +17,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import e2e, frames
-from .coefdesign import E2E_DEFAULTS
-from .firmware import E2EReceiver, Ecu, ffi, lib
+from ..can import e2e, frames
+from ..fw.binding import E2EReceiver, Ecu, ffi, lib
+from ..fw.coefficients import E2E_DEFAULTS
 
 SAFE_CURRENT = 0.3  # A: what the damper driver applies without a valid command
 
@@ -36,7 +36,7 @@ class DamperDriver:
         self.missing = 0
         self.applied_safe = False
         self.outcomes: dict[str, int] = {}
-        #: the last outcome counted (mrseat.e2e.E2EStatus; what the HIL's live view shows)
+        #: the last outcome counted (mrseat.can.e2e.E2EStatus; what the HIL's live view shows)
         self.last_status = int(e2e.E2EStatus.NO_NEW_DATA)
         self._got = False
         self._usable = None
@@ -89,9 +89,9 @@ class DamperDriver:
 
 class FramesTwin:
     """The offline frames path of :class:`DamperDriver` ``driver`` and the C ECU ``ecu``
-    (:class:`mrseat.firmware.Ecu`), with a FORCE frame every ``mon_every`` periods carrying the weight
+    (:class:`mrseat.fw.binding.Ecu`), with a FORCE frame every ``mon_every`` periods carrying the weight
     setting ``weight`` [kg]: ``mrs_twin_t`` (``twin.h``), stepped by the compiled loop through
-    ``mrs_twin_step``. The frames' fields are the DBC's (:mod:`mrseat.frames`)."""
+    ``mrs_twin_step``. The frames' fields are the DBC's (:mod:`mrseat.can.frames`)."""
 
     _FIELDS = (("SENSOR", "X_rel"), ("SENSOR", "V_rel"), ("SENSOR", "A_seat"), ("SENSOR", "A_floor"),
                ("FORCE", "Force"), ("FORCE", "I_meas"), ("FORCE", "W_setting"), ("CURRENT", "I_cmd"))
