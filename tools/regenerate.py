@@ -22,7 +22,7 @@ import sys
 from pathlib import Path
 
 from mrseat.gen import firmware_generators
-from mrseat.gen.contract import sync
+from mrseat.gen.contract import run_all
 
 from tools import dbc_docs, vectors
 
@@ -48,16 +48,8 @@ def run(check: bool = False, only: list[str] | None = None) -> list[str]:
     only : list of str, optional
         the generators to run (a name, or its first part before ``-``: ``anfis`` runs both ANFIS forms)
     """
-    stale = []
-    for name, render, folder in generators():
-        if only and name not in only and name.split("-")[0] not in only:
-            continue
-        files = render()
-        bad = sync(files, folder, check=check)
-        stale += bad
-        state = ("stale: " + ", ".join(Path(b).name for b in bad)) if bad else ("up to date" if check else "written")
-        print(f"{name:13s} {len(files):3d} file(s) in {folder.relative_to(REPO)}: {state}")
-    return stale
+    chosen = (g for g in generators() if not only or g[0] in only or g[0].split("-")[0] in only)
+    return run_all(chosen, check, where=lambda folder: folder.relative_to(REPO))
 
 
 def main(argv=None) -> int:

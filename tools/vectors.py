@@ -86,7 +86,8 @@ def _rand32(rng: random.Random) -> int:
     return rng.randint(-(1 << bits), (1 << bits) - 1)
 
 
-def _cases(rng: random.Random):
+def _arith_rows(rng: random.Random) -> list:
+    """Rows of the 32-bit operations: every pair of edge values, rounding ties, random operands."""
     rows = []
     for a in _EDGE32:
         for b in _EDGE32:
@@ -120,6 +121,12 @@ def _cases(rng: random.Random):
         lo, hi = sorted((b, c))
         rows.append(("clamp", a, lo, hi, 0))
         rows.append(("mac_shift", a, b, c, rng.randrange(0, 63)))
+    return rows
+
+
+def _root_rows(rng: random.Random) -> list:
+    """Rows of the integer square roots (64 and 32 bits): edges, squares and their neighbours, random."""
+    rows = []
     # integer square root over the int64 range the inverse uses (its discriminant is >= 0): edges,
     # squares and their neighbours (where a root estimate is most easily off by one), random magnitudes
     for x in (0, 1, 2, 3, 4, 15, 16, 17, (1 << 32) - 1, 1 << 32, (1 << 32) + 1, (1 << 62) - 1, 1 << 62,
@@ -143,6 +150,12 @@ def _cases(rng: random.Random):
         r = rng.randrange(1, 1 << 16)
         for x in (r * r - 1, r * r):
             rows.append(("isqrt_u32", x, 0, 0, 0))
+    return rows
+
+
+def _div_rows(rng: random.Random) -> list:
+    """Rows of the 64-bit division: the firmware's dividends and divisors at their edges, random."""
+    rows = []
     # 64-bit division as the firmware uses it (dividends up to ~2^58, divisors of 1..33 bits, both signs)
     for n in (0, 1, -1, 65535, -65536, (1 << 47) - 1, -(1 << 47), (1 << 62) + 12345, -(1 << 62) - 7):
         for dv in (1, -1, 3, -7, 65536, (1 << 31) - 1, -(1 << 31), (1 << 32) - 1, 1 << 32, -(1 << 33) - 1):
@@ -151,13 +164,24 @@ def _cases(rng: random.Random):
         n = rng.randint(-(1 << 62), 1 << 62) >> rng.randrange(0, 62)
         dv = (rng.randint(-(1 << 33), 1 << 33) >> rng.randrange(0, 33)) or 1
         rows.append(("div_s64", n, dv, 0, 0))
+    return rows
+
+
+def _coef_rows(rows: list) -> list:
+    """Rows of ``mrs_mul_coef``: every mul_shift row of ``rows`` again, and the words' edges at every shift."""
     # mrs_mul_coef computes mul_shift on the product's two 32-bit words (fixed.h): the same value on
     # every mul_shift row, and on every shift 0..62 at the words' edges (rounding carry, saturation)
-    rows += [("mul_coef",) + r[1:] for r in rows if r[0] == "mul_shift"]
+    out = [("mul_coef",) + r[1:] for r in rows if r[0] == "mul_shift"]
     for sh in range(63):
         for a in (fx.INT32_MAX, fx.INT32_MIN, 1 << 30, -(1 << 30) - 1, 46341, -3):
             for m in (fx.INT32_MAX, fx.INT32_MIN + 1, fx.INT32_MIN, 1 << 30, -1, 1 << 16):
-                rows.append(("mul_coef", a, m, sh, 0))
+                out.append(("mul_coef", a, m, sh, 0))
+    return out
+
+
+def _s64_rows(rng: random.Random) -> list:
+    """Rows of the observer's 64-bit sums and scalings: the edges, random operands."""
+    rows = []
     # the 64-bit sums and scalings of the observer (overflow-checked adds, shifts on the two words)
     e64 = [0, 1, -1, fx.INT64_MAX, fx.INT64_MIN, fx.INT64_MAX - 1, fx.INT64_MIN + 1, 1 << 62, -(1 << 62),
            (1 << 32) - 1, -(1 << 32), 0x7FFFFFFF80000000, -0x7FFFFFFF80000000]
@@ -182,6 +206,15 @@ def _cases(rng: random.Random):
         x = rng.randint(-(1 << 62) + 1, (1 << 62) - 1) >> rng.randrange(0, 40)
         rows.append(("scale_s64", x, rng.randrange(-31, 63), 0, 0))
         rows.append(("hi_s64", a, 0, 0, 0))
+    return rows
+
+
+def _cases(rng: random.Random):
+    """Every row of ``fixed_ops.csv`` with its result from the twin (:mod:`mrseat.fw.fixedpoint`), in the file's
+    order (``rng`` draws the random operands)."""
+    rows = _arith_rows(rng) + _root_rows(rng) + _div_rows(rng)
+    rows += _coef_rows(rows)
+    rows += _s64_rows(rng)
     out = []
     for op, a, b, c, d in rows:
         fn, n = OPS[op]
@@ -481,6 +514,29 @@ def _ecu_faults(k: int) -> tuple[str, str]:
     return sensor, force
 
 
+def _faulted(data: bytes, past: list, fault: str | None) -> list:
+    """What reaches the ECU of one frame ``data`` with ``fault`` on the way (:func:`_ecu_faults`), as (prefix,
+    bytes) pairs: nothing, a bad CRC, an older frame of ``past`` (the sender's frames so far, ``data`` last),
+    a short frame, a remote or extended one, a stranger's beside it, or the frame itself."""
+    if fault == "drop":
+        return []
+    if fault == "crc":
+        return [("", bytes([data[0] ^ 0x5A]) + data[1:])]
+    if fault == "repeat" and len(past) > 1:
+        return [("", past[-2])]
+    if fault == "replay" and len(past) > 2:
+        return [("", data), ("", past[-3])]
+    if fault == "short":
+        return [("", data[:7])]
+    if fault == "remote":
+        return [("r", b"")]
+    if fault == "extended":
+        return [("x", data)]
+    if fault == "stranger":
+        return [("", data), ("u", data)]
+    return [("", data)]
+
+
 def render_ecu(law: str | None = None) -> str:
     """The complete control period (mrs_ecu_period) on frames a closed loop produced, with frame faults;
     ``law``: the image's law (default) or another firmware chain on the same design (``fw-lqg-anfis``: the
@@ -518,25 +574,8 @@ def render_ecu(law: str | None = None) -> str:
     def on_the_way(name, fault):
         """The cells' frames as (prefix, bytes), fed to the ECU in order."""
         data, ctr[name] = frames.encode(name, frame_values(s, round(ctx.seat.person_mass)), ctr[name])
-        past = sent[name]
-        past.append(data)
-        if fault == "drop":
-            return []
-        if fault == "crc":
-            return [("", bytes([data[0] ^ 0x5A]) + data[1:])]
-        if fault == "repeat" and len(past) > 1:
-            return [("", past[-2])]
-        if fault == "replay" and len(past) > 2:
-            return [("", data), ("", past[-3])]
-        if fault == "short":
-            return [("", data[:7])]
-        if fault == "remote":
-            return [("r", b"")]
-        if fault == "extended":
-            return [("x", data)]
-        if fault == "stranger":
-            return [("", data), ("u", data)]
-        return [("", data)]
+        sent[name].append(data)
+        return _faulted(data, sent[name], fault)
 
     def feed(name, items):
         for prefix, data in items:

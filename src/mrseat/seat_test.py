@@ -294,13 +294,10 @@ def _verdict(value: float, limit: float | None) -> str:
     return "pass" if value <= limit else "FAIL"
 
 
-def write_report(res: SeatTestResult, out: Path, command: list[str] | None = None) -> list[Path]:
-    """``report.md`` (the report to file), ``results.json``, ``seat_test.csv``, ``seat_factor.png`` and
-    ``transmissibility.png`` in ``out`` (an existing folder)."""
-    out = Path(out)
+def _write_data(res: SeatTestResult, out: Path, stamp: str, command: list[str] | None) -> None:
+    """``results.json`` (every figure with its runs) and ``seat_test.csv`` (one row per metric) in ``out``, with
+    the time ``stamp`` and the ``command`` that ran the test."""
     spec = res.spec
-    ctrl = spec.controller
-    stamp = datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     data = {"format": "mrseat-seat-test/1", "created": stamp, "mrseat": __version__, "command": command,
             "spec": {**asdict(spec), "classes": list(spec.classes), "freqs": list(spec.freqs)},
             "operators_kg": OPERATORS, "controllers": res.info,
@@ -322,6 +319,37 @@ def write_report(res: SeatTestResult, out: Path, command: list[str] | None = Non
         for row, d in res.damping.items():
             for f, tr in zip(d["freqs"], d["transmissibility"]):
                 fh.write(f"damping,,heavy,{OPERATORS['heavy']:g},{row},transmissibility at {f:g} Hz,-,{tr:.6g},,1\n")
+
+
+def _damping_section(res: SeatTestResult) -> list[str]:
+    """The report's damping test: per seat its resonance, the transmissibility there and the verdict."""
+    spec, ctrl = res.spec, res.spec.controller
+    L = ["## 2. Damping test: transmissibility at resonance", "",
+         "Seat-surface over platform acceleration at the excitation frequency (fundamental); acceptance: "
+         + (f"peak transmissibility ≤ {spec.transmissibility_limit:g}." if spec.transmissibility_limit
+            else "no limit given (--transmissibility-limit)."), "",
+         "| seat | resonance [Hz] | transmissibility at resonance | end-stop hits at resonance | frequencies run "
+         "| verdict |", "|---|---:|---:|---:|---|---|"]
+    for row, d in res.damping.items():
+        edge = " (at the end of the range)" if d["at_edge"] else ""
+        if d["no_peak"]:
+            edge = f" (no resonance peak: at most {NO_PEAK:g} throughout)"
+        verdict = _verdict(d["t_res"], spec.transmissibility_limit) if row == ctrl else ""
+        k = d["freqs"].index(d["f_res"])
+        hits = d.get("stop_hits", [float("nan")] * len(d["freqs"]))[k]
+        ran = f"{len(d['freqs'])}" + (f" ({len(d['refined'])} added around the peaks)" if d.get("refined") else "")
+        L.append(f"| `{row}` | {d['f_res']:g}{edge} | {d['t_res']:.3f} | {hits:.1f} | {ran} | {verdict} |")
+    return L
+
+
+def write_report(res: SeatTestResult, out: Path, command: list[str] | None = None) -> list[Path]:
+    """``report.md`` (the report to file), ``results.json``, ``seat_test.csv``, ``seat_factor.png`` and
+    ``transmissibility.png`` in ``out`` (an existing folder)."""
+    out = Path(out)
+    spec = res.spec
+    ctrl = spec.controller
+    stamp = datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    _write_data(res, out, stamp, command)
     _plots(res, out)
     L = [f"# ISO 5007 seat test (simulated): `{ctrl}` on damper `{spec.damper}`, seat `{spec.seat}`", "",
          f"Generated {stamp} by mrseat {__version__}" + (f": `{' '.join(command)}`" if command else "") + ".", "",
@@ -358,22 +386,7 @@ def write_report(res: SeatTestResult, out: Path, command: list[str] | None = Non
                      f"{_pm(v['aw_floor'])} | {_pm(v['aw_surface'])} | {_pm(v['aw_operator'])} | "
                      f"{_pm(v['vdv_operator'])} | {v['travel_rms']['mean'] * 1e3:.1f} | "
                      f"{v['stop_hits']['mean']:.1f} | {verdict} |")
-    L += ["", "![SEAT factor per class and person](seat_factor.png)", "",
-          "## 2. Damping test: transmissibility at resonance", "",
-          "Seat-surface over platform acceleration at the excitation frequency (fundamental); acceptance: "
-          + (f"peak transmissibility ≤ {spec.transmissibility_limit:g}." if spec.transmissibility_limit
-             else "no limit given (--transmissibility-limit)."), "",
-          "| seat | resonance [Hz] | transmissibility at resonance | end-stop hits at resonance | frequencies run "
-          "| verdict |", "|---|---:|---:|---:|---|---|"]
-    for row, d in res.damping.items():
-        edge = " (at the end of the range)" if d["at_edge"] else ""
-        if d["no_peak"]:
-            edge = f" (no resonance peak: at most {NO_PEAK:g} throughout)"
-        verdict = _verdict(d["t_res"], spec.transmissibility_limit) if row == ctrl else ""
-        k = d["freqs"].index(d["f_res"])
-        hits = d.get("stop_hits", [float("nan")] * len(d["freqs"]))[k]
-        ran = f"{len(d['freqs'])}" + (f" ({len(d['refined'])} added around the peaks)" if d.get("refined") else "")
-        L.append(f"| `{row}` | {d['f_res']:g}{edge} | {d['t_res']:.3f} | {hits:.1f} | {ran} | {verdict} |")
+    L += ["", "![SEAT factor per class and person](seat_factor.png)", "", *_damping_section(res)]
     L += ["", "![Transmissibility](transmissibility.png)", "",
           "## What of ISO 5007 this follows, and what is assumed", ""]
     doc = __doc__.split("What could be verified and what is assumed")[1]

@@ -299,10 +299,12 @@ def _completed(journal: Path) -> int:
         return 0
 
 
-def _tune(setup, law, out, storage, trials, workers, scheduler, sampler_seed, start, progress, memo=None):
-    """The tune proper (:func:`tune`), on an open journal."""
+def _open_study(setup, law: str, out, storage, trials: int, sampler_seed: int, start):
+    """The tune's Optuna study on its journal ``storage`` (refused when the journal in ``out`` holds another
+    tune), its TPE sampler seeded from ``sampler_seed`` and the trials already there, the trials an interrupted
+    tune left running enqueued again, the ``start`` points enqueued on a new study (``trials``: the tune's
+    total). Returns the study, its completed trials and how many were resumed."""
     import optuna  # the tune's own import: only when tuning
-    from distributed import as_completed
 
     key = setup.key()
     names = optuna.get_all_study_names(storage)
@@ -330,23 +332,41 @@ def _tune(setup, law, out, storage, trials, workers, scheduler, sampler_seed, st
     if start and not st.get_trials(deepcopy=False):
         for p in start:
             st.enqueue_trial(start_point(setup.space, p))
+    return st, done, resumed
+
+
+def _references(setup, client, memo=None) -> dict:
+    """Per case of ``setup``, the reference's mean metrics over the tuning seeds: passive-ref (and the goals')
+    from :func:`_passive_ref`, else the seat at 0 A, run on ``client``'s workers."""
+    # the tune's own import: only when tuning
+    from distributed import as_completed
+
+    refs = {}
+    if setup.reference in ("passive-ref", "goals"):
+        refs = _passive_ref(setup, client, memo)
+    else:
+        ref_futs = {client.submit(evaluate, case, "passive", {}, s, pure=False): (name, s)
+                    for name, case in setup.cases for s in setup.seeds}
+        ref_runs = {}
+        for fut in as_completed(list(ref_futs)):
+            ref_runs[ref_futs[fut]] = fut.result()
+        for name, _ in setup.cases:
+            ms = [ref_runs[(name, s)] for s in setup.seeds]
+            refs[name] = {k: sum(m[k] for m in ms) / len(ms) for k in METRICS}
+    return refs
+
+
+def _tune(setup, law, out, storage, trials, workers, scheduler, sampler_seed, start, progress, memo=None):
+    """The tune proper (:func:`tune`), on an open journal."""
+    from distributed import as_completed  # the tune's own import: only when tuning
+
+    st, done, resumed = _open_study(setup, law, out, storage, trials, sampler_seed, start)
     client, cluster = _client(workers, scheduler)
     t0 = time.perf_counter()
     completed_now = 0
     try:
         nworkers = max(1, len(client.scheduler_info().get("workers", {})) or workers)
-        refs = {}
-        if setup.reference in ("passive-ref", "goals"):
-            refs = _passive_ref(setup, client, memo)
-        else:
-            ref_futs = {client.submit(evaluate, case, "passive", {}, s, pure=False): (name, s)
-                        for name, case in setup.cases for s in setup.seeds}
-            ref_runs = {}
-            for fut in as_completed(list(ref_futs)):
-                ref_runs[ref_futs[fut]] = fut.result()
-            for name, _ in setup.cases:
-                ms = [ref_runs[(name, s)] for s in setup.seeds]
-                refs[name] = {k: sum(m[k] for m in ms) / len(ms) for k in METRICS}
+        refs = _references(setup, client, memo)
         pending: dict = {}  # future -> (trial, case, seed)
         runs: dict[int, dict] = {}
         trial_of: dict[int, object] = {}

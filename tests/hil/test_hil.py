@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 from mrseat.can import frames
 from mrseat.controllers import SHIPPED, make
-from mrseat.hil.runner import run_lockstep, tx_delay
+from mrseat.hil.bus import tx_delay
+from mrseat.hil.runner import run_lockstep
 from mrseat.simulate import Scenario, run_closed_loop
 
 

@@ -6,7 +6,8 @@
 """
 import numpy as np
 import pytest
-from mrseat.hil.runner import run_lockstep, vcan0_up
+from mrseat.hil.bus import vcan0_up
+from mrseat.hil.runner import run_lockstep
 from mrseat.simulate import Scenario
 
 GUEST_CMD = ("needs SocketCAN vcan0 (this kernel has none): run python -m tools.guest --out guest-out -- "

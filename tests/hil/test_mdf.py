@@ -62,10 +62,10 @@ def test_mf4_log_without_asammdf_is_one_line(monkeypatch, tmp_path):
     import importlib.util
 
     from mrseat.errors import InputError
-    from mrseat.hil import runner
+    from mrseat.hil import bus
 
     real = importlib.util.find_spec
     monkeypatch.setattr(importlib.util, "find_spec", lambda n, *a: None if n == "asammdf" else real(n, *a))
     with pytest.raises(InputError, match="asammdf"):
-        runner.check_log_paths([tmp_path / "raw.mf4"])
+        bus.check_log_paths([tmp_path / "raw.mf4"])
     assert Path(tmp_path / "raw.mf4").exists() is False

@@ -11,7 +11,8 @@ from __future__ import annotations
 import time
 
 from mrseat.controllers import make
-from mrseat.hil.runner import run_lockstep, tx_delay
+from mrseat.hil.bus import tx_delay
+from mrseat.hil.runner import run_lockstep
 from mrseat.simulate import Scenario, run_closed_loop
 
 

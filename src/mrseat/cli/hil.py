@@ -138,7 +138,7 @@ def _output_options(p, default: str):
 def _bus(a, alone: bool):
     """(interface, channel, bus kwargs), checked; a node on its own needs a bus that crosses processes."""
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
-    from mrseat.hil.runner import parse_bus_kwargs, resolve_bus, vcan0_up
+    from mrseat.hil.bus import parse_bus_kwargs, resolve_bus, vcan0_up
 
     kwargs = parse_bus_kwargs(a.bus_kwargs)
     if alone and a.interface == "auto" and not vcan0_up():
@@ -155,7 +155,7 @@ def _bus(a, alone: bool):
 def _logs(a, stage) -> tuple[list[Path], list[Path]]:
     """(the logs asked for, where the run writes them: staged, moved into place at the end)."""
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
-    from mrseat.hil.runner import check_log_paths
+    from mrseat.hil.bus import check_log_paths
 
     if a.no_log:
         if a.log:
@@ -186,8 +186,8 @@ def _write(a, stage, sc, name: str, res, header: str, info: dict) -> list[str]:
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     from .. import report
     from ..simulate import evaluate_run
-    from mrseat.hil.plots import write_hil_plots
     from .simulate import write_outputs
+    from mrseat.hil.plots import write_hil_plots
 
     (stage.root / "hil.json").write_text(json.dumps(res.stats, indent=2) + "\n")
     written = ["hil.json"]
@@ -231,18 +231,15 @@ def run_mdf(a) -> int:
     return 0
 
 
-def run(a) -> int:
+def _run_options(a):
+    """``hil run``'s options checked together, before anything is opened or written: the scenario, the faults
+    and the CPUs the live view may use (:func:`mrseat.hil.realtime.check_cpu`)."""
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
-    from contextlib import nullcontext
-
     from mrseat.hil.faults import Fault
-    from mrseat.hil.feed import TerminalStatus, live_view, run_feed
-    from mrseat.hil.realtime import LOOPS, check_cpu, realtime_goal, run_realtime
-    from mrseat.hil.runner import run_lockstep, tx_delay
-    from ..outputs import Staged
+    from mrseat.hil.realtime import LOOPS, check_cpu
+
     from .simulate import scenario_from_args
 
-    # every option checked before anything is opened or written
     sc = scenario_from_args(a)
     if sc.seeds != 1:
         raise InputError("the HIL runs one seed at a time (--seeds 1); use --seed to choose it")
@@ -262,6 +259,51 @@ def run(a) -> int:
         raise InputError("--ecu stm32g4-emu runs in lock-step (the emulator keeps emulated time): drop --realtime")
     if a.image is not None and a.ecu == "host":
         raise InputError("--image is the emulated ECU's: give --ecu stm32g4-emu too")
+    return sc, faults, others
+
+
+def _run_header(a, sc, iface: str, chan: str, res) -> str:
+    """The first lines of ``hil run``'s table: what ran over which bus (``iface``, ``chan``), its timing (real
+    time) or its frames and faults (lock-step), from the result ``res``."""
+    st = res.stats
+    partial = " (PARTIAL: interrupted)" if res.interrupted else ""
+    if a.realtime:
+        header = (f"mrseat hil run --realtime: {a.controller} over {iface} {chan}, {st['periods'] / sc.fs:g} s "
+                  f"at {sc.fs:g} Hz (period {st['period_us']:.0f} us){partial}\n"
+                  f"command latency p50 {st['latency_us']['p50']:.0f} us, p99 {st['latency_us']['p99']:.0f} us, "
+                  f"max {st['latency_us']['max']:.0f} us; missed deadlines {st['missed_deadlines']} "
+                  f"({100 * st['missed_share']:.3f} %); send jitter rms {st['jitter_us']['rms']:.0f} us, "
+                  f"max {st['jitter_us']['max']:.0f} us; frames {st['frames_total']}; "
+                  f"priority {st['process']['priority']}\n"
+                  f"{a.loop}: " + ", ".join(f"{k} {v['p50']:.0f}/{v['p99']:.0f}" for k, v in st['stages_us'].items())
+                  + f" us (p50/p99); late periods {st['late']['periods']} ({st['late']['off_cpu']} off the CPU), "
+                  f"by stage {st['late']['by_stage']}\n")
+    else:
+        header = (f"mrseat hil run: {a.controller} over {iface} {chan} at {a.bitrate / 1e3:g} kbit/s, lock-step, "
+                  f"{st['periods'] / sc.fs:g} s at {sc.fs:g} Hz, seed {sc.seed}{partial}\n"
+                  f"frames: {st['frames_total']} ({', '.join(f'{k} {v}' for k, v in st['frames_sent'].items())}); "
+                  f"bus load {100 * st['bus_load_scheduled']:.1f} % scheduled, "
+                  f"{100 * st['bus_load_measured']:.1f} % measured; command delay {1e6 * st['tx_delay_s']:.0f} us; "
+                  f"wall {st['wall_s']:.2f} s\n"
+                  f"E2E at the ECU: {st['e2e_ecu']}; at the plant: {st['e2e_plant']}\n"
+                  + "".join(f"fault {f['kind']} on {'+'.join(f['frames'])} from {f['t_from']:g} s: "
+                            f"{f['injected']} frames\n" for f in st["faults"])
+                  + f"ECU periods in fail-safe: {int((res.history['ecu_state'] == 2).sum())}; plant periods on "
+                  f"its safe current: {int(res.history['plant_safe'].sum())}\n")
+    return header
+
+
+def run(a) -> int:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
+    from contextlib import nullcontext
+
+    from ..outputs import Staged
+    from mrseat.hil.bus import tx_delay
+    from mrseat.hil.feed import TerminalStatus, live_view, run_feed
+    from mrseat.hil.realtime import realtime_goal, run_realtime
+    from mrseat.hil.runner import run_lockstep
+
+    sc, faults, others = _run_options(a)  # every option checked before anything is opened or written
     iface, chan, kwargs = _bus(a, alone=False)
     n = int(round(sc.run_duration * sc.fs))
     # the view outside the stage: what the run writes is in place before the view's --view-hold
@@ -284,30 +326,7 @@ def run(a) -> int:
                                    feed=feed, ecu=a.ecu, image=a.image)
         st = res.stats
         sc.frames, sc.delay = True, tx_delay(a.bitrate)
-        partial = " (PARTIAL: interrupted)" if res.interrupted else ""
-        if a.realtime:
-            header = (f"mrseat hil run --realtime: {a.controller} over {iface} {chan}, {st['periods'] / sc.fs:g} s "
-                      f"at {sc.fs:g} Hz (period {st['period_us']:.0f} us){partial}\n"
-                      f"command latency p50 {st['latency_us']['p50']:.0f} us, p99 {st['latency_us']['p99']:.0f} us, "
-                      f"max {st['latency_us']['max']:.0f} us; missed deadlines {st['missed_deadlines']} "
-                      f"({100 * st['missed_share']:.3f} %); send jitter rms {st['jitter_us']['rms']:.0f} us, "
-                      f"max {st['jitter_us']['max']:.0f} us; frames {st['frames_total']}; "
-                      f"priority {st['process']['priority']}\n"
-                      f"{a.loop}: " + ", ".join(f"{k} {v['p50']:.0f}/{v['p99']:.0f}" for k, v in st['stages_us'].items())
-                      + f" us (p50/p99); late periods {st['late']['periods']} ({st['late']['off_cpu']} off the CPU), "
-                      f"by stage {st['late']['by_stage']}\n")
-        else:
-            header = (f"mrseat hil run: {a.controller} over {iface} {chan} at {a.bitrate / 1e3:g} kbit/s, lock-step, "
-                      f"{st['periods'] / sc.fs:g} s at {sc.fs:g} Hz, seed {sc.seed}{partial}\n"
-                      f"frames: {st['frames_total']} ({', '.join(f'{k} {v}' for k, v in st['frames_sent'].items())}); "
-                      f"bus load {100 * st['bus_load_scheduled']:.1f} % scheduled, "
-                      f"{100 * st['bus_load_measured']:.1f} % measured; command delay {1e6 * st['tx_delay_s']:.0f} us; "
-                      f"wall {st['wall_s']:.2f} s\n"
-                      f"E2E at the ECU: {st['e2e_ecu']}; at the plant: {st['e2e_plant']}\n"
-                      + "".join(f"fault {f['kind']} on {'+'.join(f['frames'])} from {f['t_from']:g} s: "
-                                f"{f['injected']} frames\n" for f in st["faults"])
-                      + f"ECU periods in fail-safe: {int((res.history['ecu_state'] == 2).sum())}; plant periods on "
-                      f"its safe current: {int(res.history['plant_safe'].sum())}\n")
+        header = _run_header(a, sc, iface, chan, res)
         header = saturation_warning(st, res.stats["periods"]) + header
         info = {"hil": True, "realtime": bool(a.realtime)}
         if a.realtime and not st["verdict"]["met"]:
@@ -339,9 +358,10 @@ def run_plant_cmd(a) -> int:
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
     import numpy as np
 
-    from mrseat.hil.runner import run_plant, tx_delay
     from ..outputs import Staged
     from .simulate import scenario_from_args
+    from mrseat.hil.bus import tx_delay
+    from mrseat.hil.runner import run_plant
 
     sc = scenario_from_args(a)
     if sc.seeds != 1:
@@ -364,8 +384,8 @@ def run_plant_cmd(a) -> int:
 
 def run_ecu_cmd(a) -> int:
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
-    from mrseat.hil.runner import run_ecu
     from .simulate import scenario_from_args
+    from mrseat.hil.runner import run_ecu
 
     sc = scenario_from_args(a)
     iface, chan, kwargs = _bus(a, alone=True)

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from mrseat.errors import MrseatError
 from mrseat.gen import firmware_generators
-from mrseat.gen.contract import firmware_dir, sync
+from mrseat.gen.contract import firmware_dir, run_all
 
 
 def main(argv=None) -> int:
@@ -30,15 +30,7 @@ def main(argv=None) -> int:
         ap.error(f"--only {', '.join(unknown)}: not a generator (tables, dbc, anfis-rules, anfis-lookup, config)")
     try:
         folder = a.out or firmware_dir()
-        stale = []
-        for name, render in gens:
-            if a.only and name not in a.only:
-                continue
-            files = render()
-            bad = sync(files, folder, check=a.check)
-            stale += bad
-            state = ("stale: " + ", ".join(Path(b).name for b in bad)) if bad else ("up to date" if a.check else "written")
-            print(f"{name:13s} {len(files):2d} file(s) in {folder}: {state}")
+        stale = run_all(((n, r, folder) for n, r in gens if not a.only or n in a.only), a.check)
     except (MrseatError, OSError) as e:
         print(f"{ap.prog}: error: {e}", file=sys.stderr)
         return 2

@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import hashlib
 from importlib import resources
-from pathlib import Path
 
 import numpy as np
 from mrseat.anfis.inverse import LOOP_INPUTS, RHO_RANGE, U_RANGE
@@ -62,6 +61,48 @@ def model_hash(model) -> str:
     return h.hexdigest()[:16]
 
 
+def _model_tables(model, gains: list[float]):
+    """The network in the firmware's units: per membership function its input, centre (in the input's Q
+    format, ``gains`` per input) and 1/sigma as a coefficient; per rule its MF indices, its bias (Q CUR_FRAC)
+    and its five input coefficients (the normalisation folded in)."""
+    offs = np.cumsum([0] + [len(c) for c in model.centers])
+    mf_input, mf_center, mf_inv = [], [], []
+    for j in range(5):
+        for c, s in zip(model.centers[j], model.sigmas[j]):
+            c_phys = c * model.scale[j] + model.mean[j]
+            s_phys = s * model.scale[j]
+            mf_input.append(j)
+            mf_center.append(q(c_phys * gains[j], 0))
+            mf_inv.append(coef(2.0**24 / (gains[j] * s_phys), f"inv_sigma[{j}]"))
+    rule_mf = (model.mf_index + offs[:5][None, :]).astype(int)
+    bias, rcoef = [], []
+    for r in range(model.n_rules):
+        th = model.theta[r]
+        b = th[0] - float(np.sum(th[1:] * model.mean / model.scale))
+        bias.append(q(b, CUR_FRAC))
+        for j in range(5):
+            rcoef.append(coef(th[1 + j] / (model.scale[j] * gains[j]) * 2.0**CUR_FRAC, f"a[{r},{j}]"))
+    return mf_input, mf_center, mf_inv, rule_mf, bias, rcoef
+
+
+def _c_ints(name: str, ctype: str, vals, per: int = 8) -> str:
+    """A static const C array ``name`` of ``ctype`` holding the integers ``vals``, ``per`` a line."""
+    out = [f"static const {ctype} {name}[{len(vals)}] MRS_TABLE_ATTR = {{"]
+    for i in range(0, len(vals), per):
+        out.append("    " + ", ".join(str(int(v)) for v in vals[i:i + per]) + ",")
+    out.append("};")
+    return "\n".join(out)
+
+
+def _c_coefs(name: str, vals, per: int = 3) -> str:
+    """A static const ``mrs_coef_t`` C array ``name`` holding the coefficients ``vals``, ``per`` a line."""
+    out = [f"static const mrs_coef_t {name}[{len(vals)}] MRS_TABLE_ATTR = {{"]
+    for i in range(0, len(vals), per):
+        out.append("    " + " ".join(f"{{{c.m}, {c.sh}u}}," for c in vals[i:i + per]))
+    out.append("};")
+    return "\n".join(out)
+
+
 def compile_model(model, z_sat: float, source: str = "model") -> dict[str, str]:
     """``mrs_anfis_model.h`` and ``.c`` as text: ``const mrs_anfis_model_t mrs_anfis_model_default``.
 
@@ -80,23 +121,7 @@ def compile_model(model, z_sat: float, source: str = "model") -> dict[str, str]:
     if model.n_rules > 255 or U > 32:
         raise CompileError(f"too large for the firmware tables: {model.n_rules} rules (max 255), {U} MFs (max 32)")
     gains, third_is_z = input_gains(model, z_sat)
-    offs = np.cumsum([0] + [len(c) for c in model.centers])
-    mf_input, mf_center, mf_inv = [], [], []
-    for j in range(5):
-        for c, s in zip(model.centers[j], model.sigmas[j]):
-            c_phys = c * model.scale[j] + model.mean[j]
-            s_phys = s * model.scale[j]
-            mf_input.append(j)
-            mf_center.append(q(c_phys * gains[j], 0))
-            mf_inv.append(coef(2.0**24 / (gains[j] * s_phys), f"inv_sigma[{j}]"))
-    rule_mf = (model.mf_index + offs[:5][None, :]).astype(int)
-    bias, rcoef = [], []
-    for r in range(model.n_rules):
-        th = model.theta[r]
-        b = th[0] - float(np.sum(th[1:] * model.mean / model.scale))
-        bias.append(q(b, CUR_FRAC))
-        for j in range(5):
-            rcoef.append(coef(th[1 + j] / (model.scale[j] * gains[j]) * 2.0**CUR_FRAC, f"a[{r},{j}]"))
+    mf_input, mf_center, mf_inv, rule_mf, bias, rcoef = _model_tables(model, gains)
     lo = [q(model.lo[j] * gains[j], 0) for j in range(5)]
     hi = [q(model.hi[j] * gains[j], 0) for j in range(5)]
     h = model_hash(model)
@@ -127,27 +152,13 @@ extern const mrs_anfis_model_t mrs_anfis_model_default;
 #endif /* MRS_ANFIS_MODEL_H */
 """
 
-    def ints(name, ctype, vals, per=8):
-        out = [f"static const {ctype} {name}[{len(vals)}] MRS_TABLE_ATTR = {{"]
-        for i in range(0, len(vals), per):
-            out.append("    " + ", ".join(str(int(v)) for v in vals[i:i + per]) + ",")
-        out.append("};")
-        return "\n".join(out)
-
-    def coefs(name, vals, per=3):
-        out = [f"static const mrs_coef_t {name}[{len(vals)}] MRS_TABLE_ATTR = {{"]
-        for i in range(0, len(vals), per):
-            out.append("    " + " ".join(f"{{{c.m}, {c.sh}u}}," for c in vals[i:i + per]))
-        out.append("};")
-        return "\n".join(out)
-
     body = "\n\n".join([
-        ints("mf_input", "uint8_t", mf_input),
-        ints("mf_center", "int32_t", mf_center, 4),
-        coefs("mf_inv_sigma", mf_inv),
-        ints("rule_mf", "uint8_t", rule_mf.reshape(-1), 10),
-        ints("rule_bias", "int32_t", bias, 6),
-        coefs("rule_coef", rcoef),
+        _c_ints("mf_input", "uint8_t", mf_input),
+        _c_ints("mf_center", "int32_t", mf_center, 4),
+        _c_coefs("mf_inv_sigma", mf_inv),
+        _c_ints("rule_mf", "uint8_t", rule_mf.reshape(-1), 10),
+        _c_ints("rule_bias", "int32_t", bias, 6),
+        _c_coefs("rule_coef", rcoef),
     ])
     src = banner % "mrs_anfis_model.c" + f"""#include "mrs_anfis_model.h"
 

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import hashlib
 import sys
-from pathlib import Path
 
 from mrseat.can.frames import MONITOR_RATE, monitor_every
 from mrseat.controllers import SHIPPED

@@ -50,6 +50,28 @@ def sync(files: dict[str, str], folder: Path, check: bool = False) -> list[str]:
     return stale
 
 
+def run_all(generators, check: bool = False, where=str) -> list[str]:
+    """Write every generator's files, or with ``check`` compare them, one line each; returns the stale paths.
+
+    Parameters
+    ----------
+    generators : iterable of (str, callable, Path)
+        name, ``render()`` giving ``{name: text}``, and the folder its files go to, in the order to write them
+    check : bool
+        compare only: write nothing
+    where : callable
+        how a folder is shown in the line (default: as it is)
+    """
+    stale = []
+    for name, render, folder in generators:
+        files = render()
+        bad = sync(files, folder, check=check)
+        stale += bad
+        state = ("stale: " + ", ".join(Path(b).name for b in bad)) if bad else ("up to date" if check else "written")
+        print(f"{name:13s} {len(files):3d} file(s) in {where(folder)}: {state}")
+    return stale
+
+
 def generator_main(module: str, doc: str, render, argv=None, default_dir=firmware_dir) -> int:
     """The command line every generator shares: ``[--out DIR] [--check]``.
 

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import hashlib
 import sys
-from pathlib import Path
 
 from mrseat.fw.tables import EXP_INT_N, FRAC_N, ISQRT_SEED_N, TABLES_FORMAT, tables  # noqa: F401  (the values)
 from mrseat.gen.contract import generator_main

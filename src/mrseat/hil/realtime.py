@@ -52,12 +52,12 @@ from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
-from mrseat import interrupts
 from mrseat.controllers import Command
 from mrseat.errors import InputError
+from mrseat.hil.bus import log_channel, open_pair, tx_delay
 from mrseat.hil.nodes import EcuNode, FrameLog, PlantNode
-from mrseat.hil.runner import (HILResult, feed_row, log_channel, open_pair, period_interrupt, run_periods,
-    saturation, setup_run, tx_delay)
+from mrseat.hil.periods import period_run
+from mrseat.hil.runner import HILResult, feed_row, saturation, setup_run
 from mrseat.simulate import Scenario, history
 from threadpoolctl import threadpool_limits
 
@@ -298,6 +298,8 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     lock = threading.Lock()
     log_inner = FrameLog(writers, channel=log_channel(iface, chan))
     deferred: list = []
+    stop = threading.Event()
+    held = {"thread": None, "priority": None, "affinity": None}  # what the run took, given back at its end
 
     def log(msg):
         if tuned:
@@ -306,53 +308,64 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
             with lock:
                 log_inner(msg)
 
-    pn = PlantNode(b_plant, plant, sc, tx_delay(bitrate), log, sensors=sensors)
-    en = EcuNode(b_ecu, ctrl, sc, log, status_every=int(round(sc.fs / status_rate)))
-    two = loop == "two-threads"
-    n = min(int(round(sc.run_duration * sc.fs)), int(np.floor(plant.t_end * sc.fs + 1e-6)))
-    ts = np.zeros((n, 7), np.int64)
-    ecu_ts = np.zeros((n, 2), np.int64)  # the ECU thread's (heard, replied), in the order it answered
-    stop = threading.Event()
-    prio = {}
+    def give_back():
+        stop.set()
+        if held["thread"] is not None:
+            held["thread"].join(timeout=2)
+        _restore_priority(held["priority"])
+        if held["affinity"] is not None:
+            os.sched_setaffinity(0, held["affinity"])
 
-    def ecu_loop():
-        if priority:
-            prio["ecu"], _ = _try_priority()  # the thread ends with the run: nothing to restore
-        j = 0
-        while not stop.is_set():
-            if en.poll(0.05, respond_if_silent=False) is not None and j < n:
-                ecu_ts[j] = en.heard_ns, en.replied_ns
-                j += 1
+    def write_logs():  # after the run: the frames the tuned loop deferred, then the files closed
+        for m in deferred:
+            log_inner(m)
+        for w in writers:
+            w.stop()
 
-    T_ns = int(round(1e9 / sc.fs))
-    outs = [None] * n
-    answered = np.zeros(n, bool)
-    # what the HIL's figure shows of each period (hil/plots.py): a few scalar stores after the period's work
-    ecu_state, ecu_faults, plant_safe, driver_e2e = (np.zeros(n, np.int64) for _ in range(4))
-    ecu_current = np.zeros(n)
-    done, interrupted, missed = 0, False, 0
-    chunk = max(1, int(sc.fs // 10))
-    steal0 = cpu_steal()
-    clock = _Clock()
-    with tuned_process(tuned) as setup, period_interrupt() as ctrl_c:
-        th = None
-        affinity = None
-        if cpu is not None:  # before the ECU thread starts: it inherits the mask
-            affinity = os.sched_getaffinity(0)
-            os.sched_setaffinity(0, {cpu})
-        if two:
-            th = threading.Thread(target=ecu_loop, name="mrseat-ecu", daemon=True)
-            th.start()
-        restore = None
-        if priority:
-            prio["plant"], restore = _try_priority()
-        clock.fine_slack()
-        now, yield_ = time.perf_counter_ns, time.sleep
-        spin = (PRIORITY_SPIN_S if priority else SPIN_S[tuned]) if spin_s is None else spin_s
-        spin_ns = int(spin * 1e9) if np.isfinite(spin) else None
-        t0 = now() + 20_000_000
-        try:
-            for k in run_periods(n, ctrl_c, progress, chunk):
+    done, missed = 0, 0
+    with period_run(give_back, b_plant.shutdown, b_ecu.shutdown, write_logs) as run:
+        pn = PlantNode(b_plant, plant, sc, tx_delay(bitrate), log, sensors=sensors)
+        en = EcuNode(b_ecu, ctrl, sc, log, status_every=int(round(sc.fs / status_rate)))
+        two = loop == "two-threads"
+        n = min(int(round(sc.run_duration * sc.fs)), int(np.floor(plant.t_end * sc.fs + 1e-6)))
+        ts = np.zeros((n, 7), np.int64)
+        ecu_ts = np.zeros((n, 2), np.int64)  # the ECU thread's (heard, replied), in the order it answered
+        prio = {}
+
+        def ecu_loop():
+            if priority:
+                prio["ecu"], _ = _try_priority()  # the thread ends with the run: nothing to restore
+            j = 0
+            while not stop.is_set():
+                if en.poll(0.05, respond_if_silent=False) is not None and j < n:
+                    ecu_ts[j] = en.heard_ns, en.replied_ns
+                    j += 1
+
+        T_ns = int(round(1e9 / sc.fs))
+        outs = [None] * n
+        answered = np.zeros(n, bool)
+        # what the HIL's figure shows of each period (hil/plots.py): a few scalar stores after the period's work
+        ecu_state, ecu_faults, plant_safe, driver_e2e = (np.zeros(n, np.int64) for _ in range(4))
+        ecu_current = np.zeros(n)
+        steal0 = cpu_steal()
+        clock = _Clock()
+        with tuned_process(tuned) as setup:
+            if cpu is not None:  # before the ECU thread starts: it inherits the mask
+                held["affinity"] = os.sched_getaffinity(0)
+                os.sched_setaffinity(0, {cpu})
+            if two:
+                held["thread"] = threading.Thread(target=ecu_loop, name="mrseat-ecu", daemon=True)
+                held["thread"].start()
+            if priority:
+                prio["plant"], held["priority"] = _try_priority()
+            clock.fine_slack()
+            now, yield_ = time.perf_counter_ns, time.sleep
+            spin = (PRIORITY_SPIN_S if priority else SPIN_S[tuned]) if spin_s is None else spin_s
+            spin_ns = int(spin * 1e9) if np.isfinite(spin) else None
+            t0 = now() + 20_000_000
+            # long: the period's time stamps are taken in one frame, with no call between them that is not
+            # the period's own work (a helper per stage would add its call to every stage it times)
+            for k in run.periods(n, progress, max(1, int(sc.fs // 10))):
                 due = t0 + k * T_ns
                 row = ts[k]
                 if spin_ns is not None and due - now() > spin_ns:
@@ -385,23 +398,6 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
                                       done))
                 if k == 0:  # the first period warms caches and compiled code up (about 16 ms here): the grid
                     t0 = now()  # starts after it, period 1 one period from now
-        except KeyboardInterrupt:
-            interrupted = True
-            interrupts.handled()  # the periods so far are written, marked interrupted
-        finally:
-            interrupted = interrupted or ctrl_c.is_set()  # stopped at a period's end by Ctrl-C
-            stop.set()
-            if th is not None:
-                th.join(timeout=2)
-            b_plant.shutdown()
-            b_ecu.shutdown()
-            _restore_priority(restore)
-            if affinity is not None:
-                os.sched_setaffinity(0, affinity)
-    for m in deferred:
-        log_inner(m)
-    for w in writers:
-        w.stop()
 
     n = done
     ts, answered = ts[:n], answered[:n]
@@ -416,28 +412,20 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     answered &= ~silent
     ts[silent, _HEARD:_REPLIED + 1] = ts[silent, _SENT:_SENT + 1]
     lat = (ts[:, _RECEIVED] - ts[:, _WOKE]) * 1e-3
-    ok = lat[answered]
-    jitter = (ts[:, _WOKE] - ts[:, _DUE]) * 1e-3
     hist = history(outs[:n], [Command(float("nan"))] * n, n)
     hist["latency_us"] = np.where(answered, lat, np.nan)  # per period; NaN where the deadline was missed
     hist["ecu_state"], hist["ecu_faults"], hist["plant_safe"] = ecu_state[:n], ecu_faults[:n], plant_safe[:n]
     hist["driver_e2e"], hist["ecu_current"] = driver_e2e[:n], ecu_current[:n]
-    goal = realtime_goal(sc.fs)
+    timing = _timing_stats(ts, answered, lat, two, sc.fs)
     stats = {
         "bus": {"interface": iface, "channel": chan, "bitrate": bitrate},
         "timing": "real time (wall clock)",
         "loop": loop,
         "pacing": ("spin to the target" if spin_ns is None else f"{clock.how}, then spin {spin * 1e6:.0f} us"),
         "period_us": T_ns * 1e-3,
-        "periods": n,
-        "interrupted": interrupted,
-        "latency_us": _quantiles(ok),
-        "missed_deadlines": int(n - np.count_nonzero(answered)),
-        "missed_share": float(n - np.count_nonzero(answered)) / max(n, 1),
-        "jitter_us": {"rms": float(np.sqrt(np.mean(jitter**2))) if n else float("nan"),
-                      "p99": float(np.percentile(np.abs(jitter), 99)) if n else float("nan"),
-                      "max": float(np.max(np.abs(jitter))) if n else float("nan")},
-        **stage_timing(ts, answered, ~answered | (lat > goal["latency_p99_us"]), two),
+        "periods": timing.pop("periods"),
+        "interrupted": run.interrupted,
+        **timing,
         "frames_total": log_inner.total,
         "bus_load_scheduled": load,
         "e2e_ecu": en.outcomes,
@@ -450,3 +438,22 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     stats["load_average"] = list(os.getloadavg())
     stats["verdict"] = realtime_verdict(stats, sc.fs)
     return HILResult(hist, stats)
+
+
+def _timing_stats(ts: np.ndarray, answered: np.ndarray, lat: np.ndarray, two_threads: bool, fs: float) -> dict:
+    """The run's timing figures from its per-period stamps ``ts`` [ns] (:func:`run_realtime`): the periods, the
+    command latency of the answered periods ``lat`` [us], the missed deadlines, the send-time jitter and the
+    stage timing (:func:`stage_timing`); ``fs`` [Hz] is the control rate."""
+    n = len(ts)
+    jitter = (ts[:, _WOKE] - ts[:, _DUE]) * 1e-3
+    goal = realtime_goal(fs)
+    return {
+        "periods": n,
+        "latency_us": _quantiles(lat[answered]),
+        "missed_deadlines": int(n - np.count_nonzero(answered)),
+        "missed_share": float(n - np.count_nonzero(answered)) / max(n, 1),
+        "jitter_us": {"rms": float(np.sqrt(np.mean(jitter**2))) if n else float("nan"),
+                      "p99": float(np.percentile(np.abs(jitter), 99)) if n else float("nan"),
+                      "max": float(np.max(np.abs(jitter))) if n else float("nan")},
+        **stage_timing(ts, answered, ~answered | (lat > goal["latency_p99_us"]), two_threads),
+    }

@@ -9,24 +9,17 @@ The closed loop is deterministic, and equals ``mrseat simulate`` run with the
 same seed, ``frames=True`` (the frames' resolution) and that delay -- bit for
 bit (tested).
 
-Buses: ``auto`` takes SocketCAN ``vcan0`` when it exists and is up, else the
-embedded default, python-can's in-process ``virtual`` bus (both nodes in one
-process, each with its own bus instance on a private channel); any python-can
-interface and channel can be named.
+Buses and frame logs: :mod:`mrseat.hil.bus` (``auto`` takes SocketCAN ``vcan0`` when it is up, else
+python-can's in-process ``virtual`` bus, both nodes in one process, each with its own bus instance on a
+private channel); the periods and what ends them (Ctrl-C, errors): :mod:`mrseat.hil.periods`; the real-time
+mode: :mod:`mrseat.hil.realtime`.
 """
 from __future__ import annotations
 
-import importlib.util
 import math
-import os
-import signal
-import threading
 import time
-from contextlib import contextmanager
 from dataclasses import dataclass, field
-from pathlib import Path
 
-import can
 import numpy as np
 from mrseat import interrupts
 from mrseat.can import e2e, frames
@@ -35,162 +28,14 @@ from mrseat.controllers.c_chain import FW_NAMES, FirmwareController
 from mrseat.errors import BusError, InputError
 from mrseat.fw import pil
 from mrseat.hil import busload
+from mrseat.hil.bus import check_log_paths, log_channel, open_bus, open_logs, open_pair, resolve_bus, tx_delay
 from mrseat.hil.faults import FaultyBus
 from mrseat.hil.nodes import EcuNode, FrameLog, PlantNode
+from mrseat.hil.periods import period_run
 from mrseat.jit import COMPILED
 from mrseat.kernel.plant import CompiledPlant
 from mrseat.models.plant import Plant
 from mrseat.simulate import Scenario, history
-
-VCAN_HELP = ("set it up with: sudo modprobe vcan && sudo ip link add dev vcan0 type vcan && "
-             "sudo ip link set up vcan0 (tools/setup-vcan.sh), or use -i virtual")
-
-
-def vcan0_up() -> bool:
-    try:
-        return Path("/sys/class/net/vcan0/operstate").read_text().strip() in ("up", "unknown")
-    except OSError:
-        return False
-
-
-def resolve_bus(bus: str, interface: str | None, channel: str | None, allow_lan: bool = False) -> tuple[str, str]:
-    """(interface, channel) from python-can's ``-i`` / ``-c`` (``bus`` is the interface when ``interface``
-    is None: ``auto`` takes SocketCAN vcan0 when it is up, else the in-process virtual bus). ``udp_multicast``
-    is refused unless ``allow_lan``: it sends to the local network."""
-    name = interface or bus
-    if name == "auto":
-        if channel:
-            raise InputError("-c/--channel needs -i/--interface (auto picks vcan0 or the in-process bus itself)")
-        return ("socketcan", "vcan0") if vcan0_up() else ("virtual", f"mrseat-{os.getpid()}-{time.monotonic_ns()}")
-    if name == "virtual":
-        return "virtual", channel or f"mrseat-{os.getpid()}-{time.monotonic_ns()}"
-    if name == "socketcan":
-        return "socketcan", channel or "vcan0"
-    if name == "udp_multicast" and not allow_lan:
-        # python-can's udp_multicast binds every interface and sends to the LAN: never by accident
-        raise InputError("-i udp_multicast sends every frame to the local network (it binds all interfaces); "
-                         "use virtual, socketcan or remote on 127.0.0.1, or give --allow-lan if that is meant")
-    if name not in can.VALID_INTERFACES:
-        raise InputError(f"unknown python-can interface {name!r}; use auto, virtual, socketcan or one of: "
-                         + ", ".join(sorted(can.VALID_INTERFACES)))
-    return name, channel or "0"
-
-
-def log_channel(interface: str, channel: str) -> str:
-    """The channel name a frame log records: the bus's own (vcan0, PCAN_USBBUS1, can0), or ``virtual`` for the
-    in-process bus (its generated name would read as a channel number in BLF and ASC)."""
-    return "virtual" if interface == "virtual" else str(channel)
-
-
-def parse_bus_kwargs(items) -> dict:
-    """``--bus-kwargs KEY=VALUE ...`` as python-can's command-line tools read them: ints, floats, True/False,
-    else strings (e.g. ``fd=True data_bitrate=2000000 app_name=mrseat``)."""
-    out = {}
-    for item in items or []:
-        key, sep, val = item.partition("=")
-        if not sep or not key.isidentifier():
-            raise InputError(f"--bus-kwargs takes KEY=VALUE, got {item!r}")
-        for conv in (int, float):
-            try:
-                out[key] = conv(val)
-                break
-            except ValueError:
-                pass
-        else:
-            out[key] = {"true": True, "false": False}.get(val.lower(), val)
-        if isinstance(out[key], float) and not math.isfinite(out[key]):
-            raise InputError(f"--bus-kwargs {item!r}: a number must be finite")
-        if key in ("bitrate", "data_bitrate") and not (isinstance(out[key], int) and 1000 <= out[key] <= 8_000_000):
-            raise InputError(f"--bus-kwargs {item!r}: a bit rate is a whole number of bit/s in 1000..8000000")
-    return out
-
-
-def check_log_paths(paths) -> list[Path]:
-    """The frame logs asked for, each format known to python-can by its extension (checked before anything
-    is opened: .blf, .asc, .log (candump), .csv, .trc, .txt, .db, .mf4)."""
-    out = []
-    for p in paths or []:
-        p = Path(p)
-        if p.suffix.lower() not in can.io.logger.MESSAGE_WRITERS:
-            raise InputError(f"cannot log frames to {p}: unknown extension {p.suffix or '(none)'!r}; use "
-                             + ", ".join(sorted(can.io.logger.MESSAGE_WRITERS)))
-        if p.suffix.lower() == ".mf4" and importlib.util.find_spec("asammdf") is None:
-            raise InputError(f"python-can writes {p.name} with asammdf: pip install -e '.[mdf]' (or log to .blf "
-                             "and convert with mrseat hil mdf)")
-        out.append(p)
-    return out
-
-
-def open_logs(paths) -> list:
-    """python-can writers for ``paths`` (the format from each extension, :class:`can.Logger`)."""
-    writers = []
-    try:
-        for p in paths or []:
-            writers.append(can.Logger(str(p)))
-    except Exception:
-        for w in writers:
-            w.stop()
-        raise
-    return writers
-
-
-def open_bus(interface: str, channel: str, bitrate: float, receive_own_messages: bool = False,
-             bus_kwargs: dict | None = None):
-    """Open one python-can bus with a clear error where it cannot be had."""
-    try:
-        kw = {} if interface in ("virtual", "socketcan") else {"bitrate": int(bitrate)}
-        kw.update(bus_kwargs or {})
-        return can.Bus(interface=interface, channel=channel, receive_own_messages=receive_own_messages, **kw)
-    except (OSError, can.CanError, ImportError, ValueError, TypeError) as exc:
-        if interface == "socketcan":
-            reason = str(exc)
-            if "Address family not supported" in reason or "AF_CAN" in reason or "97" in reason:
-                raise BusError(f"SocketCAN is not available: this kernel has no CAN support ({reason}); "
-                               "run the HIL in the QEMU guest (issue 5) or " + VCAN_HELP) from None
-            raise BusError(f"cannot open SocketCAN channel {channel}: {reason}; {VCAN_HELP}") from None
-        raise BusError(f"cannot open python-can interface {interface!r} channel {channel!r}: {exc}") from None
-
-
-def tx_delay(bitrate: float, n_frames: int = 2) -> float:
-    """Worst-case transmission time of SENSOR + CURRENT [s] (FORCE goes after the command)."""
-    return n_frames * busload.frame_bits(8) / bitrate
-
-
-@contextmanager
-def period_interrupt():
-    """Ctrl-C taken at a period's boundary, so that what a partial run writes is whole.
-
-    Yields a :class:`threading.Event`: the first SIGINT sets it, and the run's loop checks it once a
-    period and stops there, so every frame counted is also in the frame logs (a KeyboardInterrupt raised
-    between the count and the write lost one). A second SIGINT raises KeyboardInterrupt at once, for a
-    loop stuck waiting. Outside the main thread nothing is installed (Python delivers signals to the main
-    thread only) and the event is never set."""
-    ev = threading.Event()
-    if threading.current_thread() is not threading.main_thread():
-        yield ev
-        return
-
-    def handler(signum, frame):
-        if ev.is_set():
-            raise KeyboardInterrupt
-        ev.set()
-
-    before = signal.signal(signal.SIGINT, handler)
-    try:
-        yield ev
-    finally:
-        signal.signal(signal.SIGINT, before)
-
-
-def run_periods(n: int, ctrl_c: threading.Event, progress=None, chunk: int = 1):
-    """The period indices 0..n-1 of a run, ending early at the first period after Ctrl-C
-    (:func:`period_interrupt`); ``progress(chunk)`` after every ``chunk`` periods run."""
-    for k in range(n):
-        if ctrl_c.is_set():
-            return
-        yield k
-        if progress is not None and (k + 1) % chunk == 0:
-            progress(chunk)
 
 
 def _check_controller(controller: str):
@@ -259,45 +104,35 @@ def run_plant(sc: Scenario, interface: str, channel: str, bitrate: float = 1e6, 
     except Exception:
         bus.shutdown()
         raise
-    log = FrameLog(writers, wall=True, channel=log_channel(interface, channel))
-    pn = PlantNode(bus, plant, sc, tx_delay(bitrate), log, log_received=True, sensors=sc.sensor_chain(seed))
-    n = min(int(round(sc.run_duration * sc.fs)), int(np.floor(plant.t_end * sc.fs + 1e-6)))
-    outs = [None] * n
-    plant_safe, driver_e2e = np.zeros(n, np.int64), np.zeros(n, np.int64)
-    silent, done, interrupted = 0, 0, False
-    chunk = max(1, int(sc.fs // 10))
-    t0 = time.perf_counter()
-    with period_interrupt() as ctrl_c:
-        try:
-            for k in run_periods(n, ctrl_c, progress, chunk):
-                pn.send()
-                i = pn.receive(reply_timeout if silent == 0 else 0.05 * reply_timeout)
-                silent = silent + 1 if pn.heard == 0 else 0
-                if silent and k == 0:
-                    raise BusError(f"no ECU answered on {interface} {channel} within {reply_timeout:g} s: start "
-                                   "'mrseat hil ecu' on the same bus first")
-                if silent >= SILENT_PERIODS:
-                    raise BusError(f"the ECU stopped answering on {interface} {channel} at t = {plant.t:.3f} s "
-                                   f"({SILENT_PERIODS} periods without a frame)")
-                plant_safe[k], driver_e2e[k] = pn.applied_safe, pn.driver.last_status
-                outs[k] = pn.step(i)
-                done = k + 1
-                if feed is not None and k % feed.every == 0:
-                    feed.put(plant_feed_row(pn, outs[k], i, periods=done))
-            # the ECU's last STATUS/CURRENT frames may still be on their way: take them into the log
-            while not ctrl_c.is_set():
-                m = bus.recv(0.2)
-                if m is None:
-                    break
-                log(m)
-        except KeyboardInterrupt:
-            interrupted = True
-            interrupts.handled()  # the periods so far are written, marked interrupted
-        finally:
-            interrupted = interrupted or ctrl_c.is_set()  # stopped at a period's end by Ctrl-C
-            bus.shutdown()
-            for w in writers:
-                w.stop()
+    silent, done = 0, 0
+    with period_run(bus.shutdown, *(w.stop for w in writers)) as run:
+        log = FrameLog(writers, wall=True, channel=log_channel(interface, channel))
+        pn = PlantNode(bus, plant, sc, tx_delay(bitrate), log, log_received=True, sensors=sc.sensor_chain(seed))
+        n = min(int(round(sc.run_duration * sc.fs)), int(np.floor(plant.t_end * sc.fs + 1e-6)))
+        outs = [None] * n
+        plant_safe, driver_e2e = np.zeros(n, np.int64), np.zeros(n, np.int64)
+        t0 = time.perf_counter()
+        for k in run.periods(n, progress, max(1, int(sc.fs // 10))):
+            pn.send()
+            i = pn.receive(reply_timeout if silent == 0 else 0.05 * reply_timeout)
+            silent = silent + 1 if pn.heard == 0 else 0
+            if silent and k == 0:
+                raise BusError(f"no ECU answered on {interface} {channel} within {reply_timeout:g} s: start "
+                               "'mrseat hil ecu' on the same bus first")
+            if silent >= SILENT_PERIODS:
+                raise BusError(f"the ECU stopped answering on {interface} {channel} at t = {plant.t:.3f} s "
+                               f"({SILENT_PERIODS} periods without a frame)")
+            plant_safe[k], driver_e2e[k] = pn.applied_safe, pn.driver.last_status
+            outs[k] = pn.step(i)
+            done = k + 1
+            if feed is not None and k % feed.every == 0:
+                feed.put(plant_feed_row(pn, outs[k], i, periods=done))
+        # the ECU's last STATUS/CURRENT frames may still be on their way: take them into the log
+        while not run.ctrl_c.is_set():
+            m = bus.recv(0.2)
+            if m is None:
+                break
+            log(m)
 
     hist = history(outs[:done], [Command(float("nan"))] * done, done)
     hist["plant_safe"], hist["driver_e2e"] = plant_safe[:done], driver_e2e[:done]
@@ -306,7 +141,7 @@ def run_plant(sc: Scenario, interface: str, channel: str, bitrate: float = 1e6, 
              "frames_logged_by_id": {_frame_name(k): v for k, v in sorted(log.sent.items())},
              "e2e_plant": pn.outcomes, "wall_s": time.perf_counter() - t0,
              "tx_delay_s": tx_delay(bitrate), "timing": "lock-step (simulated time), separate processes",
-             "periods": done, "interrupted": interrupted, **saturation(pn)}
+             "periods": done, "interrupted": run.interrupted, **saturation(pn)}
     return HILResult(hist, stats)
 
 
@@ -385,22 +220,26 @@ def setup_run(sc, controller, bus, interface, channel, bitrate, status_rate, log
     return load, iface, chan, plant, sensors, ctrl, paths
 
 
-def open_pair(iface, chan, bitrate, bus_kwargs, paths):
-    """The plant's and the ECU's bus (``iface``, ``chan`` at ``bitrate`` [bit/s], python-can's ``bus_kwargs``),
-    then the logs at ``paths``; what was opened is closed again if a later one fails."""
-    b_plant = open_bus(iface, chan, bitrate, bus_kwargs=bus_kwargs)
-    try:
-        b_ecu = open_bus(iface, chan, bitrate, bus_kwargs=bus_kwargs)
-    except BusError:
-        b_plant.shutdown()
-        raise
-    try:
-        writers = open_logs(paths)
-    except Exception:
-        b_plant.shutdown()
-        b_ecu.shutdown()
-        raise
-    return b_plant, b_ecu, writers
+def _emulated_ecu(ecu: str, image, ctrl, fs: float, status_rate: float):
+    """The ECU a lock-step run talks to: None for the host build's C ECU (``ecu`` "host"), else the STM32G474
+    image ``image`` (an ELF; the preset build's by default) on its emulated part, its configuration checked
+    against the chain ``ctrl`` at ``fs`` [Hz] with STATUS at ``status_rate`` [Hz]."""
+    if ecu not in pil.ECUS:
+        raise InputError(f"unknown ECU {ecu!r}; use one of {', '.join(pil.ECUS)}")
+    if ecu != "stm32g4-emu":
+        return None
+    pil.check_configuration(ctrl.ecu(status_every=int(round(fs / status_rate))))
+    return pil.EmulatedEcu(image or pil.DEFAULT_IMAGE, period_us=1e6 / fs)
+
+
+def _faulty_senders(b_plant, b_ecu, faults, fault_seed: int, log):
+    """The buses the plant and the ECU send on: each its own, or a :class:`FaultyBus` around it that injects
+    ``faults`` into the frames that node sends (SENSOR and FORCE the plant's, CURRENT and STATUS the ECU's),
+    seeded by ``fault_seed``; ``log`` records what went on the bus after the faults."""
+    fp = [f for f in faults or () if set(f.frames) & {"SENSOR", "FORCE"}]
+    fe = [f for f in faults or () if set(f.frames) & {"CURRENT", "STATUS"}]
+    return (FaultyBus(b_plant, fp, fault_seed, log) if fp else b_plant,
+            FaultyBus(b_ecu, fe, fault_seed + 1, log) if fe else b_ecu)
 
 
 def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", interface: str | None = None,
@@ -421,53 +260,33 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
     """
     load, iface, chan, plant, sensors, ctrl, paths = setup_run(sc, controller, bus, interface, channel, bitrate,
                                                             status_rate, logs, seed)
-    emulated = None
-    if ecu not in pil.ECUS:
-        raise InputError(f"unknown ECU {ecu!r}; use one of {', '.join(pil.ECUS)}")
-    if ecu == "stm32g4-emu":
-        pil.check_configuration(ctrl.ecu(status_every=int(round(sc.fs / status_rate))))
-        emulated = pil.EmulatedEcu(image or pil.DEFAULT_IMAGE, period_us=1e6 / sc.fs)
+    emulated = _emulated_ecu(ecu, image, ctrl, sc.fs, status_rate)
     b_plant, b_ecu, writers = open_pair(iface, chan, bitrate, bus_kwargs, paths)
-    log = FrameLog(writers, channel=log_channel(iface, chan))
-    delay = tx_delay(bitrate)
-    tx_plant, tx_ecu = b_plant, b_ecu
-    if faults:
-        fp = [f for f in faults if set(f.frames) & {"SENSOR", "FORCE"}]
-        fe = [f for f in faults if set(f.frames) & {"CURRENT", "STATUS"}]
-        tx_plant = FaultyBus(b_plant, fp, fault_seed, log) if fp else b_plant
-        tx_ecu = FaultyBus(b_ecu, fe, fault_seed + 1, log) if fe else b_ecu
-    pn = PlantNode(tx_plant, plant, sc, delay, log, sensors=sensors)
-    en = EcuNode(tx_ecu, ctrl, sc, log, status_every=int(round(sc.fs / status_rate)), reply_delay=delay, ecu=emulated)
-    n = min(int(round(sc.run_duration * sc.fs)), int(np.floor(plant.t_end * sc.fs + 1e-6)))
-    outs, cmds = [None] * n, [None] * n
-    ecu_state, ecu_faults, plant_safe, driver_e2e = (np.zeros(n, np.int64) for _ in range(4))
-    wait = 0.0 if iface == "virtual" else 0.5
-    chunk = max(1, int(sc.fs // 10))
-    done, interrupted = 0, False
-    t0 = time.perf_counter()
-    with period_interrupt() as ctrl_c:
-        try:
-            for k in run_periods(n, ctrl_c, progress, chunk):
-                t = plant.t
-                pn.send()
-                cmd = en.poll(wait, t)
-                ecu_faults[k], ecu_state[k] = en.status
-                i = pn.receive(wait)
-                plant_safe[k], driver_e2e[k] = pn.applied_safe, pn.driver.last_status
-                outs[k] = pn.step(i)
-                cmds[k] = cmd
-                done = k + 1
-                if feed is not None and k % feed.every == 0:
-                    feed.put(feed_row(pn, en, outs[k], i, periods=done))
-        except KeyboardInterrupt:
-            interrupted = True
-            interrupts.handled()  # the periods so far are written, marked interrupted
-        finally:
-            interrupted = interrupted or ctrl_c.is_set()  # stopped at a period's end by Ctrl-C
-            b_plant.shutdown()
-            b_ecu.shutdown()
-            for w in writers:
-                w.stop()
+    done = 0
+    with period_run(b_plant.shutdown, b_ecu.shutdown, *(w.stop for w in writers)) as run:
+        log = FrameLog(writers, channel=log_channel(iface, chan))
+        delay = tx_delay(bitrate)
+        tx_plant, tx_ecu = _faulty_senders(b_plant, b_ecu, faults, fault_seed, log)
+        pn = PlantNode(tx_plant, plant, sc, delay, log, sensors=sensors)
+        en = EcuNode(tx_ecu, ctrl, sc, log, status_every=int(round(sc.fs / status_rate)), reply_delay=delay,
+                     ecu=emulated)
+        n = min(int(round(sc.run_duration * sc.fs)), int(np.floor(plant.t_end * sc.fs + 1e-6)))
+        outs, cmds = [None] * n, [None] * n
+        ecu_state, ecu_faults, plant_safe, driver_e2e = (np.zeros(n, np.int64) for _ in range(4))
+        wait = 0.0 if iface == "virtual" else 0.5
+        t0 = time.perf_counter()
+        for k in run.periods(n, progress, max(1, int(sc.fs // 10))):
+            t = plant.t
+            pn.send()
+            cmd = en.poll(wait, t)
+            ecu_faults[k], ecu_state[k] = en.status
+            i = pn.receive(wait)
+            plant_safe[k], driver_e2e[k] = pn.applied_safe, pn.driver.last_status
+            outs[k] = pn.step(i)
+            cmds[k] = cmd
+            done = k + 1
+            if feed is not None and k % feed.every == 0:
+                feed.put(feed_row(pn, en, outs[k], i, periods=done))
     wall = time.perf_counter() - t0
 
     n = done
@@ -489,7 +308,7 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
         "wall_s": wall,
         "timing": "lock-step (simulated time)",
         "periods": n,
-        "interrupted": interrupted,
+        "interrupted": run.interrupted,
         "faults": [{"kind": f.kind, "frames": list(f.frames), "t_from": f.t_from, "t_to": f.t_to, "p": f.p,
                     "injected": f.injected} for f in (faults or [])],
         **saturation(pn, en),

@@ -114,6 +114,9 @@ def plant_step(st, prm, elem, masses, disc, zl, current, dt, force, has_force, d
     """One step of ``dt`` [s] with ``current`` [A] held (or the ideal actuator's ``force`` [N] when
     ``has_force``): :meth:`mrseat.models.plant.Plant.step` on the arrays (module docstring); writes ``out``.
     ``work`` float64 [3 ns] is scratch space (no allocation in the loop)."""
+    # long: the closed loop's inner step, one compiled function with its sub-steps' physics inline (a call per
+    # sub-step and element costs what the loop was compiled to save), and line for line the reference's
+    # (mrseat.models.plant.Plant.step), which it equals bit for bit
     nn = int(prm[P_NODES])
     ns = 2 * nn
     fi = int(prm[P_FRAME])

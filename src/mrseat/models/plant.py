@@ -224,6 +224,9 @@ class Plant:
         change inside a control period): the floor accelerometer's difference
         then spans the whole time since the last sample.
         """
+        # long: the reference step reads operation for operation as the compiled one
+        # (mrseat.kernel.plant.plant_step, one numba function), and the two are held equal bit for bit: split
+        # one, and the other no longer lines up with it for a reader checking them side by side
         if not dt > 0:
             raise InputError(f"dt must be positive, got {dt}")
         if self.t + dt > self.t_end + 1e-9:
