@@ -48,6 +48,10 @@ TABLE1_BOUNDS = {"c0": (0.1, 0.6), "beta": (0.0001, 1.0), "gamma": (0.0001, 5.0)
 LEVEL_PARAMS = ("c0", "k0", "x0", "alpha", "beta", "gamma")
 
 
+#: Bouc-Wen A held fixed in every fit (Table 2's; the module docstring says why A is not fitted)
+FIXED_A = 55.237
+
+
 class IdentifyError(RecordError):
     """Bad input data or options: a one-line message for the user."""
 
@@ -145,7 +149,7 @@ def read_record(path, x_col="x", v_col="v", u_col="current", f_col="force", t_co
                   c[f_col][sl] * f_scale, fs / stride, t0)
 
 
-def _model(p: dict, x, v, A: float = 55.237):
+def _model(p: dict, x, v, A: float = FIXED_A):
     bw = BoucWenParams((p["c0"], 0.0, 0.0), (p["alpha"], 0.0, 0.0), p["k0"], p["x0"], p["beta"], p["gamma"],
                        1.0, A)
     return simulate_force(bw, x, v, 0.0)[0]
@@ -176,7 +180,7 @@ def _tick(progress) -> None:
         progress(1)
 
 
-def fit_level(t: Test, A: float = 55.237, bounds: dict | None = None, start: dict | None = None,
+def fit_level(t: Test, A: float = FIXED_A, bounds: dict | None = None, start: dict | None = None,
               settle: float | None = None, progress=None) -> LevelFit:
     """Bounded least-squares fit of c0, k0, x0, alpha, beta, gamma to one constant-current test;
     ``progress(1)`` is called after each model evaluation."""
@@ -279,7 +283,7 @@ def _joint(tests: list[Test], p: BoucWenParams, settle: float | None, progress=N
     return build(r.x)
 
 
-def identify(tests: list[Test], mode: str = "levels", A: float = 55.237, name: str = "identified",
+def identify(tests: list[Test], mode: str = "levels", A: float = FIXED_A, name: str = "identified",
              current_max: float | None = None, settle: float | None = None, progress=None,
              bounds: dict | None = None) -> Identification:
     """Fit every level, then Table 2's current dependence (``levels``) or everything at once (``joint``);
@@ -400,7 +404,7 @@ def lag_warning(p: BoucWenParams) -> str | None:
             "force (a late or filtered command shows up as lag)")
 
 
-def fit_bouc_wen_driven(rec: Record, A: float = 55.237, settle: float | None = None, check_fraction: float = 0.3,
+def fit_bouc_wen_driven(rec: Record, A: float = FIXED_A, settle: float | None = None, check_fraction: float = 0.3,
                         name: str = "identified", progress=None) -> DrivenFit:
     """The paper's Bouc-Wen (n = 1, A held) with c0, alpha quadratic in the lagged command u, u' = -eta (u - cmd).
 

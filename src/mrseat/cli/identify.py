@@ -2,7 +2,7 @@
 
     mrseat identify DATA.csv [DATA2.csv ...] [-o OUT] [--mode levels|joint|driven] [--model both]
                     [--x-col x --v-col v --i-col current --f-col force --t-col t]
-                    [--x-scale 1 --v-scale 1 --i-scale 1 --f-scale 1] [--fs HZ] [--A 55.237]
+                    [--x-scale 1 --v-scale 1 --i-scale 1 --f-scale 1] [--fs HZ] [--A A]
 
 ``levels`` / ``joint``: each CSV holds one or several constant-current levels (split where the
 current changes). ``driven``: one record whose command (current, or the driver's voltage) varies; the
@@ -97,8 +97,9 @@ def add_parser(sub) -> None:
     p.add_argument("--check-fraction", type=real(0.05, 0.95), default=0.3,
                    help="driven mode: the end of the record held out to check the fit [0.3]")
     _record_options(p)
-    p.add_argument("--A", type=real(0, 1e6, lo_open=True), default=55.237,
-                   help="Bouc-Wen A, held fixed (alpha and A are not separately identifiable for n = 1) [55.237]")
+    p.add_argument("--A", type=real(0, 1e6, lo_open=True), default=None,
+                   help="Bouc-Wen A, held fixed (alpha and A are not separately identifiable for n = 1) "
+                        "[Table 2's, mrseat.identify.FIXED_A]")
     p.add_argument("--name", default="identified", help="preset name written into damper.json")
     p.add_argument("--bound", type=_bound, action="append", default=[], metavar="NAME=LO:HI",
                    help="levels and joint modes: the search box of a level fit's parameter (c0, k0, x0, alpha, "
@@ -177,7 +178,8 @@ def _run(a, idf) -> int:
         tests += idf.read_csv(path, a.x_col, a.v_col, a.i_col, a.f_col, a.t_col, a.x_scale, a.v_scale,
                               a.i_scale, a.f_scale, fs=a.fs, window=a.window, strict=a.strict)
     with _progress() as tick:
-        res = idf.identify(tests, mode=a.mode, A=a.A, name=a.name, settle=a.settle, progress=tick,
+        fixed_a = idf.FIXED_A if a.A is None else a.A  # Table 2's A unless --A gives one
+        res = idf.identify(tests, mode=a.mode, A=fixed_a, name=a.name, settle=a.settle, progress=tick,
                            bounds=dict(a.bound))
     written = idf.write_results(res, tests, a.out, ", ".join(str(p) for p in a.data))
     p = res.params
@@ -240,7 +242,8 @@ def run_driven(a) -> int:
     fits = []
     with _progress() as tick:
         if a.model in ("both", "bouc-wen"):
-            fits.append(idf.fit_bouc_wen_driven(rec, A=a.A, settle=a.settle, check_fraction=a.check_fraction,
+            fixed_a = idf.FIXED_A if a.A is None else a.A  # Table 2's A unless --A gives one
+            fits.append(idf.fit_bouc_wen_driven(rec, A=fixed_a, settle=a.settle, check_fraction=a.check_fraction,
                                                 name=a.name, progress=tick))
         if a.model in ("both", "spencer"):
             fits.append(idf.fit_spencer(rec, settle=a.settle, check_fraction=a.check_fraction, progress=tick))
