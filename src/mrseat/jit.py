@@ -28,11 +28,20 @@ except ImportError:  # pragma: no cover - a platform without numba's wheel: the 
             return args[0]
         return lambda f: f
 
+#: the files, besides ``kernel/``, whose functions the compiled paths compile or that compile the kernel's
+#: (numba inlines across them); tests/simulation/test_kernel.py checks it against every file that uses njit
+KERNEL_FILES = ("models/bouc_wen.py", "models/plant.py", "models/damper_recursions.py", "preview.py")
+
+
 def _kernel_sources() -> list[str]:
-    """Every source file whose functions the compiled paths compile (numba inlines across them)."""
+    """Every source file whose functions the compiled paths compile (numba inlines across them); a file listed
+    and not there is an error (a moved file would otherwise drop out of the stamp unseen)."""
     here = Path(__file__).resolve().parent
-    return sorted(str(p) for p in [*(here / "kernel").glob("*.py"), here / "bouc_wen.py", here / "plant.py",
-                                   here / "damper_kernels.py"] if p.is_file())
+    files = [*(here / "kernel").glob("*.py"), *(here / f for f in KERNEL_FILES)]
+    missing = [str(f) for f in files if not f.is_file()]
+    if missing:
+        raise ImportError(f"mrseat.jit.KERNEL_FILES names files that are not there: {', '.join(missing)}")
+    return sorted(str(f) for f in files)
 
 
 def _kernel_stamp() -> bytes:

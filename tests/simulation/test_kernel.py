@@ -264,3 +264,19 @@ def laws_fw(form):
     from mrseat.kernel.laws import fw_step
 
     return (fw_step(form.fw_address), np.zeros(8, np.int32), np.zeros(8, np.int32), np.zeros(8), np.zeros(8))
+
+
+def test_the_cache_stamp_covers_every_compiled_file():
+    """mrseat.jit's cache stamp hashes every file the compiled paths compile: each file that uses njit is in it
+    (a changed callee in one file then recompiles its callers in the others), and each file in it exists."""
+    import re
+    from pathlib import Path
+
+    from mrseat import jit
+
+    root = Path(jit.__file__).resolve().parent
+    uses = {str(p) for p in root.rglob("*.py") if p.name != "jit.py" and re.search(r"\bnjit\(", p.read_text())}
+    stamped = set(jit._kernel_sources())
+    assert uses <= stamped, sorted(uses - stamped)
+    assert all(Path(f).is_file() for f in stamped)
+    assert str(root / "models" / "plant.py") in stamped and str(root / "models" / "bouc_wen.py") in stamped
