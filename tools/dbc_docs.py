@@ -54,7 +54,7 @@ def render() -> dict[str, str]:
 
 def main(argv=None) -> int:
     """The generator's command line (``--check``, ``--out``)."""
-    return generator_main("tools.dbc_docs", __doc__, render, argv, lambda: DOC.parent)
+    return generator_main("tools.dbc_docs", __doc__, [("dbc_docs", render)], argv, lambda: DOC.parent)
 
 
 if __name__ == "__main__":

@@ -658,8 +658,8 @@ def default_dir() -> Path:
 
 
 def main(argv=None) -> int:
-    return generator_main("tools.vectors", __doc__, lambda: {name: fn() for name, fn in all_files().items()},
-                          argv, default_dir)
+    return generator_main("tools.vectors", __doc__,
+                          [("vectors", lambda: {name: fn() for name, fn in all_files().items()})], argv, default_dir)
 
 
 if __name__ == "__main__":

@@ -20,5 +20,4 @@ def checkout() -> Path:
     root = Path(__file__).resolve().parents[2]  # src/mrseat/checkout.py -> the checkout
     if (root / "firmware" / "CMakeLists.txt").is_file() and (root / "pyproject.toml").is_file():
         return root
-    raise NoCheckout("mrseat is not running from a checkout (no firmware/ beside src/): give the output folder "
-                     "with --out DIR")
+    raise NoCheckout("mrseat is not running from a checkout (no firmware/ beside src/)")

@@ -55,10 +55,9 @@ def test_outside_a_checkout_the_default_folder_is_refused(tmp_path, monkeypatch,
     """The generators' default folder is the checkout's firmware/generated; without a checkout, one line."""
     assert contract.firmware_dir() == REPO / "firmware" / "generated"
     monkeypatch.setattr(where, "__file__", str(tmp_path / "site-packages" / "mrseat" / "checkout.py"))
-    with pytest.raises(where.NoCheckout, match="--out DIR"):
+    with pytest.raises(where.NoCheckout, match="not running from a checkout"):
         where.checkout()
     from mrseat.gen import __main__ as gen_main
-    monkeypatch.setattr(gen_main, "firmware_dir", contract.firmware_dir)
     assert gen_main.main([]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "--out DIR" in err

@@ -105,7 +105,7 @@ def render() -> dict[str, str]:
 
 def main(argv=None) -> int:
     """``python -m mrseat.gen.config [--out DIR] [--check]`` (:func:`mrseat.gen.contract.generator_main`)."""
-    return generator_main("mrseat.gen.config", __doc__, render, argv)
+    return generator_main("mrseat.gen.config", __doc__, [("config", render)], argv)
 
 
 if __name__ == "__main__":

@@ -16,7 +16,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from mrseat.checkout import NoCheckout, checkout  # noqa: F401 (the generators' refusal, named here too)
+from mrseat.checkout import NoCheckout, checkout
 from mrseat.errors import MrseatError
 
 
@@ -72,8 +72,8 @@ def run_all(generators, check: bool = False, where=str) -> list[str]:
     return stale
 
 
-def generator_main(module: str, doc: str, render, argv=None, default_dir=firmware_dir) -> int:
-    """The command line every generator shares: ``[--out DIR] [--check]``.
+def generator_main(module: str, doc: str, generators, argv=None, default_dir=firmware_dir) -> int:
+    """The command line every generator shares: ``[--out DIR] [--check]`` (and ``--only NAME`` for several).
 
     Parameters
     ----------
@@ -81,8 +81,8 @@ def generator_main(module: str, doc: str, render, argv=None, default_dir=firmwar
         the generator's module, for the program name and the regeneration command
     doc : str
         its docstring: the first line is the help's description
-    render : callable
-        ``render()`` gives ``{name: text}``
+    generators : sequence of (str, callable)
+        name and ``render()`` (giving ``{name: text}``) of each generator, in the order they are written
     argv : list of str, optional
         the arguments (default: the command line's)
     default_dir : callable
@@ -92,21 +92,31 @@ def generator_main(module: str, doc: str, render, argv=None, default_dir=firmwar
     Without ``--check`` the files are written into the folder; with it nothing is written and a stale or
     missing file exits 1 with the regeneration command.
     """
+    names = [n for n, _ in generators]
     ap = argparse.ArgumentParser(prog=f"python -m {module}", description=doc.splitlines()[0])
-    ap.add_argument("--out", type=Path, default=None,
-                    help="output folder (default: the checkout's firmware/generated)")
-    ap.add_argument("--check", action="store_true", help="fail if a file differs from what would be generated")
+    ap.add_argument("--out", type=Path, default=None, help="output folder (default: the checkout's firmware/generated)")
+    ap.add_argument("--check", action="store_true", help="write nothing; exit 1 if a file differs")
+    if len(names) > 1:
+        ap.add_argument("--only", action="append", default=None, metavar="NAME",
+                        help=f"one generator (repeatable): {', '.join(names)}")
     a = ap.parse_args(argv)
+    only = getattr(a, "only", None)
+    unknown = sorted(set(only or ()) - set(names))
+    if unknown:
+        ap.error(f"--only {', '.join(unknown)}: not a generator ({', '.join(names)})")
     try:
-        folder = a.out or default_dir()
-        files = render()
-        stale = sync(files, folder, check=a.check)
+        if a.out is None:
+            try:
+                folder = default_dir()
+            except NoCheckout as e:
+                raise NoCheckout(f"{e}: give the output folder with --out DIR") from None
+        else:
+            folder = a.out
+        stale = run_all(((n, r, folder) for n, r in generators if not only or n in only), a.check)
     except (MrseatError, OSError) as e:
         print(f"{ap.prog}: error: {e}", file=sys.stderr)
         return 2
     if stale:
-        print(f"error: stale generated files (regenerate with: python -m {module}): " + ", ".join(stale),
-              file=sys.stderr)
+        print(f"stale generated files; regenerate with: python -m {module}", file=sys.stderr)
         return 1
-    print(f"{folder}: up to date" if a.check else f"wrote {', '.join(files)} to {folder}")
     return 0

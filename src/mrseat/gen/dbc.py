@@ -185,7 +185,7 @@ def render(path: Path | None = None) -> dict[str, str]:
 
 def main(argv=None) -> int:
     """``python -m mrseat.gen.dbc [--out DIR] [--check]`` (:func:`mrseat.gen.contract.generator_main`)."""
-    return generator_main("mrseat.gen.dbc", __doc__, render, argv)
+    return generator_main("mrseat.gen.dbc", __doc__, [("dbc", render)], argv)
 
 
 if __name__ == "__main__":

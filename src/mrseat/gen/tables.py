@@ -88,7 +88,7 @@ extern const uint16_t mrs_tab_isqrt_seed[MRS_ISQRT_SEED_N] MRS_TABLE_ATTR;
 
 def main(argv=None) -> int:
     """``python -m mrseat.gen.tables [--out DIR] [--check]`` (:func:`mrseat.gen.contract.generator_main`)."""
-    return generator_main("mrseat.gen.tables", __doc__, render, argv)
+    return generator_main("mrseat.gen.tables", __doc__, [("tables", render)], argv)
 
 
 if __name__ == "__main__":
