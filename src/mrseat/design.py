@@ -173,6 +173,18 @@ def design_study(study: Study, off, spread, spring, law: str, out: Path, jobs: i
                 plan = _Comparisons(study, designs, cases, law, tuned, trials, tune_objective, journal)
             plan.run(pool, memo, progress)
     done, todo, run, tuned = plan.done, plan.todo, plan.run_list, plan.tuned
+    rows = _rows(study, designs, done, law)
+    summary = _summarise(designs, study, rows, law, tuned)
+    summary["runs"] = {"this_run": plan.total, "from_journal": len(todo) - len(run), "comparisons": len(todo),
+                       "memoised": memo.served}
+    summary["passive_ref"] = {f"{d}/{c}": v["_passive_ref"] for (d, c), v in done.items() if "_passive_ref" in v}
+    _write(out, rows, summary, law, cases)
+    return summary
+
+
+def _rows(study: Study, designs, done: dict, law: str) -> list[dict]:
+    """``design.csv``'s rows: each design's case rows (the references and ``law``) from the finished comparisons
+    ``done`` ((design, case) -> row -> metrics), with passive-ref's a_w [m/s^2], SEAT and hits beside each."""
     rows = []
     for d in designs:
         for case in study.cases:
@@ -183,12 +195,7 @@ def design_study(study: Study, off, spread, spring, law: str, out: Path, jobs: i
                              "friction": d.friction, "case": case.name, "row": row, **res[row],
                              "ref_aw": ref["aw_operator"], "ref_seat": ref["seat_factor_surface"],
                              "ref_hits": ref["stop_hits"]})
-    summary = _summarise(designs, study, rows, law, tuned)
-    summary["runs"] = {"this_run": plan.total, "from_journal": len(todo) - len(run), "comparisons": len(todo),
-                       "memoised": memo.served}
-    summary["passive_ref"] = {f"{d}/{c}": v["_passive_ref"] for (d, c), v in done.items() if "_passive_ref" in v}
-    _write(out, rows, summary, law, cases)
-    return summary
+    return rows
 
 
 def _tune_designs(study: Study, designs, cases: dict, law: str, trials: int, out: Path, pool: Workers,

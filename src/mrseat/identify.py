@@ -568,6 +568,14 @@ def write_driven(rec: Record, fits: list[DrivenFit], out: Path, source: str, com
         report["better_on_check"] = better.model
     (out / "fit.json").write_text(json.dumps(report, indent=2) + "\n")
     written.append(out / "fit.json")
+    _plot_driven(rec, fits, out / "fig4.png")
+    written.append(out / "fig4.png")
+    return written
+
+
+def _plot_driven(rec: Record, fits: list[DrivenFit], path: Path) -> None:
+    """``fig4.png`` at ``path``: one second of the record's held-out part against each fit's force, in time and
+    as force-displacement and force-velocity loops (the paper's Fig. 4)."""
     # matplotlib only when a figure is drawn (about 0.5 s to import)
     import matplotlib
 
@@ -593,10 +601,8 @@ def write_driven(rec: Record, fits: list[DrivenFit], out: Path, source: str, com
     ax[2].set(xlabel="velocity [mm/s]", ylabel="force [N]", title="force vs velocity")
     ax[0].legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(out / "fig4.png", dpi=110)
+    fig.savefig(path, dpi=110)
     plt.close(fig)
-    written.append(out / "fig4.png")
-    return written
 
 
 # -- scoring a preset on a record (``mrseat identify evaluate``) -------------------------------------
@@ -696,6 +702,13 @@ def write_evaluation(rec: Record, evals: list[Evaluation], out: Path, source: st
     labels = unique_labels(evals)
     head += [f"force {lab} [N]" for lab in labels]
     np.savetxt(out / "evaluate.csv", cols, delimiter=",", fmt="%.6g", header=",".join(head), comments="")
+    _plot_evaluation(rec, evals, labels, t, out / "evaluate.png")
+    return [out / "evaluate.json", out / "evaluate.csv", out / "evaluate.png"]
+
+
+def _plot_evaluation(rec: Record, evals: list[Evaluation], labels: list[str], t: np.ndarray, path: Path) -> None:
+    """``evaluate.png`` at ``path``: the record ``rec`` (time ``t`` [s]) against each model's force (``evals``,
+    named ``labels``), as :func:`write_evaluation` says."""
     import matplotlib  # here, not at the top: a second to import, needed only when the plot is written
 
     matplotlib.use("Agg")
@@ -729,6 +742,5 @@ def write_evaluation(rec: Record, evals: list[Evaluation], out: Path, source: st
         a.grid(True, alpha=0.3)
     fig.suptitle(f"{rec.name}: measured against predicted damper force")
     fig.tight_layout()
-    fig.savefig(out / "evaluate.png", dpi=110)
+    fig.savefig(path, dpi=110)
     plt.close(fig)
-    return [out / "evaluate.json", out / "evaluate.csv", out / "evaluate.png"]

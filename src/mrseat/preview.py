@@ -117,7 +117,7 @@ def profile(sc, seed: int, knot: float = KNOT, horizon: float = HORIZON, stride:
     ctx = sc.context()
     dt = ctx.dt
     plant = Plant(sc.excitation(seed), ctx.seat, ctx.damper)
-    n = min(int(round(sc.run_duration * sc.fs)), int(math.floor(plant.t_end * sc.fs + 1e-6)))
+    n = sc.periods(plant.t_end)
     prm, elem, masses, zl = plant_arrays(plant)
     disc = disc_array(plant, dt)
     st = state_array(plant)

@@ -47,17 +47,7 @@ def read_columns(path, cols: list[str], t_col: str | None = "t", fs: float | Non
     fewer than ``min_samples``. Also read by :func:`mrseat.training.data.from_csv`.
     """
     path = Path(path)
-    try:
-        with open(path, newline="", encoding="utf-8") as fh:
-            rows = list(csv.reader(fh))
-    except OSError as e:
-        raise RecordError(f"cannot read {path}: {e.strerror}") from None
-    except UnicodeDecodeError as e:
-        raise RecordError(f"{path}: not a UTF-8 text file (byte {e.start}: {e.reason}); a record is CSV text") from None
-    except csv.Error as e:
-        raise RecordError(f"{path}: not a CSV file ({e})") from None
-    if not rows:
-        raise RecordError(f"{path}: empty file")
+    rows = _csv_rows(path)
     header = [h.strip() for h in rows[0]]
     has_fs_col = "fs" in header
     need = list(cols) + ([t_col] if fs is None and not has_fs_col and t_col is not None else [])
@@ -69,32 +59,9 @@ def read_columns(path, cols: list[str], t_col: str | None = "t", fs: float | Non
     a = _floats(path, body, [header.index(c) for c in need])
     if len(a) < min_samples:
         raise RecordError(f"{path}: only {len(a)} samples; need at least {min_samples}")
-    if fs is None and "fs" in header and body and header.index("fs") < len(body[0][1]):
-        try:  # a rate column (the Dyke records: the rate on the first row only) beats a rounded time column
-            fs = float(body[0][1][header.index("fs")])
-        except ValueError:
-            fs = None
-    if fs is None and t_col is None:
-        if window is not None:
-            raise RecordError(f"{path}: a window in seconds needs the sample rate: give --fs, or a time or fs column")
-        fs = float("nan")  # unknown: the record is screened without it
-    elif fs is None:
-        dt = np.diff(a[:, len(cols)])
-        if np.any(dt <= 0):
-            raise RecordError(f"{path}: the time column {t_col!r} does not increase")
-        fs = 1.0 / float(np.median(dt))
-    if not (fs > 0 and math.isfinite(fs)) and not (t_col is None and math.isnan(fs)):
-        raise RecordError(f"the sample rate must be positive, got {fs}")
+    fs = _rate(path, header, body, a[:, len(cols)] if a.shape[1] > len(cols) else None, fs, t_col, window)
     whole = {c: a[:, j] for j, c in enumerate(cols)}
-    k0, k1 = 0, len(a)
-    if window is not None:
-        t0, t1 = window
-        n = len(a)
-        k0, k1 = int(math.ceil(t0 * fs - 1e-9)), min(n, int(math.floor(t1 * fs + 1e-9)) + 1)
-        if not (0 <= k0 < k1):
-            raise RecordError(f"{path}: the window {t0:g}:{t1:g} s holds no samples (the record is {n / fs:g} s)")
-        if k1 - k0 < min_samples:
-            raise RecordError(f"{path}: the window {t0:g}:{t1:g} s holds {k1 - k0} samples; need at least {min_samples}")
+    k0, k1 = (0, len(a)) if window is None else _window(path, window, fs, len(a), min_samples)
     out = {c: v[k0:k1] for c, v in whole.items()}
     # screened over the whole record, on its own scale (a window's short stretch would call an ordinary step a
     # jump); what falls inside the window is reported, in the record's time
@@ -110,6 +77,60 @@ def read_columns(path, cols: list[str], t_col: str | None = "t", fs: float | Non
         if cut:
             warnings.warn(f"{path}: {cut} keeps the record up to its first finding", RecordWarning, stacklevel=2)
     return out, float(fs)
+
+
+def _csv_rows(path: Path) -> list[list[str]]:
+    """The rows of the CSV file at ``path`` (a :class:`RecordError` line for an unreadable, non-UTF-8, non-CSV or
+    empty file)."""
+    try:
+        with open(path, newline="", encoding="utf-8") as fh:
+            rows = list(csv.reader(fh))
+    except OSError as e:
+        raise RecordError(f"cannot read {path}: {e.strerror}") from None
+    except UnicodeDecodeError as e:
+        raise RecordError(f"{path}: not a UTF-8 text file (byte {e.start}: {e.reason}); a record is CSV text") from None
+    except csv.Error as e:
+        raise RecordError(f"{path}: not a CSV file ({e})") from None
+    if not rows:
+        raise RecordError(f"{path}: empty file")
+    return rows
+
+
+def _rate(path: Path, header: list[str], body: list, t, fs: float | None, t_col: str | None, window) -> float:
+    """The record's sample rate [Hz] (:func:`read_columns`): ``fs`` when given, else the ``fs`` column's first
+    row of ``body`` (line number, cells), else from the time column's values ``t`` [s] (``t_col`` None: NaN,
+    unknown, which a ``window`` in seconds refuses)."""
+    if fs is None and "fs" in header and body and header.index("fs") < len(body[0][1]):
+        try:  # a rate column (the Dyke records: the rate on the first row only) beats a rounded time column
+            fs = float(body[0][1][header.index("fs")])
+        except ValueError:
+            fs = None
+    if fs is None and t_col is None:
+        if window is not None:
+            raise RecordError(f"{path}: a window in seconds needs the sample rate: give --fs, or a time or fs column")
+        fs = float("nan")  # unknown: the record is screened without it
+    elif fs is None:
+        if t is None:  # an fs column whose first row is no number, and no time column read
+            raise RecordError(f"{path}: the fs column's first row is not a number: give --fs or a time column")
+        dt = np.diff(t)
+        if np.any(dt <= 0):
+            raise RecordError(f"{path}: the time column {t_col!r} does not increase")
+        fs = 1.0 / float(np.median(dt))
+    if not (fs > 0 and math.isfinite(fs)) and not (t_col is None and math.isnan(fs)):
+        raise RecordError(f"the sample rate must be positive, got {fs}")
+    return fs
+
+
+def _window(path: Path, window: tuple[float, float], fs: float, n: int, min_samples: int) -> tuple[int, int]:
+    """The samples [k0, k1) of a record of ``n`` samples at ``fs`` [Hz] from t0 to t1 [s] (``window``) after its
+    first; a :class:`RecordError` line when that holds fewer than ``min_samples``."""
+    t0, t1 = window
+    k0, k1 = int(math.ceil(t0 * fs - 1e-9)), min(n, int(math.floor(t1 * fs + 1e-9)) + 1)
+    if not (0 <= k0 < k1):
+        raise RecordError(f"{path}: the window {t0:g}:{t1:g} s holds no samples (the record is {n / fs:g} s)")
+    if k1 - k0 < min_samples:
+        raise RecordError(f"{path}: the window {t0:g}:{t1:g} s holds {k1 - k0} samples; need at least {min_samples}")
+    return k0, k1
 
 
 def _cut_before(findings: list, k0: int, k1: int, fs: float) -> str | None:

@@ -180,6 +180,29 @@ class Scenario:
 
     def validate(self) -> "Scenario":
         """Check every field; returns self. Raises :class:`ScenarioError` with one clear line."""
+        self._validate_input()
+        self._validate_run()
+        for f in SCENARIO_RANGES:  # the ranges every source of a value is held to (mrseat.ranges)
+            why = out_of_range(f, getattr(self, f))
+            if why:
+                raise ScenarioError(why)
+        try:
+            self.sensor_params()
+            self.damper_params()
+            self.seat_params()
+            if self.input == "tractor":
+                TractorParams.preset(self.tractor)
+        except ValueError as exc:
+            raise ScenarioError(str(exc)) from None
+        dur = self.record_duration() if self.duration is None else self.duration
+        if self.settle is not None and not (_finite(self.settle) and 0 <= self.settle < dur):
+            raise ScenarioError(f"settle time must be in [0, duration), got {self.settle:g}")
+        if dur * self.fs < 10:
+            raise ScenarioError(f"duration {dur:g} s is shorter than 10 control periods")
+        return self
+
+    def _validate_input(self) -> None:
+        """The floor input's fields (kind, road class and speed, ISO 5007 class, the record file, the duration)."""
         if self.input not in INPUT_KINDS:
             raise ScenarioError(f"unknown input {self.input!r}; use one of {', '.join(INPUT_KINDS)} or a .csv file")
         if str(self.road).upper() not in road.ISO8608_GD:
@@ -201,6 +224,9 @@ class Scenario:
             raise ScenarioError("duration must be given")
         if self.duration is not None:
             _positive("duration", self.duration)
+
+    def _validate_run(self) -> None:
+        """The run's fields: sample rates, operator, seeds, delay, sensing, seat overrides, driver lag, ideal parts."""
         if not (_finite(self.fs) and self.fs >= 400):
             raise ScenarioError(f"sample rate must be at least 400 Hz (ISO 2631-1 Wk weighting), got {self.fs:g}")
         if self.fs > 100e3:
@@ -228,30 +254,17 @@ class Scenario:
         for part in self.ideal:
             if part not in IDEAL_CHOICES:
                 raise ScenarioError(f"unknown ideal part {part!r}; use any of {', '.join(IDEAL_CHOICES)}")
-        for f in SCENARIO_RANGES:  # the ranges every source of a value is held to (mrseat.ranges)
-            why = out_of_range(f, getattr(self, f))
-            if why:
-                raise ScenarioError(why)
-        try:
-            self.sensor_params()
-            self.damper_params()
-            self.seat_params()
-            if self.input == "tractor":
-                TractorParams.preset(self.tractor)
-        except ValueError as exc:
-            raise ScenarioError(str(exc)) from None
-        dur = self.record_duration() if self.duration is None else self.duration
-        if self.settle is not None and not (_finite(self.settle) and 0 <= self.settle < dur):
-            raise ScenarioError(f"settle time must be in [0, duration), got {self.settle:g}")
-        if dur * self.fs < 10:
-            raise ScenarioError(f"duration {dur:g} s is shorter than 10 control periods")
-        return self
 
     # -- derived ------------------------------------------------------------------
     @property
     def run_duration(self) -> float:
         """Simulated time per run [s] (a floor record's length when ``duration`` is None)."""
         return self.record_duration() if self.duration is None else float(self.duration)
+
+    def periods(self, t_end: float) -> int:
+        """The control periods of one run on an excitation that ends at ``t_end`` [s]: ``run_duration`` at ``fs``,
+        never past the excitation's end (which rounding may put a hair early)."""
+        return min(int(round(self.run_duration * self.fs)), int(math.floor(t_end * self.fs + 1e-6)))
 
     def record_duration(self) -> float:
         """Length of the floor record [s] (input ``csv``)."""

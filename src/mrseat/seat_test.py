@@ -376,16 +376,7 @@ def write_report(res: SeatTestResult, out: Path, command: list[str] | None = Non
          "",
          "| class | person | seat | SEAT | SEAT frame | a_w floor [m/s²] | a_w surface [m/s²] | a_w operator [m/s²] | "
          "VDV operator [m/s^1.75] | travel rms [mm] | end-stop hits | verdict |",
-         "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
-    for (c, op), by_row in res.random.items():
-        for row, v in by_row.items():
-            label = f"`{row}`" + (" (reference, 0 A)" if row == REFERENCE and row != ctrl else "")
-            verdict = _verdict(v["seat_factor_surface"]["mean"], spec.seat_limit) if row == ctrl else ""
-            L.append(f"| {c} | {op} ({OPERATORS[op]:g} kg) | {label} | {_pm(v['seat_factor_surface'])} | "
-                     f"{_pm(v['seat_factor'], '.2f')} | "
-                     f"{_pm(v['aw_floor'])} | {_pm(v['aw_surface'])} | {_pm(v['aw_operator'])} | "
-                     f"{_pm(v['vdv_operator'])} | {v['travel_rms']['mean'] * 1e3:.1f} | "
-                     f"{v['stop_hits']['mean']:.1f} | {verdict} |")
+         "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|", *_seat_rows(res)]
     L += ["", "![SEAT factor per class and person](seat_factor.png)", "", *_damping_section(res)]
     L += ["", "![Transmissibility](transmissibility.png)", "",
           "## What of ISO 5007 this follows, and what is assumed", ""]
@@ -397,6 +388,22 @@ def write_report(res: SeatTestResult, out: Path, command: list[str] | None = Non
     (out / "report.md").write_text("\n".join(L))
     return [out / n for n in ("report.md", "results.json", "seat_test.csv", "input_psd.png", "seat_factor.png",
                               "transmissibility.png")]
+
+
+def _seat_rows(res: SeatTestResult) -> list[str]:
+    """Section 1's table rows: SEAT, a_w, VDV, travel and hits per class, person and row, the verdict on the
+    tested controller's."""
+    spec, L = res.spec, []
+    for (c, op), by_row in res.random.items():
+        for row, v in by_row.items():
+            label = f"`{row}`" + (" (reference, 0 A)" if row == REFERENCE and row != spec.controller else "")
+            verdict = _verdict(v["seat_factor_surface"]["mean"], spec.seat_limit) if row == spec.controller else ""
+            L.append(f"| {c} | {op} ({OPERATORS[op]:g} kg) | {label} | {_pm(v['seat_factor_surface'])} | "
+                     f"{_pm(v['seat_factor'], '.2f')} | "
+                     f"{_pm(v['aw_floor'])} | {_pm(v['aw_surface'])} | {_pm(v['aw_operator'])} | "
+                     f"{_pm(v['vdv_operator'])} | {v['travel_rms']['mean'] * 1e3:.1f} | "
+                     f"{v['stop_hits']['mean']:.1f} | {verdict} |")
+    return L
 
 
 def _damper_rows(d: dict) -> list[str]:
@@ -432,6 +439,13 @@ def _plots(res: SeatTestResult, out: Path) -> None:
     # matplotlib only when a figure is drawn (about 0.5 s to import)
     import matplotlib.pyplot as plt
 
+    _plot_input(plt, res, out / "input_psd.png")
+    _plot_seat_factor(plt, res, out / "seat_factor.png")
+    _plot_damping(plt, res, out / "transmissibility.png")
+
+
+def _plot_input(plt, res: SeatTestResult, path: Path) -> None:
+    """``input_psd.png`` at ``path``: each class's achieved floor PSD against its target (``plt``: pyplot)."""
     fig, ax = plt.subplots(figsize=(7.5, 4.5))
     for j, (c, d) in enumerate(res.inputs.items()):
         col = ("#1f77b4", "#ff7f0e", "#2ca02c")[j % 3]
@@ -445,9 +459,12 @@ def _plots(res: SeatTestResult, out: Path) -> None:
         ax.legend(fontsize=8)
     ax.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
-    fig.savefig(out / "input_psd.png", dpi=110)
+    fig.savefig(path, dpi=110)
     plt.close(fig)
 
+
+def _plot_seat_factor(plt, res: SeatTestResult, path: Path) -> None:
+    """``seat_factor.png`` at ``path``: SEAT at the seat surface per class and person, a bar per row."""
     rows = list(next(iter(res.random.values()))) if res.random else list(res.damping)
     cases = list(res.random)
     fig, ax = plt.subplots(figsize=(max(6.0, 1.3 * len(cases) + 2), 4.2))
@@ -466,8 +483,12 @@ def _plots(res: SeatTestResult, out: Path) -> None:
     ax.legend(fontsize=8)
     ax.grid(True, axis="y", alpha=0.3)
     fig.tight_layout()
-    fig.savefig(out / "seat_factor.png", dpi=110)
+    fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def _plot_damping(plt, res: SeatTestResult, path: Path) -> None:
+    """``transmissibility.png`` at ``path``: the damping test's transmissibility per row, its resonance marked."""
     fig, ax = plt.subplots(figsize=(6.5, 4.2))
     for row in res.damping:
         d = res.damping[row]
@@ -482,5 +503,5 @@ def _plots(res: SeatTestResult, out: Path) -> None:
     ax.legend(fontsize=8)
     ax.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
-    fig.savefig(out / "transmissibility.png", dpi=110)
+    fig.savefig(path, dpi=110)
     plt.close(fig)

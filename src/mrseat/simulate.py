@@ -71,9 +71,7 @@ def run_closed_loop(sc: Scenario, controller: Controller, seed: int, plant: Plan
         plant = Plant(sc.excitation(seed), ctx.seat, ctx.damper)
     chain = sc.sensor_chain(seed)
     dt = ctx.dt
-    n = int(round(sc.run_duration * sc.fs))
-    # the excitation may end a hair early through rounding; never step past it
-    n = min(n, int(math.floor(plant.t_end * sc.fs + 1e-6)))
+    n = sc.periods(plant.t_end)
     if path == "compiled" and not kernel.COMPILED:
         _say_once(MISSING)
     if path == "compiled" and kernel.COMPILED and isinstance(plant, Plant) and plant.t == 0.0:

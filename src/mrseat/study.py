@@ -230,6 +230,45 @@ def load_text(text: str, origin: str) -> dict:
     return data
 
 
+def _rows(data: dict, tabs: dict, controllers: list[str] | None, references: bool | None, origin: str) -> list[str]:
+    """The study's rows: ``controllers`` when given, else the file's ``compare`` list (or its [controllers.*]
+    tables ``tabs``), with :data:`REFERENCES` in front unless ``references`` (None: the file's) is false."""
+    if controllers is None:
+        lst = data.get("compare")
+        if lst is None:
+            controllers = list(tabs)
+        elif isinstance(lst, list) and all(isinstance(c, str) for c in lst):
+            controllers = list(lst)
+        else:
+            raise StudyError(f"{origin}: compare must be a list of controller names")
+    refs = data.get("references", True) if references is None else references
+    if not isinstance(refs, bool):
+        raise StudyError(f"{origin}: references must be true or false")
+    if refs:
+        controllers = [r for r in REFERENCES if r not in controllers] + list(controllers)
+    return controllers
+
+
+def _cases(named, tables: bool, base_preset: str, base_opts: dict, cli_opts: dict, ops, origin: str,
+           folder: Path | None) -> list[Case]:
+    """The study's cases: each ``(name, table)`` of ``named`` on the base preset and options ``base_opts``, the
+    command line's ``cli_opts`` last, once per operator of ``ops`` [kg] unless the table names its own mass
+    (``tables``: the file has [scenarios.*] tables; ``origin`` and ``folder`` for messages and relative paths)."""
+    cases = []
+    for cname, t in named:
+        if not isinstance(t, dict):
+            raise StudyError(f"{origin}: scenarios.{cname} must be a table")
+        preset = t.get("preset", base_preset)
+        opts = {**base_opts, **scenario_options(t, f"{origin} [scenarios.{cname}]", folder), **cli_opts}
+        if ops and "mass" not in t:  # a table that names its own operator runs with that one only
+            for m in ops:
+                cases.append(make_case(f"{cname}-{m:g}kg", preset, {**opts, "mass": float(m)},
+                                       f"{origin} [scenarios.{cname}] with operator {m:g} kg"))
+        else:
+            cases.append(make_case(cname, preset, opts, f"{origin} [scenarios.{cname}]" if tables else origin))
+    return cases
+
+
 def build(data: dict, origin: str, overrides: dict | None = None, controllers: list[str] | None = None,
           params: list[str] | None = None, references: bool | None = None) -> Study:
     """A :class:`Study` from a study file's content ``data`` (``{}`` for none).
@@ -258,36 +297,13 @@ def build(data: dict, origin: str, overrides: dict | None = None, controllers: l
             raise StudyError(f"{origin}: operators must be a list of masses in kg, e.g. [55, 98]")
         if "mass" in cli_opts:
             ops = None
-    cases = []
     named = tables.items() if tables else [(base_preset if not base.get("name") else base["name"], {})]
-    for cname, t in named:
-        if not isinstance(t, dict):
-            raise StudyError(f"{origin}: scenarios.{cname} must be a table")
-        preset = t.get("preset", base_preset)
-        opts = {**base_opts, **scenario_options(t, f"{origin} [scenarios.{cname}]", folder), **cli_opts}
-        if ops and "mass" not in t:  # a table that names its own operator runs with that one only
-            for m in ops:
-                cases.append(make_case(f"{cname}-{m:g}kg", preset, {**opts, "mass": float(m)},
-                                       f"{origin} [scenarios.{cname}] with operator {m:g} kg"))
-        else:
-            cases.append(make_case(cname, preset, opts, f"{origin} [scenarios.{cname}]" if tables else origin))
+    cases = _cases(named, bool(tables), base_preset, base_opts, cli_opts, ops, origin, folder)
     tabs = data.get("controllers", {})
     if not isinstance(tabs, dict):
         raise StudyError(f"{origin}: controllers are tables [controllers.NAME] with a law; the rows are compare = [...]")
     specs = apply_params(controller_specs(tabs, origin), params or [])
-    if controllers is None:
-        lst = data.get("compare")
-        if lst is None:
-            controllers = list(tabs)
-        elif isinstance(lst, list) and all(isinstance(c, str) for c in lst):
-            controllers = list(lst)
-        else:
-            raise StudyError(f"{origin}: compare must be a list of controller names")
-    refs = data.get("references", True) if references is None else references
-    if not isinstance(refs, bool):
-        raise StudyError(f"{origin}: references must be true or false")
-    if refs:
-        controllers = [r for r in REFERENCES if r not in controllers] + list(controllers)
+    controllers = _rows(data, tabs, controllers, references, origin)
     if not controllers:
         raise StudyError(f"{origin}: no controllers to run")
     if len(set(controllers)) != len(controllers):

@@ -376,16 +376,9 @@ def _tune(setup, law, out, storage, trials, workers, scheduler, sampler_seed, st
 
         def ask_one():
             nonlocal asked
-            tr = st.ask()
-            params = _suggest(tr, setup.space)
-            trial_of[tr.number] = tr
-            runs[tr.number] = {}
+            tr = _ask(st, setup, law, client, ac, pending)
+            trial_of[tr.number], runs[tr.number] = tr, {}
             asked += 1
-            for name, case in setup.cases:
-                for s in setup.seeds:
-                    f = client.submit(evaluate, case, law, params, s, pure=False)
-                    pending[f] = (tr.number, name, s)
-                    ac.add(f)
 
         while asked < todo and len(trial_of) < nworkers:
             ask_one()
@@ -396,12 +389,7 @@ def _tune(setup, law, out, storage, trials, workers, scheduler, sampler_seed, st
             except Exception as exc:  # a bug in a run is a bug: stop and show it
                 raise RuntimeError(f"trial {num} failed on {name}, seed {s}: {exc}") from exc
             if len(runs[num]) == len(setup.cases) * len(setup.seeds):
-                objs, cons, per = _scores(setup, runs.pop(num), refs)
-                tr = trial_of.pop(num)
-                tr.set_constraint("hits_travel_power", cons[0])  # feasible when <= 0 (Optuna's convention)
-                tr.set_user_attr("constraints", cons)
-                tr.set_user_attr("per_case", per)
-                st.tell(tr, objs)
+                _tell(st, trial_of.pop(num), setup, runs.pop(num), refs)
                 completed_now += 1
                 if progress:
                     progress(completed_now, todo)
@@ -416,6 +404,30 @@ def _tune(setup, law, out, storage, trials, workers, scheduler, sampler_seed, st
                                                 "resumed_running": resumed, "workers": workers,
                                                 "scheduler": scheduler or "LocalCluster 127.0.0.1",
                                                 "trials_per_minute": 60.0 * completed_now / wall if wall else 0.0})
+
+
+def _ask(st, setup, law: str, client, ac, pending: dict):
+    """A new trial of the Optuna study ``st``, its runs (every case of ``setup`` on every seed, ``law`` with the
+    trial's parameters) submitted to the Dask ``client`` and added to ``as_completed`` ``ac`` and to ``pending``
+    (future -> (trial, case, seed))."""
+    tr = st.ask()
+    params = _suggest(tr, setup.space)
+    for name, case in setup.cases:
+        for s in setup.seeds:
+            f = client.submit(evaluate, case, law, params, s, pure=False)
+            pending[f] = (tr.number, name, s)
+            ac.add(f)
+    return tr
+
+
+def _tell(st, tr, setup, runs: dict, refs: dict) -> None:
+    """Tell the study ``st`` trial ``tr``'s objectives from its ``runs`` ((case, seed) -> metrics) against the
+    references ``refs``, with its constraints and per-case figures as user attributes."""
+    objs, cons, per = _scores(setup, runs, refs)
+    tr.set_constraint("hits_travel_power", cons[0])  # feasible when <= 0 (Optuna's convention)
+    tr.set_user_attr("constraints", cons)
+    tr.set_user_attr("per_case", per)
+    st.tell(tr, objs)
 
 
 def _front(rows):
@@ -459,30 +471,33 @@ def write_outputs(st, setup: TuneSetup, refs: dict, out: Path, run_info: dict) -
                "cases": [n for n, _ in setup.cases], "tuning_seeds": setup.seeds,
                "trials_complete": len(rows), "feasible": sum(r["feasible"] for r in rows),
                "reference": setup.reference, "references": refs, **run_info}
-    if front:
-        best = front[0]
-        params = {p: best[p] for p in pnames}
-        if "sev_ratio" in params:  # the law takes the second edge itself
-            params["sev_2"] = params["sev_1"] * params.pop("sev_ratio")
-        units = {p: setup.space[p][3] for p in pnames} | {"sev_2": "m"}
-        summary["chosen"] = {"trial": best["trial"], "params": params, f"{setup.objective}_ratio": best["aw"],
-                             "travel_ratio": best["travel"]}
-        how = "worst case's" if setup.objective.endswith("-worst") else "mean"
-        preset = {"format": LAW_FORMAT, "name": setup.law, "law": setup.law,
-                  "parameters": {p: {"value": v, "unit": units[p]} for p, v in params.items()},
-                  "tuned": {"by": f"mrseat tune {__version__}", "cases": [n for n, _ in setup.cases],
-                            "tuning_seeds": setup.seeds,
-                            "objective": f"{how} {setup.objective.split('-')[0]} / {setup.reference}",
-                            "trial": best["trial"], f"{setup.objective}_ratio": round(best["aw"], 5),
-                            "travel_ratio": round(best["travel"], 5), "trials": len(rows)}}
-        tmp = out / f"{setup.law}.json.part"
-        tmp.write_text(json.dumps(preset, indent=2) + "\n")
-        tmp.replace(out / f"{setup.law}.json")
-    else:
-        summary["chosen"] = None
+    summary["chosen"] = _write_chosen(front[0], setup, len(rows), out) if front else None
     _plot_front(out / "front.png", rows, front, setup)
     (out / "tune.json").write_text(json.dumps(summary, indent=2, default=str) + "\n")
     return summary
+
+
+def _write_chosen(best: dict, setup: TuneSetup, trials: int, out: Path) -> dict:
+    """Write ``<law>.json`` (a law preset) in ``out`` from the chosen trial ``best`` (a trials.csv row) of a tune
+    of ``trials`` complete trials; returns tune.json's ``chosen``."""
+    pnames = list(setup.space)
+    params = {p: best[p] for p in pnames}
+    if "sev_ratio" in params:  # the law takes the second edge itself
+        params["sev_2"] = params["sev_1"] * params.pop("sev_ratio")
+    units = {p: setup.space[p][3] for p in pnames} | {"sev_2": "m"}
+    how = "worst case's" if setup.objective.endswith("-worst") else "mean"
+    preset = {"format": LAW_FORMAT, "name": setup.law, "law": setup.law,
+              "parameters": {p: {"value": v, "unit": units[p]} for p, v in params.items()},
+              "tuned": {"by": f"mrseat tune {__version__}", "cases": [n for n, _ in setup.cases],
+                        "tuning_seeds": setup.seeds,
+                        "objective": f"{how} {setup.objective.split('-')[0]} / {setup.reference}",
+                        "trial": best["trial"], f"{setup.objective}_ratio": round(best["aw"], 5),
+                        "travel_ratio": round(best["travel"], 5), "trials": trials}}
+    tmp = out / f"{setup.law}.json.part"
+    tmp.write_text(json.dumps(preset, indent=2) + "\n")
+    tmp.replace(out / f"{setup.law}.json")
+    return {"trial": best["trial"], "params": params, f"{setup.objective}_ratio": best["aw"],
+            "travel_ratio": best["travel"]}
 
 
 def _plot_front(path: Path, rows, front, setup: TuneSetup) -> None:

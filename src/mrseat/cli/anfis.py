@@ -22,12 +22,22 @@ def add_parser(sub) -> None:
                        description=__doc__.splitlines()[0])
     a = p.add_subparsers(dest="anfis_command", metavar="ACTION", parser_class=type(p))
     a.required = True
+    _add_data(a)
+    _add_train(a)
+    _add_validate(a)
+    _add_compile(a)
+
+
+def _add_data(a) -> None:
     d = a.add_parser("data", help="write the paper's training and checking sets")
     d.add_argument("--out", type=Path, required=True, help="output folder")
     d.add_argument("--seed", type=SEED, default=0)
     d.add_argument("--hysteresis-input", action="store_true", help="third input: observed hysteresis z, not v(k-1)")
     d.add_argument("--damper", default="table2")
     d.set_defaults(func=run_data)
+
+
+def _add_train(a) -> None:
     t = a.add_parser("train", help="train by hybrid learning; report over seeds")
     t.add_argument("-o", "--out", type=Path, required=True, help="model file to write (.npz)")
     t.add_argument("--set", default="white-noise", choices=("white-noise", "sweep"),
@@ -70,6 +80,9 @@ def add_parser(sub) -> None:
     t.add_argument("--force", action="store_true", help="overwrite an -o file that is not a model")
     t.add_argument("--no-progress", action="store_true")
     t.set_defaults(func=run_train)
+
+
+def _add_validate(a) -> None:
     v = a.add_parser("validate", help="the paper's Fig. 7 flow, next to the analytic inverse")
     v.add_argument("model", type=Path)
     v.add_argument("--seed", type=SEED, default=0, help="first data seed [0]")
@@ -77,6 +90,9 @@ def add_parser(sub) -> None:
     v.add_argument("--plots", type=Path, default=None, help="folder for Fig. 8/9-style plots")
     v.add_argument("--damper", default="table2")
     v.set_defaults(func=run_validate)
+
+
+def _add_compile(a) -> None:
     c = a.add_parser("compile", help="generate the fixed-point C tables")
     c.add_argument("model", type=Path)
     c.add_argument("-o", "--out", type=Path, required=True, help="output folder (firmware/generated/)")
@@ -159,6 +175,17 @@ def run_train(a) -> int:
         if first is None:
             first = m
     save(first, a.out)
+    _print_seeds(first, rows)
+    print(f"wrote {a.out} (the model of seed {a.seed})")
+    return 0
+
+
+def _print_seeds(first, rows) -> None:
+    """The training report: the saved model ``first`` and one row per data seed (``rows``: seed, seconds,
+    train and check current rmse [A] and force error [%], best epoch), with the mean over seeds."""
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
+    import numpy as np
+
     print(f"{first.n_rules} rules ({first.meta.get('partition')}), inputs: {', '.join(first.input_names)}")
     print(f"{'seed':>4s} {'time [s]':>8s} {'train I rmse':>12s} {'train F err':>11s} {'check I rmse':>12s} "
           f"{'check F err':>11s} {'best epoch':>10s}")
@@ -168,8 +195,6 @@ def run_train(a) -> int:
         r = np.array(rows)
         print(f"mean {r[:, 1].mean():8.2f} {r[:, 2].mean():10.3f} A {r[:, 3].mean():9.2f} % "
               f"{r[:, 4].mean():10.3f} A {r[:, 5].mean():9.2f} %   (sd of check F err {r[:, 5].std(ddof=1):.2f} %)")
-    print(f"wrote {a.out} (the model of seed {a.seed})")
-    return 0
 
 
 def _mfs(text, n_inputs: int, default) -> tuple:

@@ -114,6 +114,23 @@ def offline_twin(h, delay: float) -> dict:
     return {k: v["mean"] for k, v in results[SHIPPED].items()}
 
 
+def _equality_rows(hm: dict, twin: dict, differ: list[str]) -> list[str]:
+    """The HIL-against-offline table's rows and its verdict: the HIL's figures ``hm`` beside the offline twin's
+    ``twin`` (results.json's names and units), ``differ`` the names that are not equal."""
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
+    from ..report import MARKDOWN_COLUMNS
+
+    L = []
+    for k, label, scale, nd in MARKDOWN_COLUMNS:
+        cells = [f"{v * scale:.{nd}f}" if isinstance(v, (int, float)) else "–" for v in (hm.get(k), twin.get(k))]
+        L.append(f"| {label} | {cells[0]} | {cells[1]} | {'**no**' if k in differ else 'bit for bit'} |")
+    L += ["", (f"All {len(hm)} figures of results.json are equal bit for bit: the HIL is the offline loop run over "
+               "CAN." if not differ else f"**{len(differ)} of {len(hm)} figures differ** "
+               f"({', '.join(differ)}): the HIL and the offline loop are not the same run; "
+               "report it."), ""]
+    return L
+
+
 def report_text(a, h, hil_res: dict, hil_stats: dict, comp: dict, twin: dict, command: list[str]) -> str:
     """report.md from the two runs' results.json (``hil_res``, ``comp``), the HIL's hil.json (``hil_stats``) and
     the offline twin's metrics (``twin``)."""
@@ -121,7 +138,7 @@ def report_text(a, h, hil_res: dict, hil_stats: dict, comp: dict, twin: dict, co
     from .. import __version__
     from ..controllers import SHIPPED
     from ..controllers.glossary import describe
-    from ..report import MARKDOWN_COLUMNS, markdown_table
+    from ..report import markdown_table
 
     hcase = hil_res["cases"][0]
     hm = {k: v["mean"] for k, v in hcase["results"][SHIPPED].items()}
@@ -136,20 +153,14 @@ def report_text(a, h, hil_res: dict, hil_stats: dict, comp: dict, twin: dict, co
          f"(log `hil/frames.blf`). E2E outcomes at the ECU: "
          + ", ".join(f"{f} {dict(o)}" for f, o in hil_stats["e2e_ecu"].items() if f != "other" and o)
          + f"; at the damper driver: {dict(hil_stats['e2e_plant'])}.", "",
-         f"Table: [hil/table.txt](hil/table.txt); results: [hil/results.json](hil/results.json); bus statistics: "
-         f"[hil/hil.json](hil/hil.json); plots in [hil/plots/](hil/plots/).", "",
+         "Table: [hil/table.txt](hil/table.txt); results: [hil/results.json](hil/results.json); bus statistics: "
+         "[hil/hil.json](hil/hil.json); plots in [hil/plots/](hil/plots/).", "",
          "### The offline loop on the HIL's seed and duration", "",
          f"`mrseat simulate --controllers {SHIPPED} --frames --delay {hil_stats['tx_delay_s'] * 1e6:.0f}e-6 --duration "
          f"{h.duration:g} --seed {h.seed if h.seed is not None else 0}` in this process: the same scenario, its "
          "frames' limits and the command delay of one CURRENT frame on the bus.", "",
          "| figure | HIL | offline | equal |", "|---|---:|---:|---|"]
-    for k, label, scale, nd in MARKDOWN_COLUMNS:
-        cells = [f"{v * scale:.{nd}f}" if isinstance(v, (int, float)) else "–" for v in (hm.get(k), twin.get(k))]
-        L.append(f"| {label} | {cells[0]} | {cells[1]} | {'**no**' if k in differ else 'bit for bit'} |")
-    L += ["", (f"All {len(hm)} figures of results.json are equal bit for bit: the HIL is the offline loop run over "
-               "CAN." if not differ else f"**{len(differ)} of {len(hm)} figures differ** "
-               f"({', '.join(differ)}): the HIL and the offline loop are not the same run; "
-               "report it."), ""]
+    L += _equality_rows(hm, twin, differ)
     ccase = comp["cases"][0]
     L += ["## 2. Offline comparison", "",
           f"Every row on {a.seeds} seed(s) × {a.duration:g} s of the same scenario (mean ± sd over the seeds; "

@@ -50,13 +50,11 @@ def _scales(text: str, what: str) -> list[float]:
         raise DesignError(f"--{what} takes comma-separated numbers, got {text!r}") from None
 
 
-def run(a) -> int:
+def _check_options(a) -> tuple:
+    """The design axes (off, range, spring, friction scales) of the parsed options ``a``, with its seeds and
+    duration checked: one :class:`~mrseat.design.DesignError` line for a value out of range."""
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
-    from ..controllers import make
-    from ..design import DesignError, design_study
-    from ..errors import Interrupted
-    from ..study import build, load
-    from .simulate import prepare_out, scenario_overrides
+    from ..design import DesignError
 
     off, spread, spring = _scales(a.off, "off"), _scales(a.spread, "range"), _scales(a.spring, "spring")
     friction = _scales(a.friction, "friction")
@@ -64,6 +62,18 @@ def run(a) -> int:
         raise DesignError(f"--design-seeds must be in [1, 100], got {a.design_seeds}")
     if not (a.design_duration == 0 or 1.0 <= a.design_duration <= 3600.0):
         raise DesignError(f"--design-duration must be 0 or in [1, 3600] s, got {a.design_duration:g}")
+    return off, spread, spring, friction
+
+
+def run(a) -> int:
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
+    from ..controllers import make
+    from ..design import design_study
+    from ..errors import Interrupted
+    from ..study import build, load
+    from .simulate import prepare_out, scenario_overrides
+
+    off, spread, spring, friction = _check_options(a)
     make(a.law)  # an unknown law: one line before any work
     data, origin = ({}, "command line") if a.config is None else (load(a.config), str(a.config))
     over = scenario_overrides(a)
@@ -101,9 +111,15 @@ def run(a) -> int:
         if bar:
             bar.close()
     journal.unlink(missing_ok=True)
+    return _report(s, a.law, a.out, a.trials)
+
+
+def _report(s: dict, law: str, out: Path, trials: int) -> int:
+    """Print the design study's summary ``s`` (design.json's content) of ``law`` written to ``out`` (``trials``:
+    the law was re-tuned per design); the exit status."""
     if s["runs"]["from_journal"]:
         print(f"resumed: {s['runs']['from_journal']} of {s['runs']['comparisons']} comparisons from the journal")
-    rows = ("passive-best", a.law)
+    rows = ("passive-best", law)
     print(f"{'design':42s} " + " ".join(f"{r:>22s}" for r in rows) + "   (a_w / passive-ref's: mean, worst case)")
     for d in s["designs"]:
         v = d["aw_vs_passive_ref"]
@@ -113,8 +129,8 @@ def run(a) -> int:
     if not r.get("beats_passive_ref", True):
         print(f"no design of this sweep beats passive-ref in every case with no more end-stop hits: the closest is "
               f"{r['design']}; its presets are written as recommended_*.json, not a recommendation")
-    print(f"recommended: {r['design']} ({a.law} x {r['aw_vs_passive_ref'][a.law]['worst']:.2f} of passive-ref's a_w "
-          f"in the worst case, x {r['aw_vs_passive_ref'][a.law]['mean']:.2f} on the mean); wrote {a.out}/: design.csv, "
+    print(f"recommended: {r['design']} ({law} x {r['aw_vs_passive_ref'][law]['worst']:.2f} of passive-ref's a_w "
+          f"in the worst case, x {r['aw_vs_passive_ref'][law]['mean']:.2f} on the mean); wrote {out}/: design.csv, "
           "design.json, design.png, recommended_damper.json, recommended_seat.json"
-          + (", recommended_law.json" if a.trials else ""))
+          + (", recommended_law.json" if trials else ""))
     return 0

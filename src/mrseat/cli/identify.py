@@ -250,6 +250,21 @@ def run_driven(a) -> int:
     written = idf.write_driven(rec, fits, a.out, str(a.data[0]), _command_unit(a, rec))
     print(f"{rec.name}: {len(rec.x)} samples at {rec.fs:g} Hz; fit on the first {1 - a.check_fraction:.0%}, "
           f"checked on the rest")
+    _print_fits(fits)
+    if len(fits) > 1:
+        best = min(fits, key=lambda ft: ft.check.get("nrmse", ft.fit["nrmse"]))
+        print(f"better on the held-out part: {best.model}")
+    for w in written:
+        print(f"wrote {w}")
+    return 0
+
+
+def _print_fits(fits) -> None:
+    """The driven fits' scores (fit and check NRMSE and R², time), their published starts, their parameters, and a
+    warning line for a lag out of range or a search stopped at its cap (``fits``: :class:`mrseat.identify.DrivenFit`)."""
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
+    from .. import identify as idf
+
     print(f"{'model':10s} {'fit NRMSE':>10s} {'fit R2':>7s} {'check NRMSE':>12s} {'check R2':>9s} {'time [s]':>9s}")
     for ft in fits:
         c = ft.check or {"nrmse": float("nan"), "r2": float("nan")}
@@ -279,12 +294,6 @@ def run_driven(a) -> int:
             sys.stderr.write(f"mrseat identify: warning: {ft.model} stopped at its evaluation cap ({ft.nfev} "
                              "evaluations) before it converged: its parameters are where the search was, not an "
                              "optimum (fit.json says so)\n")
-    if len(fits) > 1:
-        best = min(fits, key=lambda ft: ft.check.get("nrmse", ft.fit["nrmse"]))
-        print(f"better on the held-out part: {best.model}")
-    for w in written:
-        print(f"wrote {w}")
-    return 0
 
 
 def run_evaluate(a) -> int:

@@ -181,33 +181,18 @@ def run_study(study, out: Path, jobs: int, csv_rate: float, plots: bool, progres
     at the end (:mod:`mrseat.outputs`). Ctrl-C keeps the cases finished so far (written, marked partial, and
     :class:`Interrupted` raised). Returns the cases."""
     # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
-    from tqdm import tqdm
-
     from .. import report
     from ..errors import Interrupted
     from ..outputs import Staged
-    from ..simulate import CasePlan, run_plans
-    from ..workers import Workers, auto_jobs
+    from ..simulate import CasePlan
+    from ..workers import auto_jobs
 
     plans = [CasePlan(case.scenario, study.controllers, study.specs) for case in study.cases]
     jobs = jobs or auto_jobs(sum(p.work() for p in plans))
     for case in study.cases:
         print(f"== {case.name}: {case.scenario.describe()}", flush=True)
     with Staged(out) as st:
-        done, stopped = {}, False
-        bar = tqdm(total=sum(p.total for p in plans), desc="simulating", unit="run", disable=not progress or None)
-        try:
-            with Workers(jobs, scheduler) as pool:
-                for idx, (results, hist, info) in run_plans(plans, pool, on_done=bar.update):
-                    case = study.cases[idx]
-                    done[idx] = {"name": case.name, "scenario": case.scenario, "results": results, "info": info,
-                                 "histories": hist}
-        except KeyboardInterrupt:
-            stopped = True
-            interrupts.handled()  # the finished cases are written, marked partial
-        finally:
-            bar.close()
-        cases = [done[k] for k in sorted(done)]
+        cases, stopped = _run_cases(study, plans, jobs, scheduler, progress)
         if stopped and not cases:
             raise Interrupted(f"interrupted before the first case finished; nothing written, {out}/ keeps what it had")
         text = title + (f": {study.name}" if study.name not in ("command line",) else "") + "\n\n"
@@ -223,6 +208,32 @@ def run_study(study, out: Path, jobs: int, csv_rate: float, plots: bool, progres
     if stopped:
         raise Interrupted(f"interrupted: the {len(cases)} finished case(s) of {len(study.cases)} are in {out}/")
     return cases
+
+
+def _run_cases(study, plans: list, jobs: int, scheduler: str | None, progress: bool) -> tuple[list[dict], bool]:
+    """The cases of ``study`` that finished (in the study's order) and whether Ctrl-C stopped the run: ``plans``
+    (one :class:`~mrseat.simulate.CasePlan` a case) on ``jobs`` local workers or ``scheduler``, a bar with
+    ``progress``."""
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
+    from tqdm import tqdm
+
+    from ..simulate import run_plans
+    from ..workers import Workers
+
+    done, stopped = {}, False
+    bar = tqdm(total=sum(p.total for p in plans), desc="simulating", unit="run", disable=not progress or None)
+    try:
+        with Workers(jobs, scheduler) as pool:
+            for idx, (results, hist, info) in run_plans(plans, pool, on_done=bar.update):
+                case = study.cases[idx]
+                done[idx] = {"name": case.name, "scenario": case.scenario, "results": results, "info": info,
+                             "histories": hist}
+    except KeyboardInterrupt:
+        stopped = True
+        interrupts.handled()  # the finished cases are written, marked partial
+    finally:
+        bar.close()
+    return [done[k] for k in sorted(done)], stopped
 
 
 def run(a) -> int:

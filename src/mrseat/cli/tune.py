@@ -64,19 +64,7 @@ def run(a) -> int:
 
     if a.law not in SPACES:
         raise TuneError(f"no search space for {a.law!r}; tunable laws: {', '.join(SPACES)}")
-    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
-    from ..controllers import law_preset
-    from ..presets import PresetError
-
-    start = []
-    for f in a.start:
-        try:
-            lp = law_preset(f)
-        except PresetError as exc:
-            raise TuneError(f"--start: {exc}") from None
-        if lp["law"] != a.law:
-            raise TuneError(f"--start {f}: a preset of {lp['law']}, not of {a.law}")
-        start.append(lp["params"])
+    start = _start_points(a.start, a.law)
     data, origin = ({}, "command line") if a.config is None else (load(a.config), str(a.config))
     study = build(data, origin, overrides=scenario_overrides(a), controllers=[a.law], references=False)
     out = a.out or Path(f"tune-{a.law}")
@@ -104,6 +92,31 @@ def run(a) -> int:
                           "run the same command to resume") from None
     if bar:
         bar.close()
+    return _report(s, out, a.law)
+
+
+def _start_points(files: list, law: str) -> list[dict]:
+    """The parameters of the ``--start`` law presets ``files``, each checked to be a preset of ``law``."""
+    # lazy, as in every subcommand: `mrseat --help` and a bad option load no numerical code
+    from ..controllers import law_preset
+    from ..presets import PresetError
+    from ..tune import TuneError
+
+    start = []
+    for f in files:
+        try:
+            lp = law_preset(f)
+        except PresetError as exc:
+            raise TuneError(f"--start: {exc}") from None
+        if lp["law"] != law:
+            raise TuneError(f"--start {f}: a preset of {lp['law']}, not of {law}")
+        start.append(lp["params"])
+    return start
+
+
+def _report(s: dict, out: Path, law: str) -> int:
+    """Print the chosen trial of the tune's summary ``s`` (tune.json's content) of ``law`` written to ``out``;
+    the exit status (1: no feasible trial)."""
     c = s["chosen"]
     if c is None:
         print(f"no feasible trial among {s['trials_complete']}; see {out}/trials.csv")
@@ -113,5 +126,5 @@ def run(a) -> int:
           f"({'the worst case' if s['objective'].endswith('-worst') else 'mean over the cases'}) and travel "
           f"x {c['travel_ratio']:.3f} (mean) against {s['reference']}")
     print("  " + ", ".join(f"{k} = {v:.6g}" for k, v in c["params"].items()))
-    print(f"wrote {out}/: trials.csv, front.csv, front.png, {a.law}.json (law preset), tune.json")
+    print(f"wrote {out}/: trials.csv, front.csv, front.png, {law}.json (law preset), tune.json")
     return 0

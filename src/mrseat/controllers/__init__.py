@@ -233,7 +233,8 @@ def _bad_value(k: str, v) -> str | None:
 
 
 def build(spec: ControllerSpec, sensing: str = "measured", current_max: float = 1.5) -> Controller:
-    """The controller a :class:`ControllerSpec` describes (``sensing`` is the scenario's default)."""
+    """The controller a :class:`ControllerSpec` describes (``sensing`` is the scenario's default; ``current_max``
+    [A] the damper's, for the passive rows)."""
     _check_params(spec)
     law, params = spec.law, dict(spec.params)
     name = spec.name
@@ -244,35 +245,12 @@ def build(spec: ControllerSpec, sensing: str = "measured", current_max: float = 
         raise UnknownControllerError(f"{law!r} is now {RENAMED[law]!r}: a tuned LQR is a good law, not a bound "
                                      "(preview-limit is the limit)")
     if law in ("passive", "passive-max") or law.startswith("passive-"):
-        if "current" in params:
-            i = float(params["current"])
-        elif law == "passive":
-            i = 0.0
-        elif law == "passive-max":
-            i = current_max
-        else:
-            try:
-                i = float(law[len("passive-"):].rstrip("A"))
-            except ValueError:
-                raise UnknownControllerError(f"unknown controller {law!r}") from None
-        if not 0.0 <= i <= current_max:
-            raise UnknownControllerError(f"{name}: current must be in [0, {current_max:g}] A")
-        return Passive(i, name=name)
+        return _passive(law, params, name, current_max)
     if law in FW_CONTROLLERS:
         if params and law not in FW_TWINS:
             raise UnknownControllerError(f"controller {name!r}: {law} takes no parameters (the comfort laws "
                                          f"{', '.join(FW_TWINS)} do)")
-        if params.get("preset"):
-            try:
-                lp = law_preset(params.pop("preset"))
-            except presets.PresetError as exc:
-                raise UnknownControllerError(f"controller {name!r}: {exc}") from None
-            if lp["law"] != FW_TWINS[law]:
-                raise UnknownControllerError(f"controller {name!r}: the preset is for {lp['law']}, not "
-                                             f"{FW_TWINS[law]}")
-            params = {**lp["params"], **params}
-        params.pop("preset", None)
-        c = FirmwareController(law, params)
+        c = FirmwareController(law, _with_preset(params, FW_TWINS.get(law, law), name))
         c.name = name
         return c
     if law == "onoff-skyhook":
@@ -285,19 +263,9 @@ def build(spec: ControllerSpec, sensing: str = "measured", current_max: float = 
         return ClippedOptimal(name=name, **p, clip=law == "clipped-lqr")
     base, inverse = _split_inverse(law)
     if base in _COMFORT:
-        p = _comfort_defaults(base)
-        if params.get("preset"):
-            try:
-                lp = law_preset(params.pop("preset"))
-            except presets.PresetError as exc:
-                raise UnknownControllerError(f"controller {name!r}: {exc}") from None
-            if lp["law"] != base:
-                raise UnknownControllerError(f"controller {name!r}: the preset is for {lp['law']}, not {base}")
-            p.update(lp["params"])
-        params.pop("preset", None)
         inverse = params.pop("inverse", inverse or "analytic")
         sensing_ = params.pop("sensing", sensing)
-        p.update(params)
+        p = {**_comfort_defaults(base), **_with_preset(params, base, name)}
         try:
             law_obj = _COMFORT[base][1](p, sensing_)
             return SemiActiveChain(name, law_obj, inverse=inverse, lag_comp=bool(p["lag_comp"]), play=float(p["play"]),
@@ -312,6 +280,42 @@ def build(spec: ControllerSpec, sensing: str = "measured", current_max: float = 
         return SemiActiveChain(name, cls(**kw), inverse=inverse)
     hint = " (the held-force '-perfect' inverse is now the physical '-exact')" if law.endswith("-perfect") else ""
     raise UnknownControllerError(f"unknown controller {law!r}{hint}; known: {', '.join(names())}")
+
+
+def _passive(law: str, params: dict, name: str, current_max: float) -> Passive:
+    """A passive row: ``passive`` (0 A), ``passive-max`` (``current_max`` [A]), ``passive-<I>A`` or a ``current``
+    parameter [A], in [0, current_max]."""
+    if "current" in params:
+        i = float(params["current"])
+    elif law == "passive":
+        i = 0.0
+    elif law == "passive-max":
+        i = current_max
+    else:
+        try:
+            i = float(law[len("passive-"):].rstrip("A"))
+        except ValueError:
+            raise UnknownControllerError(f"unknown controller {law!r}") from None
+    if not 0.0 <= i <= current_max:
+        raise UnknownControllerError(f"{name}: current must be in [0, {current_max:g}] A")
+    return Passive(i, name=name)
+
+
+def _with_preset(params: dict, law: str, name: str) -> dict:
+    """``params`` with a ``preset`` (a law preset file or name, :func:`law_preset`) expanded under them: the
+    preset's parameters first, the given ones over them; the preset must be one of ``law`` (controller
+    ``name``'s)."""
+    params = dict(params)
+    file = params.pop("preset", None)
+    if not file:
+        return params
+    try:
+        lp = law_preset(file)
+    except presets.PresetError as exc:
+        raise UnknownControllerError(f"controller {name!r}: {exc}") from None
+    if lp["law"] != law:
+        raise UnknownControllerError(f"controller {name!r}: the preset is for {lp['law']}, not {law}")
+    return {**lp["params"], **params}
 
 
 def make(name: str, sensing: str = "measured", current_max: float = 1.5, **params) -> Controller:

@@ -102,6 +102,75 @@ def _pack_lines(start: int, length: int, val: str) -> list[str]:
     return out
 
 
+def _header_lines(msg, conv: dict) -> list[str]:
+    """``mrs_frames.h``'s lines for DBC message ``msg``: its identifier and E2E seed, the raw struct, pack and
+    unpack, and each converted signal's Q-format coefficients, raw range and ``_to_q`` (``conv``:
+    :func:`conversions`)."""
+    N = msg.name.upper()
+    low = msg.name.lower()
+    hdr = []
+    hdr.append(f"/** {msg.name}: id 0x{msg.frame_id:03X} (E2E Data ID), {msg.length} bytes. "
+               f"{(msg.comment or '').strip()} */")
+    hdr.append(f"#define MRS_FRAME_{N}_ID 0x{msg.frame_id:03X}u")
+    hdr.append(f"/** E2E Profile 1 CRC of the Data ID's two bytes: where {msg.name}'s CRC starts "
+               "(mrs_e2e_p01_seed). */")
+    hdr.append(f"#define MRS_FRAME_{N}_E2E_SEED 0x{e2e.p01_seed(msg.frame_id):02X}u")
+    hdr.append("typedef struct {")
+    for s in msg.signals:
+        ctype = "int32_t" if s.is_signed else "uint32_t"
+        hdr.append(f"    {ctype} {s.name.lower()}; /**< raw, {s.length} bit, x {s.scale:g} {s.unit or ''} */")
+    hdr.append(f"}} mrs_frame_{low}_t;")
+    hdr.append(f"void mrs_frame_{low}_pack(uint8_t dst[8], const mrs_frame_{low}_t *src);")
+    hdr.append(f"void mrs_frame_{low}_unpack(mrs_frame_{low}_t *dst, const uint8_t src[8]);")
+    for s in msg.signals:
+        if (msg.name, s.name) in conv:
+            to_q, from_q, qb = conv[(msg.name, s.name)]
+            SN = s.name.upper()
+            hdr.append(f"/** raw {msg.name}.{s.name} -> Q{31 - qb}.{qb} and back (multiply with mrs_mul_coef) */")
+            hdr.append(f"#define MRS_FRAME_{N}_{SN}_TO_Q ((mrs_coef_t){{{to_q.m}, {to_q.sh}u}})")
+            hdr.append(f"#define MRS_FRAME_{N}_{SN}_FROM_Q ((mrs_coef_t){{{from_q.m}, {from_q.sh}u}})")
+            lo = round(s.minimum / s.scale)
+            hi = round(s.maximum / s.scale)
+            hdr.append(f"#define MRS_FRAME_{N}_{SN}_RAW_MIN ({lo})")
+            hdr.append(f"#define MRS_FRAME_{N}_{SN}_RAW_MAX ({hi})")
+            f_lo, f_hi = (-(1 << (s.length - 1)), (1 << (s.length - 1)) - 1) if s.is_signed \
+                else (0, min((1 << s.length) - 1, 2**31 - 1))
+            hdr.append(f"/** mrs_mul_coef(raw, MRS_FRAME_{N}_{SN}_TO_Q) for any raw value of the field */")
+            hdr.append(f"static inline int32_t mrs_frame_{low}_{s.name.lower()}_to_q(int32_t raw)")
+            hdr.append("{")
+            hdr.append("    " + _to_q_body(f_lo, f_hi, to_q))
+            hdr.append("}")
+    hdr.append("")
+    return hdr
+
+
+def _source_lines(msg) -> list[str]:
+    """``mrs_frames.c``'s lines for DBC message ``msg``: its pack and unpack."""
+    low = msg.name.lower()
+    src = []
+    src.append(f"MRS_ALWAYS_INLINE void mrs_frame_{low}_pack(uint8_t dst[8], const mrs_frame_{low}_t *src)")
+    src.append("{")
+    src.append("    for (uint32_t k = 0u; k < 8u; k++) {")
+    src.append("        dst[k] = 0u;")
+    src.append("    }")
+    for s in msg.signals:
+        src.append(f"    /* {s.name}: bits {s.start}..{s.start + s.length - 1} */")
+        src += _pack_lines(s.start, s.length, f"(uint32_t)src->{s.name.lower()}")
+    src.append("}")
+    src.append("")
+    src.append(f"MRS_ALWAYS_INLINE void mrs_frame_{low}_unpack(mrs_frame_{low}_t *dst, const uint8_t src[8])")
+    src.append("{")
+    for s in msg.signals:
+        g = _get_expr(s.start, s.length)
+        if s.is_signed:
+            src.append(f"    dst->{s.name.lower()} = sign_extend({g}, {s.length}u);")
+        else:
+            src.append(f"    dst->{s.name.lower()} = {g};")
+    src.append("}")
+    src.append("")
+    return src
+
+
 def render(path: Path | None = None) -> dict[str, str]:
     """``mrs_frames.h`` and ``.c`` as text: the frame codec of the DBC at ``path`` (default: :func:`dbc_path`)."""
     # cantools only to render the DBC (a generator's check, not needed at run time)
@@ -125,60 +194,8 @@ def render(path: Path | None = None) -> dict[str, str]:
            "{", "    const uint32_t m = 1u << (len - 1u);",
            "    return (int32_t)(v ^ m) - (int32_t)m;", "}", ""]
     for msg in db.messages:
-        N = msg.name.upper()
-        low = msg.name.lower()
-        hdr.append(f"/** {msg.name}: id 0x{msg.frame_id:03X} (E2E Data ID), {msg.length} bytes. "
-                   f"{(msg.comment or '').strip()} */")
-        hdr.append(f"#define MRS_FRAME_{N}_ID 0x{msg.frame_id:03X}u")
-        hdr.append(f"/** E2E Profile 1 CRC of the Data ID's two bytes: where {msg.name}'s CRC starts "
-                   "(mrs_e2e_p01_seed). */")
-        hdr.append(f"#define MRS_FRAME_{N}_E2E_SEED 0x{e2e.p01_seed(msg.frame_id):02X}u")
-        hdr.append("typedef struct {")
-        for s in msg.signals:
-            ctype = "int32_t" if s.is_signed else "uint32_t"
-            hdr.append(f"    {ctype} {s.name.lower()}; /**< raw, {s.length} bit, x {s.scale:g} {s.unit or ''} */")
-        hdr.append(f"}} mrs_frame_{low}_t;")
-        hdr.append(f"void mrs_frame_{low}_pack(uint8_t dst[8], const mrs_frame_{low}_t *src);")
-        hdr.append(f"void mrs_frame_{low}_unpack(mrs_frame_{low}_t *dst, const uint8_t src[8]);")
-        for s in msg.signals:
-            if (msg.name, s.name) in conv:
-                to_q, from_q, qb = conv[(msg.name, s.name)]
-                SN = s.name.upper()
-                hdr.append(f"/** raw {msg.name}.{s.name} -> Q{31 - qb}.{qb} and back (multiply with mrs_mul_coef) */")
-                hdr.append(f"#define MRS_FRAME_{N}_{SN}_TO_Q ((mrs_coef_t){{{to_q.m}, {to_q.sh}u}})")
-                hdr.append(f"#define MRS_FRAME_{N}_{SN}_FROM_Q ((mrs_coef_t){{{from_q.m}, {from_q.sh}u}})")
-                lo = round(s.minimum / s.scale)
-                hi = round(s.maximum / s.scale)
-                hdr.append(f"#define MRS_FRAME_{N}_{SN}_RAW_MIN ({lo})")
-                hdr.append(f"#define MRS_FRAME_{N}_{SN}_RAW_MAX ({hi})")
-                f_lo, f_hi = (-(1 << (s.length - 1)), (1 << (s.length - 1)) - 1) if s.is_signed \
-                    else (0, min((1 << s.length) - 1, 2**31 - 1))
-                hdr.append(f"/** mrs_mul_coef(raw, MRS_FRAME_{N}_{SN}_TO_Q) for any raw value of the field */")
-                hdr.append(f"static inline int32_t mrs_frame_{low}_{s.name.lower()}_to_q(int32_t raw)")
-                hdr.append("{")
-                hdr.append("    " + _to_q_body(f_lo, f_hi, to_q))
-                hdr.append("}")
-        hdr.append("")
-        src.append(f"MRS_ALWAYS_INLINE void mrs_frame_{low}_pack(uint8_t dst[8], const mrs_frame_{low}_t *src)")
-        src.append("{")
-        src.append("    for (uint32_t k = 0u; k < 8u; k++) {")
-        src.append("        dst[k] = 0u;")
-        src.append("    }")
-        for s in msg.signals:
-            src.append(f"    /* {s.name}: bits {s.start}..{s.start + s.length - 1} */")
-            src += _pack_lines(s.start, s.length, f"(uint32_t)src->{s.name.lower()}")
-        src.append("}")
-        src.append("")
-        src.append(f"MRS_ALWAYS_INLINE void mrs_frame_{low}_unpack(mrs_frame_{low}_t *dst, const uint8_t src[8])")
-        src.append("{")
-        for s in msg.signals:
-            g = _get_expr(s.start, s.length)
-            if s.is_signed:
-                src.append(f"    dst->{s.name.lower()} = sign_extend({g}, {s.length}u);")
-            else:
-                src.append(f"    dst->{s.name.lower()} = {g};")
-        src.append("}")
-        src.append("")
+        hdr += _header_lines(msg, conv)
+        src += _source_lines(msg)
     hdr += ["#endif /* MRS_FRAMES_H */", ""]
     return {"mrs_frames.h": "\n".join(hdr), "mrs_frames.c": "\n".join(src)}
 

@@ -128,6 +128,17 @@ def tx_delay(bitrate: float, n_frames: int = 2) -> float:
     return n_frames * busload.frame_bits(8) / bitrate
 
 
+def open_node(iface, chan, bitrate, bus_kwargs, paths):
+    """One node's bus (``iface``, ``chan`` at ``bitrate`` [bit/s], python-can's ``bus_kwargs``), then the logs at
+    ``paths``; the bus is closed again if the logs fail."""
+    bus = open_bus(iface, chan, bitrate, bus_kwargs=bus_kwargs)
+    try:
+        return bus, open_logs(paths)
+    except Exception:
+        bus.shutdown()
+        raise
+
+
 def open_pair(iface, chan, bitrate, bus_kwargs, paths):
     """The plant's and the ECU's bus (``iface``, ``chan`` at ``bitrate`` [bit/s], python-can's ``bus_kwargs``),
     then the logs at ``paths``; what was opened is closed again if a later one fails."""

@@ -105,9 +105,9 @@ class FaultyBus:
         return (name in f.frames and f.t_from <= msg.timestamp < f.t_to
                 and (f.p >= 1.0 or self.rng.random() < f.p))
 
-    def send(self, msg: can.Message, timeout=None):
-        # frames held back by a delay fault go out before the next ones of the same frame
-        # (their wait counts sends of that frame, i.e. periods)
+    def _release_held(self, msg: can.Message) -> None:
+        """Send the frames of ``msg``'s identifier that a delay fault held back and whose wait is over, before
+        ``msg`` (their wait counts sends of that frame, i.e. periods)."""
         ready = []
         for _ in range(len(self.held)):
             n, m = self.held.popleft()
@@ -119,6 +119,10 @@ class FaultyBus:
                 self.held.append((n - 1, m))
         for m in ready:
             self._put(m, msg.timestamp)
+
+    def send(self, msg: can.Message, timeout=None):
+        # frames held back by a delay fault go out before the next ones of the same frame
+        self._release_held(msg)
         data = bytearray(msg.data)
         past = self.past.setdefault(msg.arbitration_id, deque(maxlen=3))
         past.append(bytes(data))

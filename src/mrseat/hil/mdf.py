@@ -38,6 +38,39 @@ def convert(log: str | Path, out: str | Path) -> dict:
         raise InputError(f"no frame log at {log}")
     if out.suffix.lower() not in (".mf4", ".mdf"):
         raise InputError(f"the MDF file must end in .mf4, got {out.name}")
+    rows, counts = _read(log)
+    mdf = asammdf.MDF(version="4.10")
+    t0 = min(r["t"][0] for r in rows.values() if r["t"])
+    for name in MESSAGES:
+        r = rows[name]
+        counts[name] = len(r["t"])
+        if not r["t"]:
+            continue
+        msg = frames.message(name)
+        t = np.asarray(r["t"]) - t0
+        sigs = [asammdf.Signal(np.asarray([v[s.name] for v in r["values"]], dtype=float), t,
+                               name=f"{name}.{s.name}", unit=s.unit or "", comment=s.comment or "")
+                for s in msg.signals]
+        sigs.append(asammdf.Signal(np.asarray(r["rx"], dtype=np.uint8), t, name=f"{name}.direction",
+                                   comment="0: Tx, 1: Rx, as the log recorded it"))
+        mdf.append(sigs, comment=f"{name} (0x{msg.frame_id:03X}) from {log.name}, time from its first frame")
+    tmp = out.with_name(f".{out.stem}.partial-{os.getpid()}.mf4")  # asammdf keeps an .mf4 suffix
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        written = Path(mdf.save(tmp, overwrite=True))
+        os.replace(written, out)
+    except OSError as exc:
+        for p in (tmp, tmp.with_name(tmp.name + ".mf4")):
+            p.unlink(missing_ok=True)
+        raise OutputError(f"cannot write {out}: {exc.strerror or exc}") from None
+    finally:
+        mdf.close()
+    return counts
+
+
+def _read(log: Path) -> tuple[dict, dict]:
+    """The DBC messages' frames of frame log ``log``, decoded: per message its time stamps [s], Rx flags and signal
+    values, and the counts of frames of no DBC message (``other``) and too short to decode (``refused``)."""
     ids = {frames.message(n).frame_id: n for n in MESSAGES}
     rows: dict[str, dict[str, list]] = {n: {"t": [], "rx": [], "values": []} for n in MESSAGES}
     counts = {"other": 0, "refused": 0}
@@ -69,31 +102,4 @@ def convert(log: str | Path, out: str | Path) -> dict:
             stop()
     if not any(r["t"] for r in rows.values()):
         raise InputError(f"{log} holds no frame of the DBC ({', '.join(MESSAGES)})")
-    mdf = asammdf.MDF(version="4.10")
-    t0 = min(r["t"][0] for r in rows.values() if r["t"])
-    for name in MESSAGES:
-        r = rows[name]
-        counts[name] = len(r["t"])
-        if not r["t"]:
-            continue
-        msg = frames.message(name)
-        t = np.asarray(r["t"]) - t0
-        sigs = [asammdf.Signal(np.asarray([v[s.name] for v in r["values"]], dtype=float), t,
-                               name=f"{name}.{s.name}", unit=s.unit or "", comment=s.comment or "")
-                for s in msg.signals]
-        sigs.append(asammdf.Signal(np.asarray(r["rx"], dtype=np.uint8), t, name=f"{name}.direction",
-                                   comment="0: Tx, 1: Rx, as the log recorded it"))
-        mdf.append(sigs, comment=f"{name} (0x{msg.frame_id:03X}) from {log.name}, time from its first frame")
-    tmp = out.with_name(f".{out.stem}.partial-{os.getpid()}.mf4")  # asammdf keeps an .mf4 suffix
-    try:
-        out.parent.mkdir(parents=True, exist_ok=True)
-        written = Path(mdf.save(tmp, overwrite=True))
-        os.replace(written, out)
-    except OSError as exc:
-        for p in (tmp, tmp.with_name(tmp.name + ".mf4")):
-            p.unlink(missing_ok=True)
-        raise OutputError(f"cannot write {out}: {exc.strerror or exc}") from None
-    finally:
-        mdf.close()
-    return counts
-
+    return rows, counts

@@ -327,7 +327,7 @@ def run_realtime(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
         pn = PlantNode(b_plant, plant, sc, tx_delay(bitrate), log, sensors=sensors)
         en = EcuNode(b_ecu, ctrl, sc, log, status_every=int(round(sc.fs / status_rate)))
         two = loop == "two-threads"
-        n = min(int(round(sc.run_duration * sc.fs)), int(np.floor(plant.t_end * sc.fs + 1e-6)))
+        n = sc.periods(plant.t_end)
         ts = np.zeros((n, 7), np.int64)
         ecu_ts = np.zeros((n, 2), np.int64)  # the ECU thread's (heard, replied), in the order it answered
         prio = {}

@@ -28,7 +28,7 @@ from mrseat.controllers.c_chain import FW_NAMES, FirmwareController
 from mrseat.errors import BusError, InputError
 from mrseat.fw import pil
 from mrseat.hil import busload
-from mrseat.hil.bus import check_log_paths, log_channel, open_bus, open_logs, open_pair, resolve_bus, tx_delay
+from mrseat.hil.bus import check_log_paths, log_channel, open_bus, open_node, open_pair, resolve_bus, tx_delay
 from mrseat.hil.faults import FaultyBus
 from mrseat.hil.nodes import EcuNode, FrameLog, PlantNode
 from mrseat.hil.periods import period_run
@@ -98,17 +98,12 @@ def run_plant(sc: Scenario, interface: str, channel: str, bitrate: float = 1e6, 
     ctx = sc.context()
     plant = (CompiledPlant if COMPILED else Plant)(sc.excitation(seed), ctx.seat, ctx.damper)
     paths = check_log_paths(logs)
-    bus = open_bus(interface, channel, bitrate, bus_kwargs=bus_kwargs)
-    try:
-        writers = open_logs(paths)
-    except Exception:
-        bus.shutdown()
-        raise
+    bus, writers = open_node(interface, channel, bitrate, bus_kwargs, paths)
     silent, done = 0, 0
     with period_run(bus.shutdown, *(w.stop for w in writers)) as run:
         log = FrameLog(writers, wall=True, channel=log_channel(interface, channel))
         pn = PlantNode(bus, plant, sc, tx_delay(bitrate), log, log_received=True, sensors=sc.sensor_chain(seed))
-        n = min(int(round(sc.run_duration * sc.fs)), int(np.floor(plant.t_end * sc.fs + 1e-6)))
+        n = sc.periods(plant.t_end)
         outs = [None] * n
         plant_safe, driver_e2e = np.zeros(n, np.int64), np.zeros(n, np.int64)
         t0 = time.perf_counter()
@@ -127,13 +122,7 @@ def run_plant(sc: Scenario, interface: str, channel: str, bitrate: float = 1e6, 
             done = k + 1
             if feed is not None and k % feed.every == 0:
                 feed.put(plant_feed_row(pn, outs[k], i, periods=done))
-        # the ECU's last STATUS/CURRENT frames may still be on their way: take them into the log
-        while not run.ctrl_c.is_set():
-            m = bus.recv(0.2)
-            if m is None:
-                break
-            log(m)
-
+        _drain(bus, log, run)
     hist = history(outs[:done], [Command(float("nan"))] * done, done)
     hist["plant_safe"], hist["driver_e2e"] = plant_safe[:done], driver_e2e[:done]
     stats = {"bus": {"interface": interface, "channel": channel, "bitrate": bitrate},
@@ -143,6 +132,16 @@ def run_plant(sc: Scenario, interface: str, channel: str, bitrate: float = 1e6, 
              "tx_delay_s": tx_delay(bitrate), "timing": "lock-step (simulated time), separate processes",
              "periods": done, "interrupted": run.interrupted, **saturation(pn)}
     return HILResult(hist, stats)
+
+
+def _drain(bus, log, run) -> None:
+    """Take the frames still on their way into the ``log`` (the ECU's last STATUS and CURRENT, after the plant's
+    last period): until ``bus`` is quiet for 0.2 s or Ctrl-C (``run``'s)."""
+    while not run.ctrl_c.is_set():
+        m = bus.recv(0.2)
+        if m is None:
+            break
+        log(m)
 
 
 def saturation(pn: PlantNode, en: EcuNode | None = None) -> dict:
@@ -270,7 +269,7 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
         pn = PlantNode(tx_plant, plant, sc, delay, log, sensors=sensors)
         en = EcuNode(tx_ecu, ctrl, sc, log, status_every=int(round(sc.fs / status_rate)), reply_delay=delay,
                      ecu=emulated)
-        n = min(int(round(sc.run_duration * sc.fs)), int(np.floor(plant.t_end * sc.fs + 1e-6)))
+        n = sc.periods(plant.t_end)
         outs, cmds = [None] * n, [None] * n
         ecu_state, ecu_faults, plant_safe, driver_e2e = (np.zeros(n, np.int64) for _ in range(4))
         wait = 0.0 if iface == "virtual" else 0.5
@@ -288,15 +287,31 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
             if feed is not None and k % feed.every == 0:
                 feed.put(feed_row(pn, en, outs[k], i, periods=done))
     wall = time.perf_counter() - t0
+    hist = _lockstep_history(outs, cmds, done, ecu_state, ecu_faults, plant_safe, driver_e2e)
+    return HILResult(hist, _lockstep_stats(iface, chan, bitrate, load, log, pn, en, wall, done, sc.fs,
+                                           run.interrupted, faults))
 
-    n = done
+
+def _lockstep_history(outs, cmds, n: int, ecu_state, ecu_faults, plant_safe, driver_e2e) -> dict:
+    """The history of a lock-step run's first ``n`` periods: the plant's samples ``outs`` and the ECU's commands
+    ``cmds``, with the ECU's state and faults, the plant's fail-safe flag and the driver's E2E outcome a period."""
     hist = history(outs[:n], cmds[:n], n)
     hist["ecu_state"], hist["ecu_faults"], hist["plant_safe"] = ecu_state[:n], ecu_faults[:n], plant_safe[:n]
     hist["driver_e2e"] = driver_e2e[:n]  # the damper driver's E2E outcome of the period's CURRENT
     hist["ecu_current"] = np.array([c.current for c in cmds[:n]])
-    dur = max(n, 1) / sc.fs
+    return hist
+
+
+def _lockstep_stats(iface: str, chan: str, bitrate: float, load: float, log, pn, en, wall: float, n: int, fs: float,
+                    interrupted: bool, faults) -> dict:
+    """A lock-step run's statistics: the bus ``iface`` ``chan`` at ``bitrate`` [bit/s], its scheduled ``load`` and
+    the one measured from the frame ``log`` over ``n`` periods at ``fs`` [Hz], the nodes' (``pn``, ``en``) E2E
+    outcomes and saturation, the ``wall`` time [s], whether Ctrl-C ended the run (``interrupted``) and the
+    ``faults`` injected."""
+    dur = max(n, 1) / fs
     measured = sum(c * busload.frame_bits(8) for c in log.sent.values()) / dur / bitrate
-    stats = {
+    delay = tx_delay(bitrate)
+    return {
         "bus": {"interface": iface, "channel": chan, "bitrate": bitrate},
         "frames_sent": {_frame_name(k): v for k, v in sorted(log.sent.items())},
         "frames_total": log.total,
@@ -308,9 +323,8 @@ def run_lockstep(sc: Scenario, controller: str = "fw-adrc", bus: str = "auto", i
         "wall_s": wall,
         "timing": "lock-step (simulated time)",
         "periods": n,
-        "interrupted": run.interrupted,
+        "interrupted": interrupted,
         "faults": [{"kind": f.kind, "frames": list(f.frames), "t_from": f.t_from, "t_to": f.t_to, "p": f.p,
                     "injected": f.injected} for f in (faults or [])],
         **saturation(pn, en),
     }
-    return HILResult(hist, stats)

@@ -147,19 +147,9 @@ def _resample(x: np.ndarray, rate_in: float, rate_out: float) -> np.ndarray:
     return y[:n_out] + x[0] + (x[-1] - x[0]) * t
 
 
-def load(path: str | Path, fs: float, duration: float | None = None) -> tuple[Excitation, dict]:
-    """Read, check and resample a floor record; returns ``(excitation, info)``.
-
-    ``duration`` [s] takes the first part of the record (None: all of it);
-    longer than the record is refused. ``info`` says what was read and done,
-    for the report, with any warnings under ``"warnings"``.
-    """
-    path = Path(path)
-    header, data, lines = _parse(path)
-    cols = _columns(path, header, data.shape[1])
-    t = data[:, cols["t"]]
-    if len(t) < 3:
-        raise FloorRecordError(f"{path}: only {len(t)} samples")
+def _uniform_step(path: Path, t: np.ndarray, lines: list[int]) -> float:
+    """The sample step [s] of the time column ``t`` (read from the file's ``lines``): a
+    :class:`FloorRecordError` line where time does not increase or steps other than uniformly."""
     dt = np.diff(t)
     bad = np.flatnonzero(dt <= 0)
     if bad.size:
@@ -177,23 +167,14 @@ def load(path: str | Path, fs: float, duration: float | None = None) -> tuple[Ex
         k = int(short[0]) + 1
         raise FloorRecordError(f"{path}: line {lines[k]}: a time step of {dt[k - 1]:g} s at t = {t[k - 1]:g} s "
                                f"(the record's step is {step:g} s); records must be uniformly sampled")
+    return step
+
+
+def _displacement(data: np.ndarray, cols: dict, step: float, warnings: list) -> tuple[np.ndarray, str]:
+    """The floor displacement [m] of the record's columns ``data`` (``cols``: column kind -> index) at the sample
+    step ``step`` [s], and where it came from; a warning appended to ``warnings`` when the displacement and the
+    acceleration columns disagree."""
     rate = 1.0 / step
-    if rate < MIN_RATE:
-        raise FloorRecordError(f"{path}: sample rate {rate:g} Hz is below {MIN_RATE:g} Hz, too low for the seat's "
-                               "response and the Wk weighting")
-    length = float(t[-1] - t[0])
-    if length < MIN_DURATION:
-        raise FloorRecordError(f"{path}: {length:g} s of data; at least {MIN_DURATION:g} s are needed")
-    if duration is not None:
-        if duration > length + 0.5 * step:
-            raise FloorRecordError(f"{path}: --duration {duration:g} s is longer than the record ({length:g} s)")
-        length = duration
-    warnings = []
-    motion = data[:, cols["z"] if "z" in cols else cols["a"]]
-    if not np.any(motion != motion[0]):  # a constant column is no floor motion: every ratio to it is 0/0
-        what = "displacement" if "z" in cols else "acceleration"
-        raise FloorRecordError(f"{path}: the floor {what} is {motion[0]:g} throughout: a record of no motion "
-                               "(nothing to isolate, every ratio to the floor undefined)")
     if "z" in cols:
         z_in = data[:, cols["z"]]
         source = "displacement column"
@@ -213,6 +194,41 @@ def load(path: str | Path, fs: float, duration: float | None = None) -> tuple[Ex
     else:
         z_in = _integrate_twice(data[:, cols["a"]], rate)
         source = f"acceleration integrated twice (high-pass {HIGHPASS:g} Hz)"
+    return z_in, source
+
+
+def load(path: str | Path, fs: float, duration: float | None = None) -> tuple[Excitation, dict]:
+    """Read, check and resample a floor record; returns ``(excitation, info)``.
+
+    ``duration`` [s] takes the first part of the record (None: all of it);
+    longer than the record is refused. ``info`` says what was read and done,
+    for the report, with any warnings under ``"warnings"``.
+    """
+    path = Path(path)
+    header, data, lines = _parse(path)
+    cols = _columns(path, header, data.shape[1])
+    t = data[:, cols["t"]]
+    if len(t) < 3:
+        raise FloorRecordError(f"{path}: only {len(t)} samples")
+    step = _uniform_step(path, t, lines)
+    rate = 1.0 / step
+    if rate < MIN_RATE:
+        raise FloorRecordError(f"{path}: sample rate {rate:g} Hz is below {MIN_RATE:g} Hz, too low for the seat's "
+                               "response and the Wk weighting")
+    length = float(t[-1] - t[0])
+    if length < MIN_DURATION:
+        raise FloorRecordError(f"{path}: {length:g} s of data; at least {MIN_DURATION:g} s are needed")
+    if duration is not None:
+        if duration > length + 0.5 * step:
+            raise FloorRecordError(f"{path}: --duration {duration:g} s is longer than the record ({length:g} s)")
+        length = duration
+    warnings = []
+    motion = data[:, cols["z"] if "z" in cols else cols["a"]]
+    if not np.any(motion != motion[0]):  # a constant column is no floor motion: every ratio to it is 0/0
+        what = "displacement" if "z" in cols else "acceleration"
+        raise FloorRecordError(f"{path}: the floor {what} is {motion[0]:g} throughout: a record of no motion "
+                               "(nothing to isolate, every ratio to the floor undefined)")
+    z_in, source = _displacement(data, cols, step, warnings)
     z = _resample(z_in - z_in[0], rate, fs)
     n = int(round(length * fs)) + 1
     z = z[:n]
