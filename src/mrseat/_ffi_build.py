@@ -1,15 +1,25 @@
 """Emit the C source of the cffi extension ``mrseat._firmware`` (API mode).
 
 Run by CMake at build time with the build environment's Python, so it imports
-nothing but cffi. The declarations below mirror the public headers in
-``firmware/include/mrs/``; this is the only place they are repeated, and cffi
-checks them against the real headers when the extension compiles.
+nothing but cffi. The function prototypes are read from the headers themselves
+(a line ``@HEADER@`` in the declarations below: every prototype of
+``firmware/HEADER``, :func:`prototypes`); what is written out here are the types,
+the constants, the static inline functions and the prototypes cffi cannot read
+as the header writes them (an array sized by a macro). It is the only place they
+are repeated, and cffi checks them against the real headers when the extension
+compiles.
 
 Usage: python _ffi_build.py OUTPUT.c
 """
+import re
 import sys
+from pathlib import Path
 
 import cffi
+
+FIRMWARE = Path(__file__).resolve().parents[2] / "firmware"
+# a prototype: at the start of a line, not static (an inline definition) nor a typedef, up to its semicolon
+_PROTOTYPE = re.compile(r"(?m)^(?!static|typedef|\s)([A-Za-z_][\w *]*?\bmrs_\w+\s*\([^;{}]*\)\s*);")
 
 CDEF = r"""
 typedef int32_t mrs_q31_t;
@@ -30,10 +40,7 @@ mrs_q15_t mrs_mul_q15(mrs_q15_t a, mrs_q15_t b);
 int32_t mrs_shl_sat_s32(int32_t a, uint32_t shift);
 int32_t mrs_shr_round_s32(int32_t a, uint32_t shift);
 int32_t mrs_clamp_s32(int32_t x, int32_t lo, int32_t hi);
-int32_t mrs_mac_shift_s32(int32_t acc, int32_t a, int32_t b, uint32_t shift);
-uint32_t mrs_isqrt_u64(uint64_t x);
-uint32_t mrs_isqrt_u32(uint32_t x);
-int64_t mrs_div_s64(int64_t n, int64_t d);
+@include/mrs/fixed.h@
 
 typedef struct { int32_t m; uint32_t sh; } mrs_coef_t;
 int32_t mrs_mul_coef(int32_t x, mrs_coef_t c);
@@ -59,55 +66,37 @@ typedef struct {
     mrs_coef_t f_xi3; mrs_coef_t force_to_u; uint32_t xi2_sh; uint32_t xi3_sh; int32_t f_max;
 } mrs_adrc_coeffs_t;
 typedef struct { int32_t xi1; int32_t xi2; int32_t xi3; bool started; } mrs_adrc_t;
-bool mrs_adrc_coeffs_ok(const mrs_adrc_coeffs_t *c);
-void mrs_adrc_reset(mrs_adrc_t *s);
-int32_t mrs_adrc_update(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, int32_t y, int32_t r);
-void mrs_adrc_predict(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, int32_t f_applied);
+@include/mrs/adrc.h@
 
 /* absmotion.h */
 typedef struct { mrs_coef_t e; mrs_coef_t g_a; mrs_coef_t g_v; } mrs_absmotion_coeffs_t;
 typedef struct { int32_t v0; int32_t vs; int32_t zs; } mrs_absmotion_t;
-bool mrs_absmotion_coeffs_ok(const mrs_absmotion_coeffs_t *c);
-void mrs_absmotion_reset(mrs_absmotion_t *s);
-void mrs_absmotion_update(mrs_absmotion_t *s, const mrs_absmotion_coeffs_t *c, int32_t v_rel, int32_t a_floor);
+@include/mrs/absmotion.h@
 
 /* pid.h */
 typedef struct {
     mrs_coef_t c_p; mrs_coef_t c_i; mrs_coef_t c_d; mrs_coef_t c_filt; mrs_coef_t c_aw; int32_t f_max;
 } mrs_pid_coeffs_t;
 typedef struct { int32_t f_i; int32_t dq; int32_t y_prev; int32_t f_cmd; int32_t y; bool started; } mrs_pid_t;
-void mrs_pid_reset(mrs_pid_t *s);
-int32_t mrs_pid_update(mrs_pid_t *s, const mrs_pid_coeffs_t *c, int32_t y);
-void mrs_pid_commit(mrs_pid_t *s, const mrs_pid_coeffs_t *c, int32_t f_applied);
+@include/mrs/pid.h@
 
 /* expln.h */
-int32_t mrs_exp_neg_q30(int32_t x_q24);
-int32_t mrs_log1p_q30(int32_t t_q30);
+@include/mrs/expln.h@
 
 /* hysteresis.h */
 typedef struct {
     mrs_coef_t k_with; mrs_coef_t k_against; int32_t rho; mrs_coef_t inv_rho; int32_t play;
 } mrs_hyst_coeffs_t;
 typedef struct { int32_t zeta; int32_t x_prev; bool started; } mrs_hyst_t;
-void mrs_hyst_reset(mrs_hyst_t *s);
-int32_t mrs_hyst_update(mrs_hyst_t *s, const mrs_hyst_coeffs_t *c, int32_t x);
+@include/mrs/hysteresis.h@
 
 /* damper.h */
 typedef struct {
     mrs_coef_t c0_v[3]; mrs_coef_t alpha_z[3]; mrs_coef_t k0_x; int32_t k0_x0; int32_t i_max;
 } mrs_damper_coeffs_t;
 typedef struct { int32_t a; int32_t b; int32_t c; } mrs_damper_quad_t;
-bool mrs_damper_coeffs_ok(const mrs_damper_coeffs_t *c);
-mrs_damper_quad_t mrs_damper_motion(const mrs_damper_coeffs_t *c, int32_t x, int32_t v, int32_t zeta);
-int32_t mrs_damper_force(const mrs_damper_quad_t *q, int32_t current);
 typedef struct { int32_t lo; int32_t hi; int32_t i_lo; int32_t i_hi; int32_t f_imax; } mrs_damper_range_t;
-void mrs_damper_range(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, mrs_damper_range_t *r);
-int32_t mrs_damper_clip(const mrs_damper_range_t *r, int32_t v, int32_t f_demand);
-int32_t mrs_damper_inverse_in(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, const mrs_damper_range_t *r,
-                              int32_t f_desired);
-void mrs_damper_envelope(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t *lo, int32_t *hi);
-int32_t mrs_damper_limit(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t v, int32_t f_demand);
-int32_t mrs_damper_inverse(const mrs_damper_coeffs_t *c, const mrs_damper_quad_t *q, int32_t f_desired);
+@include/mrs/damper.h@
 
 /* comfort.h */
 typedef struct {
@@ -115,10 +104,7 @@ typedef struct {
     int32_t f_as; int32_t f_fm; int32_t f_v0; int32_t f_a0; uint32_t f_sh; int32_t f_max;
 } mrs_comfort_coeffs_t;
 typedef struct { int32_t q; } mrs_comfort_t;
-bool mrs_comfort_coeffs_ok(const mrs_comfort_coeffs_t *c);
-void mrs_comfort_reset(mrs_comfort_t *s);
-int32_t mrs_comfort_update(mrs_comfort_t *s, const mrs_comfort_coeffs_t *c, int32_t x, int32_t v, int32_t a_seat,
-                           int32_t a_floor, int32_t v0, int32_t f_model);
+@include/mrs/comfort.h@
 
 /* sky.h */
 #define MRS_SKY_BANDS ...
@@ -128,16 +114,11 @@ typedef struct {
     mrs_coef_t g_end; int32_t w0; int32_t w1; uint32_t w_default; int32_t f_max;
 } mrs_sky_coeffs_t;
 typedef struct { int32_t sev; int32_t scale; } mrs_sky_t;
-bool mrs_sky_coeffs_ok(const mrs_sky_coeffs_t *c);
-void mrs_sky_reset(mrs_sky_t *s, const mrs_sky_coeffs_t *c);
-void mrs_sky_weight(mrs_sky_t *s, const mrs_sky_coeffs_t *c, uint32_t weight_kg);
-int32_t mrs_sky_update(mrs_sky_t *s, const mrs_sky_coeffs_t *c, int32_t x, int32_t v, int32_t v0);
+@include/mrs/sky.h@
 
 /* driver.h */
 typedef struct { mrs_coef_t e; mrs_coef_t one_e; mrs_coef_t g; mrs_coef_t neg_ge; bool on; } mrs_driver_coeffs_t;
-bool mrs_driver_coeffs_ok(const mrs_driver_coeffs_t *c);
-int32_t mrs_driver_command(const mrs_driver_coeffs_t *c, int32_t i_model, int32_t i_des, int32_t i_max);
-int32_t mrs_driver_model(const mrs_driver_coeffs_t *c, int32_t i_model, int32_t i_out);
+@include/mrs/driver.h@
 
 /* supervisor.h */
 #define MRS_FAULT_X_RANGE ...
@@ -178,8 +159,7 @@ typedef struct {
     uint16_t n_u; uint16_t n_rho; int32_t u_lo; int32_t u_hi; int32_t rho_lo; int32_t rho_hi; int32_t u_scale;
     int32_t rho_scale; const uint16_t *s;
 } mrs_lookup_t;
-int32_t mrs_lookup_inverse(const mrs_lookup_t *t, const mrs_damper_quad_t *q, int32_t f_imax, int32_t i_max,
-                           int32_t f_desired);
+@include/mrs/lookup.h@
 const mrs_lookup_t *mrs_anfis_lookup_default_get(void);
 #define MRS_ANFIS_LOOKUP_FORMAT ...
 
@@ -199,23 +179,7 @@ typedef struct { mrs_e2e_sm_state_t state; ...; } mrs_e2e_sm_t;
 #define MRS_E2E_SM_CLASS_OK ...
 #define MRS_E2E_SM_CLASS_ERROR ...
 #define MRS_E2E_SM_CLASS_OTHER ...
-uint8_t mrs_crc8_j1850(const uint8_t *d, size_t n, uint8_t start, uint8_t xorout);
-uint8_t mrs_e2e_p01_seed(uint16_t data_id);
-uint8_t mrs_e2e_p01_crc(const uint8_t *frame, size_t len, uint16_t data_id);
-uint8_t mrs_e2e_p01_crc_seeded(const uint8_t *frame, size_t len, uint8_t seed);
-void mrs_e2e_p01_protect_seeded(uint8_t *frame, size_t len, uint8_t seed, uint8_t *counter);
-void mrs_e2e_p01_protect(uint8_t *frame, size_t len, uint16_t data_id, uint8_t *counter);
-bool mrs_e2e_rx_cfg_ok(const mrs_e2e_rx_cfg_t *c);
-void mrs_e2e_rx_init(mrs_e2e_rx_t *s, const mrs_e2e_rx_cfg_t *c);
-mrs_e2e_status_t mrs_e2e_rx_no_data(mrs_e2e_rx_t *s);
-mrs_e2e_status_t mrs_e2e_p01_check(mrs_e2e_rx_t *s, const mrs_e2e_rx_cfg_t *c, const uint8_t *frame, size_t len,
-                                   uint16_t data_id, bool new_data);
-mrs_e2e_status_t mrs_e2e_p01_check_seeded(mrs_e2e_rx_t *s, const mrs_e2e_rx_cfg_t *c, const uint8_t *frame,
-                                          size_t len, uint8_t seed, bool new_data);
-bool mrs_e2e_sm_cfg_ok(const mrs_e2e_sm_cfg_t *c);
-void mrs_e2e_sm_init(mrs_e2e_sm_t *sm);
-uint8_t mrs_e2e_sm_class(mrs_e2e_status_t st, bool form_error);
-mrs_e2e_sm_state_t mrs_e2e_sm_check(mrs_e2e_sm_t *sm, const mrs_e2e_sm_cfg_t *c, uint8_t cls);
+@include/mrs/e2e.h@
 
 /* can_frame.h */
 #define MRS_CAN_EFF_FLAG ...
@@ -286,12 +250,7 @@ typedef struct {
     mrs_hyst_t hyst; mrs_supervisor_t sup; int32_t f_desired; int32_t i_model; bool pending; int32_t v_prev;
     int32_t f_prev; bool have_prev;
 } mrs_controller_t;
-mrs_status_t mrs_controller_init(mrs_controller_t *c, const mrs_controller_cfg_t *cfg);
-mrs_status_t mrs_controller_reset(mrs_controller_t *c);
-mrs_status_t mrs_controller_sample(mrs_controller_t *c, const mrs_sensors_t *in, mrs_output_t *out);
-mrs_status_t mrs_controller_monitor(mrs_controller_t *c, const mrs_monitor_t *m);
-mrs_status_t mrs_controller_background(mrs_controller_t *c);
-mrs_status_t mrs_controller_step(mrs_controller_t *c, const mrs_sensors_t *in, mrs_output_t *out);
+@include/mrs/controller.h@
 
 /* ecu.h */
 #define MRS_ECU_MODE_FAILSAFE ...
@@ -299,25 +258,14 @@ mrs_status_t mrs_controller_step(mrs_controller_t *c, const mrs_sensors_t *in, m
 typedef struct { const mrs_controller_cfg_t *ctrl; mrs_canio_cfg_t can; uint16_t status_every; } mrs_ecu_cfg_t;
 typedef struct { mrs_canio_t io; mrs_output_t out; uint32_t period; ...; } mrs_ecu_t;
 typedef struct { uint8_t current[8]; bool status_due; } mrs_ecu_tx_t;
-mrs_status_t mrs_ecu_init(mrs_ecu_t *e, const mrs_ecu_cfg_t *cfg);
-mrs_rx_status_t mrs_ecu_rx(mrs_ecu_t *e, const mrs_can_frame_t *f);
-mrs_status_t mrs_ecu_period(mrs_ecu_t *e, mrs_ecu_tx_t *tx);
-mrs_status_t mrs_ecu_status(mrs_ecu_t *e, uint8_t out[8]);
+@include/mrs/ecu.h@
 extern const mrs_controller_cfg_t mrs_config_default;
 extern const mrs_ecu_cfg_t mrs_ecu_config_default;
 
 /* port/host/batch.h */
-void mrs_adrc_run(mrs_adrc_t *s, const mrs_adrc_coeffs_t *c, const int32_t *y, const int32_t *r,
-                  const int32_t *f_applied, size_t n, int32_t *f_out, int32_t *xi_out);
-void mrs_pid_run(mrs_pid_t *s, const mrs_pid_coeffs_t *c, const int32_t *y, const int32_t *f_applied,
-                 size_t n, int32_t *f_out, int32_t *st_out);
-void mrs_absmotion_run(mrs_absmotion_t *s, const mrs_absmotion_coeffs_t *c, const int32_t *v_rel,
-                       const int32_t *a_floor, size_t n, int32_t *st_out);
-mrs_status_t mrs_controller_run(mrs_controller_t *c, const mrs_sensors_t *in, const mrs_monitor_t *mon,
-                                const uint8_t *mon_new, size_t n, mrs_output_t *out);
 enum { MRS_FLAT_X_REL, MRS_FLAT_V_REL, MRS_FLAT_A_SEAT, MRS_FLAT_A_FLOOR, MRS_FLAT_FORCE, MRS_FLAT_IN };
 enum { MRS_FLAT_CURRENT, MRS_FLAT_F_DEMAND, MRS_FLAT_F_DESIRED, MRS_FLAT_FAULTS, MRS_FLAT_STATE, MRS_FLAT_OUT };
-mrs_status_t mrs_controller_step_flat(mrs_controller_t *c, const int32_t *in, int32_t *out);
+@port/host/batch.h@
 
 /* port/host/twin.h */
 typedef struct { double offset; double scale; int32_t lo; int32_t hi; } mrs_twin_signal_t;
@@ -331,7 +279,7 @@ typedef struct {
     uint32_t timeout; uint32_t missing; uint32_t mon_every; uint32_t k; uint32_t clipped[4]; uint32_t outcomes[8];
     uint8_t ctr_sensor; uint8_t ctr_force; bool mon_pending; bool applied_safe; uint8_t mon[8]; ...;
 } mrs_twin_t;
-mrs_status_t mrs_twin_step(mrs_twin_t *t, const double *in, double *out);
+@port/host/twin.h@
 """
 
 SOURCE = r"""
@@ -364,9 +312,27 @@ static const mrs_lookup_t *mrs_anfis_lookup_default_get(void) { return &mrs_anfi
 """
 
 
+def prototypes(header: str) -> str:
+    """Every function prototype of ``firmware/<header>`` (``include/mrs/e2e.h``), one a line as cffi reads them:
+    comments, preprocessor lines and static inline definitions left out, attribute macros (``MRS_MUST_CHECK``)
+    taken off."""
+    text = re.sub(r"/\*.*?\*/", " ", (FIRMWARE / header).read_text(), flags=re.S)
+    text = "\n".join(ln for ln in re.sub(r"//[^\n]*", " ", text).splitlines() if not ln.lstrip().startswith("#"))
+    decls = [re.sub(r"^(?:MRS_[A-Z0-9_]+\s+)+", "", m.group(1)) for m in _PROTOTYPE.finditer(text)]
+    if not decls:
+        sys.exit(f"_ffi_build.py: no prototype in firmware/{header}")
+    return "\n".join(" ".join(d.split()) + ";" for d in decls)
+
+
+def cdef() -> str:
+    """The declarations cffi is given: :data:`CDEF` with each ``@HEADER@`` line replaced by the header's
+    prototypes."""
+    return re.sub(r"(?m)^@([\w/.]+)@$", lambda m: prototypes(m.group(1)), CDEF)
+
+
 def build_ffi() -> cffi.FFI:
     ffi = cffi.FFI()
-    ffi.cdef(CDEF)
+    ffi.cdef(cdef())
     ffi.set_source("mrseat._firmware", SOURCE)
     return ffi
 

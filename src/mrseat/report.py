@@ -402,6 +402,15 @@ class _Figures:
         self.nper = int(min(len(histories[self.names[0]]["a1"]), 8 * fs))
         self.out: list[Path] = []
 
+    def finish(self, ax, xlabel: str, ylabel: str, title: str, ncol: int, **legend) -> None:
+        """Label ``ax`` (its ``title`` with the figure's suffix), a grid on both scales' ticks and a legend of
+        ``ncol`` columns (``legend``: more of matplotlib's legend options)."""
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+        ax.set_title(title + self.sub)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7, ncol=ncol, **legend)
+
     def save(self, fig, name: str) -> None:
         fig.tight_layout()
         path = self.folder / name
@@ -467,15 +476,12 @@ def _plot_psd(g: _Figures) -> None:
         f, P = g.signal.welch(g.h[n]["a1"], fs=g.fs, nperseg=g.nper)
         sel = (f > 0.2) & (f < 100)
         ax.loglog(f[sel], P[sel], lw=0.8, color=g.st[n][0], ls=g.st[n][1], label=n)
-    ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel("operator acceleration PSD [(m/s²)²/Hz]")
     ax2 = ax.twinx()
     fw = np.logspace(np.log10(0.2), 2, 300)
     ax2.semilogx(fw, metrics.wk_weighting(fw), color="m", ls="--", lw=1, label="Wk")
     ax2.set_ylabel("|Wk| [-] (magenta, dashed)")
-    ax.set_title("Operator acceleration spectrum (Welch) and the ISO 2631-1 Wk weighting" + g.sub)
-    ax.legend(fontsize=7, loc="lower left", ncol=2)
-    ax.grid(True, which="both", alpha=0.3)
+    g.finish(ax, "frequency [Hz]", "operator acceleration PSD [(m/s²)²/Hz]",
+             "Operator acceleration spectrum (Welch) and the ISO 2631-1 Wk weighting", 2, loc="lower left")
     g.save(fig, "acceleration_psd.png")
 
 
@@ -488,11 +494,7 @@ def _plot_transmissibility(g: _Figures) -> None:
         _, Pxy = g.signal.csd(h["a_floor"], h["a1"], fs=g.fs, nperseg=g.nper)
         sel = (f > 0.3) & (f < 30)
         ax.loglog(f[sel], np.abs(Pxy[sel]) / Pxx[sel], lw=0.8, color=g.st[n][0], ls=g.st[n][1], label=n)
-    ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel("|a_operator / a_floor| (H1) [-]")
-    ax.set_title("Transmissibility, floor to operator" + g.sub)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7, ncol=2)
+    g.finish(ax, "frequency [Hz]", "|a_operator / a_floor| (H1) [-]", "Transmissibility, floor to operator", 2)
     g.save(fig, "transmissibility.png")
 
 
@@ -511,11 +513,8 @@ def _plot_third_octaves(g: _Figures) -> None:
         ax.plot(x, band_levels(g.h[n]["a1"]), color=g.st[n][0], ls=g.st[n][1], lw=1, marker=".", label=n)
     ax.set_xticks(x, [f"{b:g}" for b in bands], rotation=45)
     ax.set_yscale("log")
-    ax.set_xlabel("1/3-octave band centre [Hz]")
-    ax.set_ylabel("Wk-weighted rms per band [m/s²]")
-    ax.set_title("Operator a_w by 1/3-octave band against the floor (both Wk-weighted)" + g.sub)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7, ncol=3)
+    g.finish(ax, "1/3-octave band centre [Hz]", "Wk-weighted rms per band [m/s²]",
+             "Operator a_w by 1/3-octave band against the floor (both Wk-weighted)", 3)
     g.save(fig, "third_octave_aw.png")
 
 

@@ -21,7 +21,7 @@ set(MRS_QEMU_EMULATOR ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/qemu_run
     CACHE INTERNAL "how ctest runs a target ELF")
 
 add_library(mrs_board_qemu STATIC startup.c semihost.c)
-target_include_directories(mrs_board_qemu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(mrs_board_qemu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 target_compile_options(mrs_board_qemu PRIVATE ${MRS_FIRMWARE_C_FLAGS})
 set(MRS_BOARD_LD ${_ld} CACHE INTERNAL "")
 set(MRS_BOARD_SECTIONS_LD ${CMAKE_CURRENT_SOURCE_DIR}/sections.ld CACHE INTERNAL "")
@@ -40,7 +40,7 @@ function(mrs_board_link target)
   set_target_properties(${target} PROPERTIES SUFFIX ".elf" LINK_DEPENDS "${MRS_BOARD_LD};${MRS_BOARD_SECTIONS_LD}")
 endfunction()
 
-add_executable(mrseat_mps2 main.c hal_mps2.c)
+add_executable(mrseat_mps2 main.c hal_mps2.c ${CMAKE_CURRENT_SOURCE_DIR}/../common/mrs_hal_can_inputs.c)
 target_include_directories(mrseat_mps2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 target_compile_options(mrseat_mps2 PRIVATE ${MRS_FIRMWARE_C_FLAGS})
 target_compile_definitions(mrseat_mps2 PRIVATE MRS_BOARD_CPU_HZ=${_hz})

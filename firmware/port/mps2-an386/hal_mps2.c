@@ -3,7 +3,7 @@
  * @brief hal.h for the QEMU Cortex-M boards: SysTick control timer, software CAN FIFOs, current register.
  *
  * Sensor input reaches this ECU over CAN (SENSOR and FORCE frames, canio.h),
- * so mrs_hal_read_sensors has no direct source and reports none. The current
+ * so the input reads are the common ones that report none (port/common/mrs_hal_can_inputs.c). The current
  * driver is a variable standing for the PWM reference register. The timer is
  * the Cortex-M SysTick, clocked by the processor clock (MRS_BOARD_CPU_HZ).
  */
@@ -56,18 +56,6 @@ void mrs_hal_init(void)
     g_current_ref = 0;
     g_ticks = 0u;
     g_kicks = 0u;
-}
-
-bool mrs_hal_read_sensors(mrs_sensors_t *s)
-{
-    (void)s; /* the samples arrive as CAN frames (canio.h) */
-    return false;
-}
-
-bool mrs_hal_read_monitor(mrs_monitor_t *m)
-{
-    (void)m; /* the readings arrive in the FORCE frame (canio.h) */
-    return false;
 }
 
 void mrs_hal_set_current(int32_t current_q16)

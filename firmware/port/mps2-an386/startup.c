@@ -16,17 +16,10 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "mrs_startup.h"
 #include "semihost.h"
 
-extern uint32_t __data_load[];  /* linker script: .data's image in flash */
-extern uint32_t __data_start[]; /* linker script: .data in RAM */
-extern uint32_t __data_end[];
-extern uint32_t __bss_start[];
-extern uint32_t __bss_end[];
-extern uint32_t __stack_top[];
-
 int main(int argc, char **argv);
-void Reset_Handler(void) __attribute__((noreturn));
 void NMI_Handler(void);
 void HardFault_Handler(void);
 void Default_Handler(void);
@@ -36,8 +29,6 @@ void SysTick_Handler(void) __attribute__((weak, alias("Default_Handler")));
 
 /* newlib's semihosted stdio (librdimon); absent from the flashable image */
 extern void initialise_monitor_handles(void) __attribute__((weak));
-
-typedef void (*mrs_vector_t)(void);
 
 #define MRS_N_VECTORS (16 + 32)
 

@@ -2,6 +2,7 @@
  * @file hal_stm32g4.c
  * @brief hal.h for the STM32G474: clocks, FDCAN1 (classic CAN), TIM6 control tick, DAC1 current reference,
  * IWDG, DWT cycle counter. Registers from RM0440 (regs.h); no vendor HAL.
+ * The inputs arrive as CAN frames: the input reads are port/common/mrs_hal_can_inputs.c's.
  *
  * CAN: one dual-ID standard filter puts SENSOR and FORCE into RX FIFO 0 (3 frames, in arrival order; a
  * frame that finds it full is lost and counted by the controller, IR.RF0L); every other identifier, every
@@ -120,18 +121,6 @@ void mrs_hal_init(void)
     DWT_CYCCNT = 0u;
     DWT_CTRL |= DWT_CTRL_CYCCNTENA;
     g_hal_bus_offs = 0u;
-}
-
-bool mrs_hal_read_sensors(mrs_sensors_t *s)
-{
-    (void)s; /* the samples arrive as CAN frames (canio.h) */
-    return false;
-}
-
-bool mrs_hal_read_monitor(mrs_monitor_t *m)
-{
-    (void)m; /* the readings arrive in the FORCE frame (canio.h) */
-    return false;
 }
 
 void mrs_hal_set_current(int32_t current_q16)

@@ -10,23 +10,15 @@
 #include <stdint.h>
 
 #include "board.h"
+#include "mrs_startup.h"
 #include "regs.h"
 
-extern uint32_t __data_load[]; /* linker script */
-extern uint32_t __data_start[];
-extern uint32_t __data_end[];
-extern uint32_t __bss_start[];
-extern uint32_t __bss_end[];
-extern uint32_t __mrs_text_load[];
+extern uint32_t __mrs_text_load[]; /* stm32g474.ld: the control step's code, from flash into CCM SRAM */
 extern uint32_t __mrs_text_start[];
 extern uint32_t __mrs_text_end[];
-extern uint32_t __stack_top[];
 
 int main(void);
-void Reset_Handler(void) __attribute__((noreturn));
 void Fault_Handler(void) __attribute__((noreturn));
-
-typedef void (*mrs_vector_t)(void);
 
 #define MRS_N_IRQS 102u
 #define MRS_N_VECTORS (16u + MRS_N_IRQS)

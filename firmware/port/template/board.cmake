@@ -3,7 +3,7 @@
 set(_dir ${CMAKE_CURRENT_LIST_DIR})
 set(_ld ${_dir}/template.ld)
 add_executable(mrseat_template ${_dir}/main.c ${_dir}/startup.c)
-target_include_directories(mrseat_template PRIVATE ${_dir})
+target_include_directories(mrseat_template PRIVATE ${_dir} ${_dir}/../common)
 target_compile_options(mrseat_template PRIVATE ${MRS_FIRMWARE_C_FLAGS})
 # startup.c copies with loops: no library call may stand in for them before .data is there
 set_source_files_properties(${_dir}/startup.c PROPERTIES COMPILE_OPTIONS -fno-tree-loop-distribute-patterns)

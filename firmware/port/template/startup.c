@@ -5,19 +5,11 @@
  */
 #include <stdint.h>
 
-extern uint32_t __data_load[]; /* template.ld */
-extern uint32_t __data_start[];
-extern uint32_t __data_end[];
-extern uint32_t __bss_start[];
-extern uint32_t __bss_end[];
-extern uint32_t __stack_top[];
+#include "mrs_startup.h" /* template.ld's section symbols, Reset_Handler, mrs_vector_t */
 
 int main(void);
-void Reset_Handler(void) __attribute__((noreturn));
 void Fault_Handler(void) __attribute__((noreturn));
 void Tick_IRQHandler(void);
-
-typedef void (*mrs_vector_t)(void);
 
 void Reset_Handler(void)
 {

@@ -36,12 +36,11 @@ def add_parser(sub) -> None:
     h = p.add_subparsers(dest="hil_command", metavar="ACTION", parser_class=type(p))
     h.required = True
     _add_run(h, add_scenario_options)
-    _add_plant(h, add_scenario_options)
+    _add_nodes(h, add_scenario_options)
     md = h.add_parser("mdf", help="a frame log's decoded signals as an ASAM MDF 4 file (CANape, CANoe, asammdf)")
     md.add_argument("log", type=Path, help="the frame log (.blf .asc .log .trc .csv .mf4, as python-can reads it)")
     md.add_argument("-o", "--out", type=Path, default=None, help="the MDF 4 file [the log's name with .signals.mf4]")
     md.set_defaults(func=run_mdf)
-    _add_ecu(h, add_scenario_options)
 
 
 def _add_run(h, add_scenario_options) -> None:
@@ -76,8 +75,9 @@ def _add_run(h, add_scenario_options) -> None:
     r.set_defaults(func=run)
 
 
-def _add_plant(h, add_scenario_options) -> None:
-    """``hil plant`` on the subparsers ``h``; ``add_scenario_options``: the scenario's options."""
+def _add_nodes(h, add_scenario_options) -> None:
+    """``hil plant`` and ``hil ecu`` (the nodes alone) on the subparsers ``h``; ``add_scenario_options``: the
+    scenario's options."""
     pl = h.add_parser("plant", help="the plant node alone (lock-step with an ECU on the same bus)")
     add_scenario_options(pl)
     _bus_options(pl, "auto (vcan0 if it is up)")
@@ -86,10 +86,6 @@ def _add_plant(h, add_scenario_options) -> None:
     _view_options(pl)
     _output_options(pl, "hil-plant")
     pl.set_defaults(func=run_plant_cmd)
-
-
-def _add_ecu(h, add_scenario_options) -> None:
-    """``hil ecu`` on the subparsers ``h``; ``add_scenario_options``: the scenario's options."""
     ec = h.add_parser("ecu", help="the ECU node alone (answers until the bus is silent)")
     add_scenario_options(ec)
     _bus_options(ec, "auto (vcan0 if it is up)", logs=False)

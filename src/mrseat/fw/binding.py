@@ -124,17 +124,26 @@ def _ptr(a):
     return ffi.cast("int32_t *", ffi.from_buffer(a)) if a is not None else ffi.NULL
 
 
-class ADRC:
-    """The C ADRC (``adrc.h``): ``update(y, r) -> F``, ``predict(F_applied)``; Q formats as there."""
+class _Block:
+    """A C block with coefficients and a state, ``mrs_<NAME>_coeffs_t`` and ``mrs_<NAME>_t``, the state cleared
+    by ``mrs_<NAME>_reset`` when made and on :meth:`reset`."""
+
+    NAME = ""
 
     def __init__(self, coeffs: dict):
-        self._c = _fill(ffi.new("mrs_adrc_coeffs_t *"), coeffs)
-        self._s = ffi.new("mrs_adrc_t *")
-        lib.mrs_adrc_reset(self._s)
+        self._c = _fill(ffi.new(f"mrs_{self.NAME}_coeffs_t *"), coeffs)
+        self._s = ffi.new(f"mrs_{self.NAME}_t *")
+        self.reset()
 
     def reset(self):
-        """``mrs_adrc_reset``."""
-        lib.mrs_adrc_reset(self._s)
+        """``mrs_<NAME>_reset``: the block's state cleared."""
+        getattr(lib, f"mrs_{self.NAME}_reset")(self._s)
+
+
+class ADRC(_Block):
+    """The C ADRC (``adrc.h``): ``update(y, r) -> F``, ``predict(F_applied)``; Q formats as there."""
+
+    NAME = "adrc"
 
     def update(self, y: int, r: int = 0) -> int:
         """``mrs_adrc_update``: y (Q0.31 m), r (Q0.31 m) -> force demand (Q15.16 N)."""
@@ -161,17 +170,10 @@ class ADRC:
         return f, xi
 
 
-class PID:
+class PID(_Block):
     """The C PID (``pid.h``)."""
 
-    def __init__(self, coeffs: dict):
-        self._c = _fill(ffi.new("mrs_pid_coeffs_t *"), coeffs)
-        self._s = ffi.new("mrs_pid_t *")
-        lib.mrs_pid_reset(self._s)
-
-    def reset(self):
-        """``mrs_pid_reset``."""
-        lib.mrs_pid_reset(self._s)
+    NAME = "pid"
 
     def update(self, y: int) -> int:
         """``mrs_pid_update``: y (Q0.31 m) -> force demand (Q15.16 N)."""
@@ -194,17 +196,10 @@ class PID:
         return f, st
 
 
-class AbsMotion:
+class AbsMotion(_Block):
     """The C absolute-motion estimator (``absmotion.h``)."""
 
-    def __init__(self, coeffs: dict):
-        self._c = _fill(ffi.new("mrs_absmotion_coeffs_t *"), coeffs)
-        self._s = ffi.new("mrs_absmotion_t *")
-        lib.mrs_absmotion_reset(self._s)
-
-    def reset(self):
-        """``mrs_absmotion_reset``."""
-        lib.mrs_absmotion_reset(self._s)
+    NAME = "absmotion"
 
     def update(self, v_rel: int, a_floor: int) -> tuple[int, int]:
         """One sample; returns (zs Q0.31 m, vs Q4.27 m/s)."""

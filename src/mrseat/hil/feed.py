@@ -88,28 +88,17 @@ class Feed:
             pass
         return cls(shm, owner=False)
 
-    @property
-    def fs(self) -> float:
-        return float(self.head[_FS])
-
-    @property
-    def every(self) -> int:
-        return int(self.head[_EVERY])
+    fs = property(lambda self: float(self.head[_FS]), doc="The run's control rate [Hz].")
+    every = property(lambda self: int(self.head[_EVERY]), doc="Periods a row.")
+    count = property(lambda self: int(self.head[_COUNT]), doc="Rows written so far.")
+    done = property(lambda self: bool(self.head[_DONE]), doc="The run has ended.")
 
     @property
     def goal(self) -> dict | None:
+        """The real-time goal the view holds the run to (missed share, p99 latency [us]); None: none."""
         if np.isnan(self.head[_GOAL_MISSED]):
             return None
         return {"missed_share": float(self.head[_GOAL_MISSED]), "latency_p99_us": float(self.head[_GOAL_P99])}
-
-    @property
-    def count(self) -> int:
-        """Rows written so far."""
-        return int(self.head[_COUNT])
-
-    @property
-    def done(self) -> bool:
-        return bool(self.head[_DONE])
 
     def put(self, values) -> None:
         """One row (``values`` in :data:`FIELDS` order), then the count that includes it."""
