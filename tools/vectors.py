@@ -353,16 +353,11 @@ def controller_vector_config(law: str) -> dict:
 WEIGHTS = (0, 98, 55, 130, 80)
 
 
-def render_controller(law: str) -> str:
-    """The whole mrs_controller_step: sensor walks with injected faults. The seat acceleration is part of
-    every sample; the force of a row with monitor = 1 goes to mrs_controller_monitor before its step (every
-    4th row, none for 120 rows from 3200: the monitor timeout)."""
-
-    cfg = controller_vector_config(law)
-    rng = random.Random(SEED + hash_name("controller-" + law))
-    n = N_SEQ
+def _seat_walk(rng: random.Random, n: int, idle: bool) -> tuple[list[int], list[int]]:
+    """The controller rows' relative velocity (Q11.20 m/s, a walk up to 2 m/s; with ``idle``, reversing every
+    10 ms at up to 0.5 m/s) and the deflection that follows it (Q7.24 m, within 62.5 mm), ``n`` samples."""
     v = _walk(rng, n, 11, 1 << 21, spikes=False)  # Q11.20 m/s, up to 2 m/s
-    if cfg["idle"]:  # a reversal every 10 ms, at up to 0.5 m/s: the hysteresis still opposes the motion, and the
+    if idle:  # a reversal every 10 ms, at up to 0.5 m/s: the hysteresis still opposes the motion, and the
         sign = 1     # idle rule decides (25 rows where the current without it would be above 0 A)
         for k in range(n):
             sign = -sign if k % 20 == 19 else sign
@@ -371,6 +366,18 @@ def render_controller(law: str) -> str:
     for k in range(n):  # deflection follows the velocity (Q7.24 = Q11.20 << 4, times T)
         x = max(-(1 << 20), min(1 << 20, x + ((v[k] << 4) >> 11)))
         xs.append(x)
+    return v, xs
+
+
+def render_controller(law: str) -> str:
+    """The whole mrs_controller_step: sensor walks with injected faults. The seat acceleration is part of
+    every sample; the force of a row with monitor = 1 goes to mrs_controller_monitor before its step (every
+    4th row, none for 120 rows from 3200: the monitor timeout)."""
+
+    cfg = controller_vector_config(law)
+    rng = random.Random(SEED + hash_name("controller-" + law))
+    n = N_SEQ
+    v, xs = _seat_walk(rng, n, cfg["idle"])
     af = _walk(rng, n, 14, 1 << 24, spikes=False)
     aseat = _walk(rng, n, 13, 1 << 23, spikes=False)
     rows = ["x_rel,v_rel,a_seat,a_floor,force,monitor,weight,sample_age,cmd_age,enable,current,f_demand,f_desired,"
@@ -556,15 +563,7 @@ def render_ecu(law: str | None = None) -> str:
     the C ECU of the host build through cffi (:class:`mrseat.fw.binding.Ecu`), fed in the HIL ECU node's
     order (mrseat/hil/nodes.py: the FORCE frame, SENSOR, the period, STATUS every 200 periods).
     """
-
-    cfg = default_config() if law is None else default_config(law)
-    ecfg = ecu_config(T_CONTROL)
-    ecfg["status_every"] = ECU_STATUS_EVERY
-    sc = Scenario.from_preset("tractor", road="E", duration=ECU_PERIODS * T_CONTROL + 0.01, fs=1.0 / T_CONTROL,
-                              seeds=1, seed=SEED)
-    ctx = sc.context()
-    plant = Plant(sc.excitation(SEED), ctx.seat, ctx.damper)
-    ecu = Ecu(cfg, ecfg)
+    cfg, ecfg, ctx, plant, ecu = _ecu_rig(law)
     ids = {n: frames.message(n).frame_id for n in ("SENSOR", "FORCE")}
     ctr = {"SENSOR": 0, "FORCE": 0}
     sent = {"SENSOR": [], "FORCE": []}  # every frame the plant encoded, in order
@@ -577,21 +576,14 @@ def render_ecu(law: str | None = None) -> str:
         sent[name].append(data)
         return _faulted(data, sent[name], fault)
 
-    def feed(name, items):
-        for prefix, data in items:
-            fid = UNKNOWN_ID if "u" in prefix else ids[name]
-            ecu.rx(fid, data, extended="x" in prefix, remote="r" in prefix)
-        return "|".join(prefix + data.hex() for prefix, data in items) if items else "-"
-
     every = frames.monitor_every(1.0 / T_CONTROL)
     force = None  # the FORCE frames sent after the previous period's CURRENT
     for k in range(ECU_PERIODS):
         f_sensor, f_force = _ecu_faults(k)
-        cell_force = feed("FORCE", force) if force is not None else "-"
-        cell_sensor = feed("SENSOR", on_the_way("SENSOR", f_sensor))
+        cell_force = _feed(ecu, ids["FORCE"], force) if force is not None else "-"
+        cell_sensor = _feed(ecu, ids["SENSOR"], on_the_way("SENSOR", f_sensor))
         current, due = ecu.period()
-        status = ecu.status().hex() if due else "-"
-        o = ecu.out
+        status, o = (ecu.status().hex() if due else "-"), ecu.out
         rows.append(",".join([cell_sensor, cell_force, current.hex(), status, str(int(o.state)), str(int(o.faults))]))
         force = on_the_way("FORCE", f_force) if k % every == 0 else None
         s = plant.step(frames.decode("CURRENT", current)["I_cmd"], T_CONTROL)
@@ -602,6 +594,27 @@ def render_ecu(law: str | None = None) -> str:
                     f"status every {ECU_STATUS_EVERY} periods, FORCE after every {every}th period's CURRENT")
             + _config_lines({"can": ecfg["can"], "status_every": ecfg["status_every"]}) + _config_lines(cfg)
             + "\n".join(rows) + "\n")
+
+
+def _ecu_rig(law: str | None):
+    """The ECU rows' rig: the controller configuration (the image's, or ``law``'s on its design), the ECU's at
+    2 kHz, the scenario's context and plant (the tractor floor on a class E track) and the C ECU."""
+    cfg = default_config() if law is None else default_config(law)
+    ecfg = ecu_config(T_CONTROL)
+    ecfg["status_every"] = ECU_STATUS_EVERY
+    sc = Scenario.from_preset("tractor", road="E", duration=ECU_PERIODS * T_CONTROL + 0.01, fs=1.0 / T_CONTROL,
+                              seeds=1, seed=SEED)
+    ctx = sc.context()
+    return cfg, ecfg, ctx, Plant(sc.excitation(SEED), ctx.seat, ctx.damper), Ecu(cfg, ecfg)
+
+
+def _feed(ecu, frame_id: int, items) -> str:
+    """Give the C ``ecu`` a cell's frames ``items`` ((prefix, bytes): 'u' the unknown identifier instead of
+    ``frame_id``, 'x' extended, 'r' remote); the cell's text ('-': none)."""
+    for prefix, data in items:
+        fid = UNKNOWN_ID if "u" in prefix else frame_id
+        ecu.rx(fid, data, extended="x" in prefix, remote="r" in prefix)
+    return "|".join(prefix + data.hex() for prefix, data in items) if items else "-"
 
 
 #: the identifier an ECU vector cell's 'u' prefix stands for (a frame of no message the ECU knows)

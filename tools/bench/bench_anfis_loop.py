@@ -40,19 +40,24 @@ def _aw(cases, make_ctrl, seeds):
                      for sc in cases])
 
 
-def main(argv=None) -> int:
-    from mrseat.anfis.inverse import LoopInverse
-    from mrseat.controllers import make
-    from mrseat.study import build, load
-    from mrseat.training.loop import dagger
-
+def _options(argv):
+    """The command line ``argv``, parsed."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rounds", type=int, default=2)
     ap.add_argument("--duration", type=float, default=10.0, help="seconds per run [10]")
     ap.add_argument("--seeds", type=int, default=3, help="evaluation seeds [3]")
     ap.add_argument("--law", default="lqg")
     ap.add_argument("--only", default=None, help="comma-separated structure numbers (1-based) to run")
-    a = ap.parse_args(argv)
+    return ap.parse_args(argv)
+
+
+def main(argv=None) -> int:
+    from mrseat.anfis.inverse import LoopInverse
+    from mrseat.controllers import make
+    from mrseat.study import build, load
+    from mrseat.training.loop import dagger
+
+    a = _options(argv)
     st = build(load("anfis"), "anfis", overrides={"duration": a.duration}, controllers=[a.law], references=False)
     cases = [c.scenario for c in st.cases]
     names = [c.name for c in st.cases]

@@ -32,6 +32,42 @@ def _v(res, row, m="aw_operator"):
     return res[row][m]["mean"]
 
 
+def _floor_goals(cases: list, law: str, goal, lines: list) -> None:
+    """The floors study's goals for ``law`` over its ``cases`` (results.json's), a line per case in ``lines``
+    and one ``goal(text, met, figure)`` per goal of issue 26."""
+    ratios, worst = [], {}
+    for case in cases:
+        res, n = case["results"], case["name"]
+        aw, ref, pb = _v(res, law), _v(res, "passive-ref"), _v(res, "passive-best")
+        seat, seat_ref = _v(res, law, "seat_factor_surface"), _v(res, "passive-ref", "seat_factor_surface")
+        hits, hits_ref = _v(res, law, "stop_hits"), _v(res, "passive-ref", "stop_hits")
+        floor = _v(res, law, "aw_floor")
+        ratios.append(aw / ref)
+        for key, val in (("ratio", aw / ref), ("seat_vs_ref", seat / seat_ref), ("hits", hits - hits_ref),
+                         ("seat", seat), ("vs_floor", aw / floor), ("vs_best", aw / pb)):
+            if key not in worst or val > worst[key][0]:
+                worst[key] = (val, n)
+        lines.append(f"      {n:20s} {law} a_w {aw:.3f}  passive-ref {ref:.3f} (x {aw / ref:.2f})  "
+                     f"SEAT {seat:.2f} vs {seat_ref:.2f}  hits {hits:.1f} vs {hits_ref:.1f}  "
+                     f"floor {floor:.3f}  passive-best {pb:.3f}")
+    k = len(cases)
+    w = worst
+    goal(f"floors: a_w <= 0.80 x passive-ref in every case ({k} cases)", w["ratio"][0] <= 0.80,
+         f"worst x {w['ratio'][0]:.2f} ({w['ratio'][1]})")
+    mean = sum(ratios) / k
+    goal("floors: a_w mean over the cases <= 0.75 x passive-ref", mean <= 0.75, f"x {mean:.2f}")
+    goal("floors: seat-surface SEAT <= passive-ref's in every case", w["seat_vs_ref"][0] <= 1.0,
+         f"worst x {w['seat_vs_ref'][0]:.2f} ({w['seat_vs_ref'][1]})")
+    goal("floors: no more end-stop hits than passive-ref", w["hits"][0] <= 0.0,
+         f"worst {w['hits'][0]:+.1f} ({w['hits'][1]})")
+    goal("floors: SEAT < 1.0 at the seat surface in every case", w["seat"][0] < 1.0,
+         f"worst {w['seat'][0]:.2f} ({w['seat'][1]})")
+    goal("floors: operator a_w below the floor's in every case", w["vs_floor"][0] < 1.0,
+         f"worst x {w['vs_floor'][0]:.2f} of the floor ({w['vs_floor'][1]})")
+    goal("floors: never worse than passive-best", w["vs_best"][0] <= 1.0,
+         f"worst x {w['vs_best'][0]:.2f} ({w['vs_best'][1]})")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--law", default="fw-sky-adapt", help="the shipped chain's row [fw-sky-adapt]")
@@ -46,37 +82,7 @@ def main(argv=None) -> int:
     floors = _load(a.results, "floors")
     cases = [c for c in floors["cases"] if law in c["results"] and "passive-ref" in c["results"]] if floors else []
     if cases:
-        ratios, worst = [], {}
-        for case in cases:
-            res, n = case["results"], case["name"]
-            aw, ref, pb = _v(res, law), _v(res, "passive-ref"), _v(res, "passive-best")
-            seat, seat_ref = _v(res, law, "seat_factor_surface"), _v(res, "passive-ref", "seat_factor_surface")
-            hits, hits_ref = _v(res, law, "stop_hits"), _v(res, "passive-ref", "stop_hits")
-            floor = _v(res, law, "aw_floor")
-            ratios.append(aw / ref)
-            for key, val in (("ratio", aw / ref), ("seat_vs_ref", seat / seat_ref), ("hits", hits - hits_ref),
-                             ("seat", seat), ("vs_floor", aw / floor), ("vs_best", aw / pb)):
-                if key not in worst or val > worst[key][0]:
-                    worst[key] = (val, n)
-            lines.append(f"      {n:20s} {law} a_w {aw:.3f}  passive-ref {ref:.3f} (x {aw / ref:.2f})  "
-                         f"SEAT {seat:.2f} vs {seat_ref:.2f}  hits {hits:.1f} vs {hits_ref:.1f}  "
-                         f"floor {floor:.3f}  passive-best {pb:.3f}")
-        k = len(cases)
-        w = worst
-        goal(f"floors: a_w <= 0.80 x passive-ref in every case ({k} cases)", w["ratio"][0] <= 0.80,
-             f"worst x {w['ratio'][0]:.2f} ({w['ratio'][1]})")
-        mean = sum(ratios) / k
-        goal("floors: a_w mean over the cases <= 0.75 x passive-ref", mean <= 0.75, f"x {mean:.2f}")
-        goal("floors: seat-surface SEAT <= passive-ref's in every case", w["seat_vs_ref"][0] <= 1.0,
-             f"worst x {w['seat_vs_ref'][0]:.2f} ({w['seat_vs_ref'][1]})")
-        goal("floors: no more end-stop hits than passive-ref", w["hits"][0] <= 0.0,
-             f"worst {w['hits'][0]:+.1f} ({w['hits'][1]})")
-        goal("floors: SEAT < 1.0 at the seat surface in every case", w["seat"][0] < 1.0,
-             f"worst {w['seat'][0]:.2f} ({w['seat'][1]})")
-        goal("floors: operator a_w below the floor's in every case", w["vs_floor"][0] < 1.0,
-             f"worst x {w['vs_floor'][0]:.2f} of the floor ({w['vs_floor'][1]})")
-        goal("floors: never worse than passive-best", w["vs_best"][0] <= 1.0,
-             f"worst x {w['vs_best'][0]:.2f} ({w['vs_best'][1]})")
+        _floor_goals(cases, law, goal, lines)
     realistic = _load(a.results, "realistic")
     if realistic:
         res = realistic["cases"][0]["results"]

@@ -18,8 +18,6 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
-
 from mrseat import identify as idf
 from mrseat.models import spencer
 from mrseat.models.bouc_wen import BoucWenParams, simulate_force

@@ -112,12 +112,27 @@ def per_step(repeat: int) -> list[dict]:
             run_closed_loop(sc, make(name), 0, plant=Plant(exc, ctx.seat, ctx.damper), path="reference")
             ref = (time.process_time() - t0) / n * 1e6
         rows.append({"row": name, "reference": ref, "loop": _stat(loops), "run": _stat(whole)})
-    # the C reference: the same passive physics, no sensors, no controller, on the seat it is written for (Table 4's
-    # two nodes, linear stops, no friction, cushion or person; the paper's damper, n = 1), beside the compiled
-    # passive loop on that same seat
+    rows[0].update(_c_reference(n, repeat))
+    return rows
+
+
+def _c_reference(n: int, repeat: int) -> dict:
+    """The C reference kernel's time a step [us] over ``n`` steps (``repeat`` runs: the same passive physics, no
+    sensors, no controller, on the seat it is written for: Table 4's two nodes, linear stops, no friction, cushion
+    or person, the paper's damper, n = 1), the compiled passive loop's on that same seat, and the largest
+    deflection difference between the two [m]."""
+    # the tool's imports: numba and the package only when the benchmark runs
+    from mrseat.controllers import make
+    from mrseat.kernel import loop as kloop
+    from mrseat.kernel.laws import compiled_form, fw_step
+    from mrseat.kernel.plant import disc_array, plant_arrays, state_array
+    from mrseat.kernel.sensors import sensor_arrays
+    from mrseat.models.plant import Plant
+    from mrseat.scenario import Scenario
+    from mrseat.simulate import run_closed_loop
+
     sc = Scenario.from_preset("tractor", duration=60.0, seat="table4", damper="table2", person="seat").validate()
-    ctx = sc.context()
-    exc = sc.excitation(0)
+    ctx, exc = sc.context(), sc.excitation(0)
     lib = build_ref()
     plant = Plant(exc, ctx.seat, ctx.damper)
     form = compiled_form(make("passive"), ctx)
@@ -132,13 +147,12 @@ def per_step(repeat: int) -> list[dict]:
         kloop.run_loop(n, ctx.dt, 0, 0.0, st, prm, elem, masses, d, d, d, zl, sp, ss, noise, form.cp, form.cs,
                        fw_step(), form.fw_ctrl, hist)
         loops.append((time.process_time() - t0) / n * 1e6)
-    rows[0]["loop_table4"] = _stat(loops)
+    out = {"loop_table4": _stat(loops)}
     d = np.ascontiguousarray(disc_array(plant, ctx.dt)[:, :7])  # Phi | G_z0 | G_v0 | G_F
     dp, seat = ctx.damper, ctx.seat
     bw = np.array([*dp.c0_poly, *dp.alpha_poly, dp.k0, dp.x0, dp.beta, dp.gamma, dp.A])
     stops = np.array([1.0 if seat.end_stops else 0.0, seat.travel_limit, seat.stop_stiffness])
-    z0 = np.ascontiguousarray(exc.z0)
-    x_ref = np.empty(n)
+    z0, x_ref = np.ascontiguousarray(exc.z0), np.empty(n)
     nsub = max(1, int(np.ceil(ctx.dt / plant.max_substep - 1e-9)))
     c_times = []
     ptr = lambda a: a.ctypes.data_as(ctypes.c_void_p)  # noqa: E731
@@ -149,9 +163,9 @@ def per_step(repeat: int) -> list[dict]:
                                  ctypes.c_double(exc.start_velocity()), ptr(x_ref))
         c_times.append(ns / n / 1e3)
     h = run_closed_loop(sc.replace(ideal=("sensors",)), make("passive"), 0, plant=Plant(exc, ctx.seat, ctx.damper))
-    rows[0]["c"] = _stat(c_times)
-    rows[0]["c_diff"] = float(np.max(np.abs(h["x_rel"] - x_ref)))
-    return rows
+    out["c"] = _stat(c_times)
+    out["c_diff"] = float(np.max(np.abs(h["x_rel"] - x_ref)))
+    return out
 
 
 def compile_times() -> dict:

@@ -76,6 +76,22 @@ def _browser(nice: int = 0, tmp: Path | None = None, cpus: str = ""):
     return webdriver.Chrome(service=webdriver.ChromeService(executable_path=driver), options=opts), ""
 
 
+def _page_rate(drv, run, port: int) -> float | None:
+    """The live page's update rate [Hz] in the browser ``drv`` while the ``run`` (its process) lasts, the view on
+    ``port``; None when it updated once or never."""
+    run.stdout.readline()  # "live view: URL" once the server listens
+    drv.get(f"http://127.0.0.1:{port}/")
+    # the page counts its own updates (a 10 ms check of the status line in the page, so a busy
+    # browser's slow answers to Selenium do not hide updates); read once the run has ended
+    while run.poll() is None and not drv.execute_script(COUNT_JS):
+        time.sleep(0.05)
+    n = t = 0
+    while run.poll() is None:
+        n, t = drv.execute_script("return [window.__n, window.__t1 - window.__t0];")
+        time.sleep(0.2)
+    return (n - 1) / (t * 1e-3) if n and n > 1 and t > 0 else None
+
+
 def one_run(mode: str, args, out: Path) -> dict:
     """One real-time run in ``mode``; returns hil.json's figures, the load at the start and, with a page, its
     update rate [Hz]."""
@@ -104,17 +120,7 @@ def one_run(mode: str, args, out: Path) -> dict:
         os.sched_setaffinity(0, mine - {0})
     try:
         if drv is not None:
-            run.stdout.readline()  # "live view: URL" once the server listens
-            drv.get(f"http://127.0.0.1:{port}/")
-            # the page counts its own updates (a 10 ms check of the status line in the page, so a busy
-            # browser's slow answers to Selenium do not hide updates); read once the run has ended
-            while run.poll() is None and not drv.execute_script(COUNT_JS):
-                time.sleep(0.05)
-            while run.poll() is None:
-                n, t = drv.execute_script("return [window.__n, window.__t1 - window.__t0];")
-                time.sleep(0.2)
-            if n and n > 1 and t > 0:
-                row["rate_hz"] = (n - 1) / (t * 1e-3)
+            row["rate_hz"] = _page_rate(drv, run, port)
         _, err = run.communicate(timeout=args.duration + 120)
     finally:
         if hog is not None:
