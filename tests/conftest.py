@@ -7,10 +7,6 @@ skipping. Tests import it: ``from conftest import need``.
 
 A test that needs an external tool is also marked for it (:data:`TOOL_MARKERS`, from the tools its ``need``
 calls name), so ``pytest -m qemu`` (or ``-m "not guest"``) selects by tool.
-
-Under pytest-xdist the longest tests (:data:`LONGEST`) start the workers' queues, one a worker in turn
-(:func:`longest_first`): the work-stealing scheduler hands each worker a contiguous share of the list first
-and can move only whole tests, so a three-minute test left to the end of a share would run alone at the end.
 """
 import importlib.util
 import inspect
@@ -59,36 +55,8 @@ def _tools_named(src: str) -> set[str]:
     return {t for args in _NEED.findall(src) for t in re.findall(r"[\"']([^\"']+)[\"']", args)}
 
 
-#: the suite's longest tests, longest first (node id prefixes; their times in .ci/run's log, --durations)
-LONGEST = ("tests/hil/test_guest.py::", "tests/firmware/test_target.py::test_cost_on_cortex_m4",
-           "tests/simulation/test_demo.py::test_quick_demo", "tests/hil/test_hil_view.py::test_the_live_view_shows",
-           "tests/firmware/test_target.py::test_misra", "tests/control/test_bounds.py::test_no_semi_active_row",
-           "tests/control/test_anfis_loop.py::test_closed_loop_with_the_compiled_anfis",
-           "tests/models/test_identify.py::test_dyke_record_both_models", "tests/firmware/test_fuzz.py::")
-
-
-def longest_first(items: list, workers: int) -> list:
-    """``items`` reordered for ``workers`` xdist workers: the :data:`LONGEST` tests dealt out in turn to the
-    front of each worker's first share (the shares the scheduler cuts: the list's remainder divided by the
-    workers left), the other tests in their order after them."""
-    long = []
-    for prefix in LONGEST:
-        long += [i for i in items if i.nodeid.startswith(prefix) and i not in long]
-    chosen = set(map(id, long))
-    rest = [i for i in items if id(i) not in chosen]
-    heads = [long[w::workers] for w in range(workers)]
-    out, left = [], len(items)
-    for w in range(workers):
-        share = left // (workers - w)
-        take = max(0, share - len(heads[w]))
-        out += heads[w] + rest[:take]
-        rest, left = rest[take:], left - share
-    return out + rest
-
-
-def pytest_collection_modifyitems(config, items):
-    """Mark each test with the tools its ``need`` calls name (:data:`TOOL_MARKERS`); under xdist, the longest
-    tests first (:func:`longest_first`)."""
+def pytest_collection_modifyitems(items):
+    """Mark each test with the tools its ``need`` calls name (:data:`TOOL_MARKERS`)."""
     for item in items:
         fn = getattr(item, "function", None)
         try:
@@ -101,9 +69,6 @@ def pytest_collection_modifyitems(config, items):
                 named |= _tools_named(inspect.getsource(helper))
         for tool in sorted(named & set(TOOL_MARKERS)):
             item.add_marker(TOOL_MARKERS[tool])
-    workers = int(getattr(config, "workerinput", {}).get("workercount", 1))
-    if workers > 1:
-        items[:] = longest_first(items, workers)
     if os.environ.get("MRS_MARKERS_OUT"):  # tests/house/test_markers.py reads what was marked
         Path(os.environ["MRS_MARKERS_OUT"]).write_text(json.dumps(
             {i.nodeid: sorted({m.name for m in i.iter_markers()} & set(TOOL_MARKERS.values())) for i in items}))

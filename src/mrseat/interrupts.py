@@ -11,25 +11,28 @@ returns. Code that catches Ctrl-C on purpose and writes a partial run says so wi
 """
 from __future__ import annotations
 
+import atexit
+import os
 import signal
 import sys
 import threading
 
 _pressed = False
+_ever = False  # SIGINT came at all while this process ran (what exit_with asks; never forgotten)
 
 
 def _on_sigint(signum, frame):
     """The handler: remember, then raise as Python's own handler does (``signum``, ``frame`` as given)."""
-    global _pressed
-    _pressed = True
+    global _pressed, _ever
+    _pressed = _ever = True
     raise KeyboardInterrupt
 
 
 def record(signum, frame):
     """A SIGINT handler that only remembers (``signum``, ``frame`` as given): for code that must not be stopped
     half-way (:func:`mrseat.workers.dask_client` while the cluster starts) and raises afterwards."""
-    global _pressed
-    _pressed = True
+    global _pressed, _ever
+    _pressed = _ever = True
 
 
 def _quiet_unraisable(hook):
@@ -85,3 +88,25 @@ def check() -> None:
     """Raise :class:`KeyboardInterrupt` if Ctrl-C arrived, even if the one raised then was dropped."""
     if _pressed:
         raise KeyboardInterrupt
+
+
+#: the exit status of a command that Ctrl-C stopped (128 + SIGINT, what a shell reports for it)
+INTERRUPTED = 130
+
+
+def exit_with(status: int) -> None:
+    """End the program with exit ``status`` (the command line's entry points). After Ctrl-C (the status
+    :data:`INTERRUPTED`, or any status once SIGINT came) the command has reported it and cleaned up; it leaves
+    with its status after the exit handlers (``atexit``) ran, as ``sys.exit`` would, without the rest of the
+    interpreter's finalisation: CPython ends a ``python -m`` program by SIGINT instead of with its status when a
+    KeyboardInterrupt ever left code it ran from a string (``exec`` of a string, as dataclasses and namedtuple do
+    while modules import), even one caught later, so a Ctrl-C during an import exited 130 or died of SIGINT by
+    chance (seen: ``mrseat design`` stopped 1.65 s in). Without Ctrl-C, ``sys.exit(status)``."""
+    if status != INTERRUPTED and not _ever:
+        sys.exit(status)
+    try:
+        atexit._run_exitfuncs()
+        sys.stdout.flush()
+        sys.stderr.flush()
+    finally:
+        os._exit(status)

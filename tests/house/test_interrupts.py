@@ -149,3 +149,19 @@ class _OneCommand:
         import argparse
 
         return argparse.Namespace(command="run-on", func=self.func)
+
+
+@pytest.mark.parametrize("status", [130, 2])
+def test_the_exit_status_survives_a_keyboardinterrupt_cpython_saw_in_an_exec(tmp_path, status):
+    """CPython (3.10 to 3.13) ends a ``python -m`` program by SIGINT, whatever status it exits with, once a
+    KeyboardInterrupt left code it ran from a string: dataclasses and namedtuple exec strings while modules
+    import, so a Ctrl-C that landed in an import made ``mrseat design`` die of SIGINT (-2) instead of exiting
+    130, by chance. :func:`mrseat.interrupts.exit_with`, what ``python -m mrseat`` and the ``mrseat`` script end
+    with, keeps the status."""
+    (tmp_path / "ki_in_exec.py").write_text(  # Ctrl-C inside an exec'd string, caught outside it
+        "import sys\nfrom mrseat import interrupts\ninterrupts.install()\ntry:\n"
+        "    exec('import signal; signal.raise_signal(signal.SIGINT)')\nexcept KeyboardInterrupt:\n    pass\n"
+        "interrupts.exit_with(int(sys.argv[1]))\n")
+    r = subprocess.run([sys.executable, "-m", "ki_in_exec", str(status)], cwd=tmp_path, capture_output=True,
+                       text=True, timeout=60)
+    assert r.returncode == status, r.stderr

@@ -68,5 +68,11 @@ def _main(argv) -> int:
         return 130
 
 
+def run() -> None:
+    """The ``mrseat`` program: :func:`main` on the command line's arguments, its status the exit status
+    (:func:`mrseat.interrupts.exit_with`: 130 after Ctrl-C, whatever the interpreter made of it)."""
+    interrupts.exit_with(main())
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    run()
