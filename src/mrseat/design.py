@@ -54,6 +54,7 @@ from .errors import InputError
 from .models.bouc_wen import BoucWenParams
 from .models.plant import force_envelope
 from .models.seat import SeatParams
+from .outputs import save_figure
 from .simulate import CasePlan, RunMemo, run_plans
 from .study import Case, Study
 from .workers import Workers, auto_jobs
@@ -377,6 +378,4 @@ def _plot(path: Path, rows, summary, law) -> None:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     ax.set_title(f"mrseat design: {law} and passive-best against passive-ref, every case", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)

@@ -40,6 +40,7 @@ from . import presets
 from .models import bouc_wen, spencer
 from .models.bouc_wen import BoucWenParams, simulate_force
 from .models.damper_recursions import bouc_wen_force, bouc_wen_states
+from .outputs import save_figure
 from .records import MIN_SAMPLES, RecordError, read_columns
 
 # Table 1: parameter ranges (the identification's default bounds); units mm, N, s.
@@ -341,9 +342,7 @@ def write_results(res: Identification, tests: list[Test], out: Path, source: str
     ax[0].set(xlabel="displacement [mm]", ylabel="force [N]", title="force vs displacement (dots: measured)")
     ax[1].set(xlabel="velocity [mm/s]", ylabel="force [N]", title="force vs velocity (lines: model)")
     ax[0].legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(written[2], dpi=110)
-    plt.close(fig)
+    save_figure(fig, written[2])
     return written
 
 
@@ -600,9 +599,7 @@ def _plot_driven(rec: Record, fits: list[DrivenFit], path: Path) -> None:
     ax[1].set(xlabel="displacement [mm]", ylabel="force [N]", title="force vs displacement")
     ax[2].set(xlabel="velocity [mm/s]", ylabel="force [N]", title="force vs velocity")
     ax[0].legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 # -- scoring a preset on a record (``mrseat identify evaluate``) -------------------------------------
@@ -741,6 +738,4 @@ def _plot_evaluation(rec: Record, evals: list[Evaluation], labels: list[str], t:
     for a in ax.flat:
         a.grid(True, alpha=0.3)
     fig.suptitle(f"{rec.name}: measured against predicted damper force")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)

@@ -195,3 +195,18 @@ class Staged:
         if not self.done:
             self.abort()
         return False
+
+
+#: the resolution every figure a command writes is saved at [dots per inch]
+FIGURE_DPI = 110
+
+
+def save_figure(fig, path: Path | str) -> None:
+    """Lay the matplotlib figure ``fig`` out, write it to ``path`` at :data:`FIGURE_DPI` and close it: how every
+    command's figure ends."""
+    # pyplot is loaded already by whoever drew fig: this import only names it
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    fig.savefig(path, dpi=FIGURE_DPI)
+    plt.close(fig)

@@ -26,6 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__, metrics
+from .outputs import save_figure
 
 SCHEMA = "mrseat-results/2"
 #: the table's columns: (metric, header, scale, format)
@@ -412,10 +413,8 @@ class _Figures:
         ax.legend(fontsize=7, ncol=ncol, **legend)
 
     def save(self, fig, name: str) -> None:
-        fig.tight_layout()
         path = self.folder / name
-        fig.savefig(path, dpi=110)
-        self.plt.close(fig)
+        save_figure(fig, path)
         self.out.append(path)
 
 

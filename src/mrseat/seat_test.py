@@ -58,6 +58,7 @@ from .errors import InputError
 from .metrics import wk_weighting
 from .models.bouc_wen import BoucWenParams
 from .models.road import iso5007_psd
+from .outputs import save_figure
 from .scenario import Scenario
 from .simulate import CasePlan, run_plans
 from .workers import Workers, auto_jobs
@@ -444,13 +445,6 @@ def _plots(res: SeatTestResult, out: Path) -> None:
     _plot_damping(plt, res, out / "transmissibility.png")
 
 
-def _save(plt, fig, path: Path) -> None:
-    """Lay ``fig`` out, write it to ``path`` (110 dpi) and close it (``plt``: pyplot)."""
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-
-
 def _plot_input(plt, res: SeatTestResult, path: Path) -> None:
     """``input_psd.png`` at ``path``: each class's achieved floor PSD against its target (``plt``: pyplot)."""
     fig, ax = plt.subplots(figsize=(7.5, 4.5))
@@ -465,7 +459,7 @@ def _plot_input(plt, res: SeatTestResult, path: Path) -> None:
         ax.set_ylim(peak * 1e-4, peak * 5)
         ax.legend(fontsize=8)
     ax.grid(True, which="both", alpha=0.3)
-    _save(plt, fig, path)
+    save_figure(fig, path)
 
 
 def _plot_seat_factor(plt, res: SeatTestResult, path: Path) -> None:
@@ -487,7 +481,7 @@ def _plot_seat_factor(plt, res: SeatTestResult, path: Path) -> None:
     ax.set(ylabel="SEAT factor [-]", title="ISO 5007 simulated input: SEAT (mean ± sd over runs)")
     ax.legend(fontsize=8)
     ax.grid(True, axis="y", alpha=0.3)
-    _save(plt, fig, path)
+    save_figure(fig, path)
 
 
 def _plot_damping(plt, res: SeatTestResult, path: Path) -> None:
@@ -505,4 +499,4 @@ def _plot_damping(plt, res: SeatTestResult, path: Path) -> None:
            title=f"damping test: heavy operator, {res.spec.amplitude * 1e3:g} mm sine")
     ax.legend(fontsize=8)
     ax.grid(True, which="both", alpha=0.3)
-    _save(plt, fig, path)
+    save_figure(fig, path)

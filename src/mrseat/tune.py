@@ -44,6 +44,7 @@ from . import __version__
 from .controllers import LAW_FORMAT, ControllerSpec, build
 from .errors import InputError
 from .models.plant import Plant
+from .outputs import save_figure
 from .scenario import Scenario
 from .simulate import CasePlan, cached_excitation, evaluate_run, run_closed_loop, run_plans
 from .study import Study
@@ -528,6 +529,4 @@ def _plot_front(path: Path, rows, front, setup: TuneSetup) -> None:
                  fontsize=10)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)

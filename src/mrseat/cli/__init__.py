@@ -52,20 +52,20 @@ def _main(argv) -> int:
         args = parser.parse_args(argv)
     except KeyboardInterrupt:
         sys.stderr.write("mrseat: interrupted while starting; nothing was written\n")
-        return 130
+        return interrupts.INTERRUPTED
     try:
         rc = int(args.func(args) or 0)
         interrupts.check()  # Ctrl-C that a callback dropped (mrseat.interrupts)
         return rc
     except Interrupted as exc:
         sys.stderr.write(f"mrseat {args.command}: {exc}\n")
-        return 130
+        return interrupts.INTERRUPTED
     except (MrseatError, OSError) as exc:
         sys.stderr.write(f"mrseat {args.command}: error: {exc}\n")
         return 2
     except KeyboardInterrupt:
         sys.stderr.write(f"mrseat {args.command}: interrupted; nothing of this run was written\n")
-        return 130
+        return interrupts.INTERRUPTED
 
 
 def run() -> None:

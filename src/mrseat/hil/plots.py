@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 from mrseat.can.e2e import E2EStatus
+from mrseat.outputs import save_figure
 
 
 def _current_panel(ax, t, hist: dict, sub: str) -> None:
@@ -114,9 +115,7 @@ def write_hil_plots(folder: Path, hist: dict, stats: dict, fs: float, title: str
         a_.grid(True, alpha=0.3)
         a_.set_xlabel("time [s]")
     _bus_panel(ax[3], hist, stats)
-    fig.tight_layout()
     path = folder / "hil_bus.png"
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)
     return [path]
 

@@ -13,6 +13,7 @@ from ..anfis.inverse import INPUT_KINDS, end_current, loop_inputs
 from ..anfis.model import ANFIS
 from ..models.bouc_wen import BoucWenParams
 from ..models.plant import current_for_force
+from ..outputs import save_figure
 from .data import DataSet
 
 
@@ -115,6 +116,4 @@ def plot(p: BoucWenParams, model: ANFIS, d: DataSet, path, title: str, seconds: 
     ax[1].set_xlabel("time [s]")
     ax[1].legend(fontsize=8)
     ax[0].set_title(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)
