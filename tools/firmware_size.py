@@ -33,16 +33,19 @@ def undefined_symbols(nm: str, obj: Path) -> list[str]:
     return [ln.split()[-1] for ln in out.splitlines() if ln.strip()]
 
 
-_DEF = re.compile(r"^(?!typedef\b|return\b|extern\b)[A-Za-z_][\w \t*]*?\b([A-Za-z_]\w*)\s*[(\[=]", re.M)
-_SEC_SYMBOL = re.compile(r"^\.(?:text|rodata|data\.rel\.ro\.local|data\.rel\.ro|data|bss)\.(\w+)")
+# a definition at file scope: a function, an array, an initialised or a plain object (`static T name;`)
+_DEF = re.compile(r"^(?!typedef\b|return\b|extern\b)[A-Za-z_][\w \t*]*?\b([A-Za-z_]\w*)\s*[(\[=;]", re.M)
+# main is in .text.startup.main
+_SEC_SYMBOL = re.compile(r"^\.(?:text(?:\.startup)?|rodata|data\.rel\.ro\.local|data\.rel\.ro|data|bss)\.(\w+)")
 
 
-def symbol_modules(repo: Path = REPO) -> dict[str, str]:
+def symbol_modules(repo: Path = REPO, extra: tuple[Path, ...] = ()) -> dict[str, str]:
     """Which module defines each top-level function or object of the firmware core: the sources of
-    firmware/src and firmware/generated, and the static inline functions of firmware/include/mrs."""
+    firmware/src and firmware/generated, the static inline functions of firmware/include/mrs, and the ``*.c``
+    files of the ``extra`` folders (a board port's)."""
     out: dict[str, str] = {}
     files = [*(repo / "firmware" / "src").glob("*.c"), *(repo / "firmware" / "generated").glob("*.c"),
-             *(repo / "firmware" / "include" / "mrs").glob("*.h")]
+             *(repo / "firmware" / "include" / "mrs").glob("*.h"), *(f for d in extra for f in Path(d).glob("*.c"))]
     for f in sorted(files):
         for name in _DEF.findall(f.read_text()):
             out.setdefault(name, f.stem)

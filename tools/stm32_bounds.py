@@ -25,8 +25,11 @@ given, then prints three tables (and with ``--doc`` writes them into the page be
   from TIM6's handler plus the 32-byte exception frame (no FPU context: soft-float), on top of the worst chain
   from ``main`` (the interrupt can come at any point of it), against the linker script's stack
   (``MRS_STACK``). Recursion or an indirect call in a chain is refused: the bound would not hold. The
-  compiler's ``-fstack-usage`` files are read to cross-check the functions they cover.
-- **Memory**: flash, RAM (data, bss, stack) and CCM SRAM (the step's code) of the image, and per module.
+  compiler's ``-fstack-usage`` files (the link-time code generation's, ``lto-ltrans*.su``, and the startup
+  file's) are read to cross-check the functions they cover.
+- **Memory**: flash, RAM (data, bss, stack) and CCM SRAM (the step's code) of the image, and per module (the
+  image is link-time optimised: a module's flash is that of its functions as linked, each with what the link
+  inlined into it, and its constants).
 """
 from __future__ import annotations
 
@@ -167,7 +170,8 @@ def worst_chain(graph: dict, root: str) -> tuple[int, list[str]]:
 
 
 def stack_usage_files(build: Path) -> dict[str, int]:
-    """The compiler's own figures (``-fstack-usage``): function -> bytes, where a .su file was written."""
+    """The compiler's own figures (``-fstack-usage``): function -> bytes, where a .su file was written (the
+    link's code generation writes ``lto-ltrans*.su`` beside the image: board.cmake)."""
     out = {}
     for su in build.rglob("*.su"):
         for line in su.read_text().splitlines():
@@ -175,6 +179,27 @@ def stack_usage_files(build: Path) -> dict[str, int]:
             if len(parts) >= 2:
                 out[parts[0].rsplit(":", 1)[-1]] = max(out.get(parts[0].rsplit(":", 1)[-1], 0), int(parts[1]))
     return out
+
+
+def compared_with_compiler(su: dict[str, int], graph: dict) -> tuple[int, list[str]]:
+    """(how many of the image's functions the compiler's figures ``su`` cover, those whose compiler figure is
+    above the code's). A clone the compiler names ``sample_in.constprop`` is ``sample_in.constprop.0`` in the
+    image."""
+    covered, above = 0, []
+    for f, node in graph.items():
+        n = su.get(f, su.get(re.sub(r"\.\d+$", "", f)))
+        if n is not None:
+            covered += 1
+            if n > node["own"]:
+                above.append(f"{f} ({n} vs {node['own']})")
+    return covered, above
+
+
+def modules(map_file: Path) -> dict[str, tuple[int, int]]:
+    """Flash and RAM per module of the image, from its map (:func:`tools.target_cost.map_sizes`, with the port's
+    sources: the link-time-optimised code is attributed by function, each holding what the link inlined)."""
+    port = REPO / "firmware" / "port"
+    return target_cost.map_sizes(map_file, (port / "stm32g4", port / "common"))
 
 
 def stack(elf: Path) -> dict:
@@ -315,15 +340,14 @@ def main(argv=None) -> int:
             elf = a.image or pil.build_image(Path(tmp), REPO)
             mem, st, tm = memory(elf), stack(elf), timing(elf)
             map_file = Path(str(elf) + ".map")
-            mods = target_cost.map_sizes(map_file) if map_file.is_file() else None
+            mods = modules(map_file) if map_file.is_file() else None
             su = stack_usage_files(elf.parent)
     except (BoundsError, pil.PilError, target_cost.CostError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 1
     # the code's figure is the one used; the compiler's may only be smaller (it leaves out what its own
     # pushes of the callee-saved registers in a shrink-wrapped path do not reach)
-    mismatch = [f"{f} ({n} vs {st['graph'][f]['own']})" for f, n in su.items()
-                if f in st["graph"] and n > st["graph"][f]["own"]]
+    _, mismatch = compared_with_compiler(su, st["graph"])
     table = render(mem, st, tm, mods)
     print(table)
     if mismatch:

@@ -229,10 +229,12 @@ def _module(src: str) -> str:
     return re.sub(r"\.(c\.obj|c\.o|o|obj)$", "", name)
 
 
-def map_sizes(map_file: Path) -> dict[str, tuple[int, int]]:
+def map_sizes(map_file: Path, sources: tuple[Path, ...] = ()) -> dict[str, tuple[int, int]]:
     """Flash and static RAM bytes per module from a GNU ld map (only what the link kept). The sections of
-    a unity-build object (CMake's unity_*_c.c.obj) are attributed to their modules by symbol."""
-    syms = firmware_size.symbol_modules()
+    a unity-build object (CMake's unity_*_c.c.obj) and of a link-time-optimised one (``*.ltrans.o``, whose
+    functions hold what the link inlined into them) are attributed to their modules by symbol, the core's
+    and those of the ``sources`` folders (a board port's)."""
+    syms = firmware_size.symbol_modules(extra=sources)
     text = map_file.read_text()
     at = text.find("Linker script and memory map")
     if at < 0:
@@ -243,10 +245,10 @@ def map_sizes(map_file: Path) -> dict[str, tuple[int, int]]:
         if n == 0 or src.startswith("load address") or "linker stubs" in src:
             continue
         mod = _module(src.strip())
-        if re.fullmatch(r"unity_\d+_c\.c", mod) or mod.startswith("unity_"):
+        if mod.startswith("unity_") or ".ltrans" in mod:
             mod = firmware_size.unity_module(sec, syms)
         f_r = mods.setdefault(mod, [0, 0])
-        if sec.startswith((".text", ".rodata", ".isr_vector", ".ARM")):
+        if sec.startswith((".text", ".rodata", ".isr_vector", ".ARM.exidx", ".ARM.extab")):  # not .ARM.attributes
             f_r[0] += n
         elif sec.startswith(".data"):
             f_r[0] += n

@@ -155,7 +155,7 @@ def test_a_hang_in_the_period_is_caught_by_the_watchdog(image):
 
     emu, plant = Stm32g4(image), Rest()
     plant.run(emu, 20)
-    emu.patch("mrs_ecu_period", b"\xfe\xe7")
+    emu.patch("TIM6_DAC_IRQHandler", b"\xfe\xe7")  # the period's code, the whole step inlined into it
     sent = plant.run(emu, 1)
     assert emu.hung and emu.hangs == 1 and sent == [[]]  # nothing sent: the hang came before CURRENT
     plant.run(emu, 4)
@@ -244,15 +244,14 @@ def test_bounds_of_the_image(image):
 
     st = stm32_bounds.stack(image)
     assert st["stack"] == 2048 and 0 < st["worst"] <= st["stack"]
-    assert st["isr_chain"][:2] == ["TIM6_DAC_IRQHandler", "mrs_ecu_service"]
-    su = stm32_bounds.stack_usage_files(image.parent)
-    assert su and all(n <= st["graph"][f]["own"] for f, n in su.items() if f in st["graph"])
+    assert st["isr_chain"][0] == "TIM6_DAC_IRQHandler"
+    covered, above = stm32_bounds.compared_with_compiler(stm32_bounds.stack_usage_files(image.parent), st["graph"])
+    assert covered >= 4 and "TIM6_DAC_IRQHandler" in st["graph"] and above == []
     tm = stm32_bounds.timing(image)
-    assert tm["periods"] == 1200 and tm["median"] < tm["worst"] < 170e6 * 500e-6
-    from tools import target_cost
+    # issue 30's goal, a bound computed from the emulated instructions (exact, so asserted): <= 10 us at 170 MHz
+    assert tm["periods"] == 1200 and tm["median"] < tm["worst"] <= 170e6 * 10e-6, tm
 
-    table = stm32_bounds.render(stm32_bounds.memory(image), st, tm,
-                                target_cost.map_sizes(Path(str(image) + ".map")))
+    table = stm32_bounds.render(stm32_bounds.memory(image), st, tm, stm32_bounds.modules(Path(str(image) + ".map")))
     doc = (REPO / "docs" / "target.md").read_text()
     assert table in doc, "docs/target.md's STM32G474 tables are stale: python -m tools.stm32_bounds --doc docs/target.md"
 

@@ -21,9 +21,12 @@
 
 static mrs_ecu_t g_ecu;
 
-mrs_service_t mrs_board_service;
-__attribute__((used)) const mrs_output_t *const mrs_board_out = &g_ecu.out;
-uint32_t mrs_board_watchdog_reset;
+/* read through the symbol table only (the emulator, a debugger): kept, under their names, by the link-time
+ * optimisation, which would otherwise drop or rename what no C reads */
+#define MRS_BOARD_VISIBLE __attribute__((used, externally_visible))
+MRS_BOARD_VISIBLE mrs_service_t mrs_board_service;
+MRS_BOARD_VISIBLE const mrs_output_t *const mrs_board_out = &g_ecu.out;
+MRS_BOARD_VISIBLE uint32_t mrs_board_watchdog_reset;
 
 void TIM6_DAC_IRQHandler(void)
 {

@@ -1,9 +1,9 @@
 /* Linker script: STM32G474xE (RM0440 section 2.3): 512 KiB flash at 0x0800 0000; SRAM1 (80 KiB) and SRAM2
  * (16 KiB) contiguous at 0x2000 0000; CCM SRAM (32 KiB) at 0x1000 0000, on the I-Code and D-Code buses with
- * no wait state. The firmware core (its code, tables and configuration), the ECU service and the run-time
- * helpers they call (.text.mrs) are copied from flash into CCM SRAM at reset and run there: the control step
- * never waits for flash (4 wait states at 170 MHz), which makes its worst-case time a sum over its
- * instructions (docs/target.md). The stack
+ * no wait state. All code and constants but the startup file and main (.text.mrs: the firmware core, its
+ * tables and configuration, the ECU service, the port's HAL and handlers, the run-time helpers) are copied
+ * from flash into CCM SRAM at reset and run there: the control step never waits for flash (4 wait states
+ * at 170 MHz), which makes its worst-case time a sum over its instructions (docs/target.md). The stack
  * (MRS_STACK bytes) sits right after .bss, so the image's RAM is what it uses, not the part's 96 KiB; an
  * overflow would write into .bss, so tools/stm32_bounds.py checks the worst call chain against MRS_STACK. */
 MEMORY
@@ -19,19 +19,24 @@ SECTIONS
 {
   .isr_vector : { KEEP(*(.isr_vector)) } > FLASH
 
-  /* the control step's code, run from CCM SRAM (first: it takes its input sections before .text does) */
+  /* what runs before the copy into CCM SRAM (the reset handler and the startup file's data) and main, which
+   * runs once: in flash. The startup file is compiled outside the link-time optimisation, so it keeps its
+   * own object; main is in .text.startup */
+  .text.boot :
+  {
+    *startup.c.obj(.text .text.* .rodata .rodata.*)
+    *(.text.startup .text.startup.*)
+  } > FLASH
+
+  /* all other code and constants, run from CCM SRAM: the control step (one link-time-optimised unit: the
+   * core, the port's HAL and handlers, the run-time helpers) never waits for flash */
   .text.mrs :
   {
     . = ALIGN(4);
     __mrs_text_start = .;
-    *libmrs_firmware.a:*(.text .text.*)
-    *libmrs_firmware.a:*(.rodata .rodata.*) /* its tables and configuration too: no flash wait state */
-    *libgcc.a:*(.text .text.*)
-    *libc*.a:*memset*(.text .text.*)
-    *libc*.a:*memcpy*(.text .text.*)
-    *hal_stm32g4.c.obj(.text.mrs_hal_can_receive .text.mrs_hal_can_transmit .text.mrs_hal_set_current)
-    *hal_stm32g4.c.obj(.text.mrs_hal_can_state .text.mrs_hal_watchdog_kick)
-    *main.c.obj(.text.TIM6_DAC_IRQHandler .text.mrs_board_on_tick)
+    KEEP(*(.rodata.mrs_board_out)) /* where the ECU's output is: for the emulator and a debugger */
+    *(.text .text.*)
+    *(.rodata .rodata.*)
     . = ALIGN(4);
     __mrs_text_end = .;
   } > CCM AT > FLASH
@@ -39,9 +44,7 @@ SECTIONS
 
   .text :
   {
-    *(.text .text.*)
-    KEEP(*(.rodata.mrs_board_out)) /* where the ECU's output is: for the emulator and a debugger */
-    *(.rodata .rodata.*)
+    *(.text .text.*) /* the linker's veneers */
     KEEP(*(.init)) KEEP(*(.fini))
     . = ALIGN(4);
   } > FLASH

@@ -54,9 +54,9 @@ class PilError(InputError):
 
 
 def _elf(path: Path):
-    """(load segments [(paddr, bytes)], symbols {name: value}) of a 32-bit ARM ELF."""
-    segs, syms, _ = elf_layout(path)
-    return [(paddr, data) for paddr, _vaddr, data, _memsz in segs if data], syms
+    """(load segments [(paddr, bytes)], symbols {name: value}, function sizes {name: bytes}) of a 32-bit ARM ELF."""
+    segs, syms, funcs = elf_layout(path)
+    return [(paddr, data) for paddr, _vaddr, data, _memsz in segs if data], syms, funcs
 
 
 def elf_layout(path: Path):
@@ -244,7 +244,7 @@ class Stm32g4:
         if not self.path.is_file():
             raise PilError(f"no image at {self.path}: build it with cmake --preset stm32g474 && "
                            f"cmake --build --preset stm32g474")
-        self.segments, self.symbols = _elf(self.path)
+        self.segments, self.symbols, self.functions = _elf(self.path)
         self.period_us = float(period_us)
         #: instructions a period can take at most: one a cycle at 170 MHz (the Cortex-M4 retires no more)
         self.period_budget = int(170e6 * self.period_us * 1e-6)
@@ -292,10 +292,14 @@ class Stm32g4:
         main = self.symbols.get("main")
         if main is None:
             raise PilError(f"{self.path}: no symbol main")
-        code = bytes(self.uc.mem_read(main & ~1, 256))
+        # main runs from flash (stm32g474.ld), so its code is there before the reset; the initialisation the link
+        # inlined into it comes before its idle loop
+        code = bytes(self.uc.mem_read(main & ~1, max(2, self.functions.get("main", 0))))
         k = code.find(WFI)
-        if k < 0 or k % 2:
-            raise PilError(f"{self.path}: no wfi in main's first 256 bytes (the idle loop)")
+        while k > 0 and k % 2:  # an instruction starts at an even address
+            k = code.find(WFI, k + 1)
+        if k < 0:
+            raise PilError(f"{self.path}: no wfi in main (the idle loop)")
         return (main & ~1) + k
 
     def _count(self, uc, address, size, user):
