@@ -36,9 +36,18 @@ import functools
 import math
 
 import numpy as np
-from scipy import signal
 
 from .errors import InputError
+
+
+def _signal():
+    """scipy.signal, imported on first use: about 1 s of a process's start (it imports scipy.stats), which a
+    process that imports this module but filters nothing (the HIL's ECU node, ``mrseat hil ecu``) never pays."""
+    # on first use: the docstring says why
+    from scipy import signal
+
+    return signal
+
 
 # (f [Hz], Q) of the Wk stages
 _F1, _Q1 = 0.4, 1 / math.sqrt(2)
@@ -81,7 +90,7 @@ def _wk_zpk(f1=_F1, f2=_F2, f3=_F3, f4=_F4, f5=_F5, f6=_F6):
     """Analog zeros, poles and gain of Wk, stage by stage (well conditioned)."""
     zeros, poles, gain = [], [], 1.0
     for b, a in wk_stages(f1, f2, f3, f4, f5, f6):
-        z, p, k = signal.tf2zpk(b, a)
+        z, p, k = _signal().tf2zpk(b, a)
         zeros.extend(z)
         poles.extend(p)
         gain *= k
@@ -103,13 +112,13 @@ def _wk_sos(fs: float) -> np.ndarray:
         raise InputError(f"Wk weighting needs a sample rate of at least 400 Hz, got {fs:g} Hz")
     warp = lambda f: fs / math.pi * math.tan(math.pi * f / fs)  # noqa: E731
     z, p, k = _wk_zpk(*(warp(f) for f in (_F1, _F2, _F3, _F4, _F5, _F6)))
-    zd, pd, kd = signal.bilinear_zpk(z, p, k, fs)
-    return signal.zpk2sos(zd, pd, kd)
+    zd, pd, kd = _signal().bilinear_zpk(z, p, k, fs)
+    return _signal().zpk2sos(zd, pd, kd)
 
 
 def wk_filter(a, fs: float) -> np.ndarray:
     """Wk-weighted acceleration (causal, as a measuring instrument would filter)."""
-    return signal.sosfilt(wk_sos(fs), np.asarray(a, dtype=float))
+    return _signal().sosfilt(wk_sos(fs), np.asarray(a, dtype=float))
 
 
 def rms(x) -> float:
@@ -155,13 +164,13 @@ def seat_factor(a_seat, a_floor, fs: float) -> float:
 
 def band_rms(x, fs: float, band: tuple[float, float] = (0.4, 100.0), order: int = 4) -> float:
     """Unweighted rms inside ``band`` [Hz] (zero-phase Butterworth band-pass)."""
-    return rms(signal.sosfiltfilt(_band_sos(float(band[0]), float(band[1]), float(fs), int(order)),
-                                  np.asarray(x, dtype=float)))
+    return rms(_signal().sosfiltfilt(_band_sos(float(band[0]), float(band[1]), float(fs), int(order)),
+                                            np.asarray(x, dtype=float)))
 
 
 @functools.lru_cache(maxsize=16)
 def _band_sos(lo: float, hi: float, fs: float, order: int) -> np.ndarray:
-    return signal.butter(order, [lo, min(hi, 0.45 * fs)], btype="bandpass", fs=fs, output="sos")
+    return _signal().butter(order, [lo, min(hi, 0.45 * fs)], btype="bandpass", fs=fs, output="sos")
 
 
 def a8(aw_value: float, exposure_hours: float) -> float:

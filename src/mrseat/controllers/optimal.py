@@ -48,7 +48,7 @@ most, by more; the report shows it.
 from __future__ import annotations
 
 import numpy as np
-from scipy import linalg, signal
+from scipy import linalg
 
 from .. import metrics
 from ..errors import InputError
@@ -63,8 +63,11 @@ def wk_state_space() -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     B = np.zeros((0, 1))
     C = np.zeros((1, 0))
     D = 1.0
+    # scipy.signal on first use: about 1 s to import (metrics._signal), which a HIL node never needs
+    from scipy.signal import tf2ss
+
     for num, den in metrics.wk_stages():
-        a2, b2, c2, d2 = signal.tf2ss(num, den)
+        a2, b2, c2, d2 = tf2ss(num, den)
         # series: stage input = previous output (C x + D u)
         n1, n2 = A.shape[0], a2.shape[0]
         An = np.zeros((n1 + n2, n1 + n2))
@@ -101,7 +104,7 @@ def floor_model(z0, fs: float) -> tuple[float, float]:
     Used by the LQRs' optional floor model: the floor velocity as the output of
     ``v0'' + 2 zeta w v0' + w^2 v0 = u`` (white u), so the LQR knows where the floor's energy lies.
     """
-    # scipy on first use: about 0.3 s to import, which most callers of this module never need
+    # scipy.signal on first use, as in wk_state_space
     from scipy.signal import welch
 
     v = np.diff(np.asarray(z0, dtype=float)) * fs
@@ -204,8 +207,11 @@ class ClippedOptimal(Controller):
         # ZOH model at the control rate (scipy.linalg.cdf2rdf: a 2 x 2 block per complex pole pair; every
         # Wk stage has Q > 1/2): 4 blocks of 8 products instead of the 8 x 8 update, the same values to
         # ~1e-14 relative.
+        # scipy.signal on first use, as in wk_state_space
+        from scipy.signal import cont2discrete
+
         Aw, Bw, Cw, Dw = wk_state_space()
-        Ad, Bd, _, _, _ = signal.cont2discrete((Aw, Bw, Cw, np.array([[Dw]])), ctx.dt, method="zoh")
+        Ad, Bd, _, _, _ = cont2discrete((Aw, Bw, Cw, np.array([[Dw]])), ctx.dt, method="zoh")
         w, v = linalg.eig(Ad)
         _, T = linalg.cdf2rdf(w, v)
         Ti = linalg.inv(T)
