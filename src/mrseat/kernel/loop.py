@@ -54,7 +54,7 @@ def run_loop(n, dt, periods, frac, st, prm, elem, masses, d_full, d_frac, d_rest
     prev[C_DEMAND] = np.nan
     prev[C_DESIRED] = np.nan
     ns = 2 * int(prm[P_NODES])
-    work = np.zeros(3 * ns)
+    work = np.zeros(2 * ns)
     output(st, prm, elem, masses, zl, st[ns + S_I], 0.0, False, 1.0, out, work)
     head = 0
     rest = dt - frac

@@ -113,7 +113,8 @@ def _hyst(prm, z, dx):
 def plant_step(st, prm, elem, masses, disc, zl, current, dt, force, has_force, direct, sample, out, work):
     """One step of ``dt`` [s] with ``current`` [A] held (or the ideal actuator's ``force`` [N] when
     ``has_force``): :meth:`mrseat.models.plant.Plant.step` on the arrays (module docstring); writes ``out``.
-    ``work`` float64 [3 ns] is scratch space (no allocation in the loop)."""
+    ``work`` float64 [2 ns] is scratch space (no allocation in the loop): the state in ``work[:ns]``, the next
+    in ``work[ns:]``, then the sample's node forces (:func:`output`)."""
     # long: the closed loop's inner step, one compiled function with its sub-steps' physics inline (a call per
     # sub-step and element costs what the loop was compiled to save), and line for line the reference's
     # (mrseat.models.plant.Plant.step), which it equals bit for bit
@@ -135,10 +136,9 @@ def plant_step(st, prm, elem, masses, disc, zl, current, dt, force, has_force, d
     lag = tau > 0.0
     e = disc[0, ns + 3]
     mean_gain = disc[1, ns + 3]
-    X = work[:ns]
-    N = work[ns:2 * ns]
+    # work indexed, not sliced into views: the views' reference counts cost 0.1 us a step (a fifth of it)
     for r in range(ns):
-        X[r] = st[r]
+        work[r] = st[r]
     z = st[ns + S_Z]
     w = st[ns + S_W]
     i_f = i_cmd if direct else st[ns + S_I]
@@ -170,8 +170,8 @@ def plant_step(st, prm, elem, masses, disc, zl, current, dt, force, has_force, d
         else:
             i_use = i_cmd
             i_f = i_cmd
-        xs = X[fi]
-        vs = X[fi + nn]
+        xs = work[fi]
+        vs = work[fi + nn]
         xr = xs - zb
         if not has_force:
             c0i = c0a + i_use * (c0b + i_use * c0c)
@@ -190,17 +190,17 @@ def plant_step(st, prm, elem, masses, disc, zl, current, dt, force, has_force, d
         if fric != 0.0:
             ft += ff
         for r in range(ns):
-            acc = disc[r, 0] * X[0]
+            acc = disc[r, 0] * work[0]
             for c in range(1, ns):
-                acc += disc[r, c] * X[c]
-            N[r] = acc + disc[r, ns] * zb + disc[r, ns + 1] * v0 + disc[r, ns + 2] * ft
-        xr1 = N[fi] - zb_next
+                acc += disc[r, c] * work[c]
+            work[ns + r] = acc + disc[r, ns] * zb + disc[r, ns + 1] * v0 + disc[r, ns + 2] * ft
+        xr1 = work[ns + fi] - zb_next
         if (not has_force) or fric != 0.0:
             dx1 = 1000.0 * (xr1 - xr)
             df = 0.0
             if not has_force:
                 z1 = _hyst(prm, z, dx1)
-                f1 = c0i * (1000.0 * (N[fi + nn] - v0)) + k0 * (1000.0 * xr1 - xoff) + ali * z1
+                f1 = c0i * (1000.0 * (work[ns + fi + nn] - v0)) + k0 * (1000.0 * xr1 - xoff) + ali * z1
                 df = 0.5 * (f1 - f)
                 f += df
             if fric != 0.0:
@@ -208,11 +208,11 @@ def plant_step(st, prm, elem, masses, disc, zl, current, dt, force, has_force, d
                 dff = 0.5 * (fric * w1 - ff)
                 df += dff
             for r in range(ns):
-                N[r] += disc[r, ns + 2] * df
+                work[ns + r] += disc[r, ns + 2] * df
         f_applied = f
         for r in range(ns):
-            X[r] = N[r]
-        dxr = (X[fi] - zb_next) - xr
+            work[r] = work[ns + r]
+        dxr = (work[fi] - zb_next) - xr
         de = f * dxr
         e_d += de
         if de < 0.0:
@@ -221,12 +221,13 @@ def plant_step(st, prm, elem, masses, disc, zl, current, dt, force, has_force, d
         if fric != 0.0:
             w = hyst_n1(ka, 0.0, ka, w, dxr)
         if stops:
-            inside = abs(X[fi] - zb_next) > lim
+            inside = abs(work[fi] - zb_next) > lim
             if inside and not in_stop:
                 hits += 1.0
             in_stop = inside
         zb = zb_next
-    st[:ns] = X
+    for r in range(ns):
+        st[r] = work[r]
     st[ns + S_Z] = z
     st[ns + S_W] = w
     st[ns + S_I] = i_f
@@ -238,7 +239,7 @@ def plant_step(st, prm, elem, masses, disc, zl, current, dt, force, has_force, d
     st[ns + S_V0] = v0
     st[ns + S_DTS] += dt
     output(st, prm, elem, masses, zl, i_f if not has_force else i_cmd, force, has_force, st[ns + S_DTS], out,
-           work[2 * ns:])
+           work)
     if sample:
         st[ns + S_V0S] = v0
         st[ns + S_DTS] = 0.0
@@ -248,7 +249,7 @@ def plant_step(st, prm, elem, masses, disc, zl, current, dt, force, has_force, d
 @njit(**INLINE)
 def output(st, prm, elem, masses, zl, i_now, force, has_force, dt, out, tot):
     """The sample at the present state (:meth:`mrseat.models.plant.Plant._output`) into ``out`` (``tot`` float64
-    [nodes]: scratch for the node forces)."""
+    [>= nodes]: scratch for the node forces, its first entries)."""
     nn = int(prm[P_NODES])
     ns = 2 * nn
     fi = int(prm[P_FRAME])
@@ -329,7 +330,7 @@ class CompiledPlant:
         self.prm, self.elem, self.masses, self.zl = plant_arrays(self.ref)
         self._discs: dict[float, np.ndarray] = {}
         self.out = np.zeros(NOUT)
-        self.work = np.zeros(6 * self.ref.model.n)
+        self.work = np.zeros(4 * self.ref.model.n)
         self.reset()
 
     def reset(self):
