@@ -136,7 +136,7 @@ def plant_step(st, prm, elem, masses, disc, zl, current, dt, force, has_force, d
     lag = tau > 0.0
     e = disc[0, ns + 3]
     mean_gain = disc[1, ns + 3]
-    # work indexed, not sliced into views: the views' reference counts cost 0.1 us a step (a fifth of it)
+    # work indexed, not sliced into views: their reference counts cost about a tenth of the step (0.05 us)
     for r in range(ns):
         work[r] = st[r]
     z = st[ns + S_Z]
