@@ -7,6 +7,7 @@ by its file stem (``table2``) or given as a path to a file of the same format.
 """
 from __future__ import annotations
 
+import functools
 import json
 import math
 from importlib import resources
@@ -20,7 +21,10 @@ class PresetError(InputError):
     """A preset file is missing, unreadable or not of the expected format."""
 
 
+@functools.cache
 def _data_dir():
+    # the package's data folder does not move while the process runs; finding it through importlib.resources
+    # (and an editable install's finder) took a quarter of a millisecond, for each of the presets a run reads
     return resources.files("mrseat") / "data"
 
 

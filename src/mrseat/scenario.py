@@ -39,6 +39,7 @@ import math
 from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
 
+from . import presets
 from .can import frames as frames_codec
 from .controllers import ControlContext
 from .errors import InputError
@@ -348,7 +349,7 @@ class Scenario:
         """The damper preset with the scenario's driver lag (0 when the lag is made ideal); with
         ``viscous_damper``, a linear viscous damper of that coefficient instead (the preset's current range and
         driver kept: at any current it gives c v)."""
-        p = BoucWenParams.preset(self.damper)
+        p = _damper_preset(self.damper)
         if self.viscous_damper is not None:
             c = float(self.viscous_damper)
             p = p.with_(c0_poly=(c / 1000.0, 0.0, 0.0), alpha_poly=(0.0, 0.0, 0.0), k0=0.0, x0=0.0,
@@ -448,6 +449,18 @@ class Scenario:
         if a > 0.0:
             lim["a_max"] = min(lim.get("a_max", math.inf), a - 2.0**-15)
         return lim or None
+
+
+def _damper_preset(name: str) -> BoucWenParams:
+    # a study asks for each run's damper several times (the memo's key, the context, the metrics): the file is
+    # read each time, parsed and checked once per content (the bytes are the cache's key: a file rewritten on
+    # disk is never served stale)
+    return _damper_preset_of(str(name), presets.source("damper", name)[1])
+
+
+@functools.lru_cache(maxsize=32)
+def _damper_preset_of(name: str, raw: bytes) -> BoucWenParams:
+    return BoucWenParams.preset(name)
 
 
 @functools.lru_cache(maxsize=32)

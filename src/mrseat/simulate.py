@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import functools
 import gc
 import hashlib
 import json
@@ -288,6 +289,13 @@ REF_GRID = {"frequency": (1.0, 1.1, 1.2, 1.3, 1.45, 1.6), "damping_ratio": (0.05
 
 def spring_for(seat: SeatParams, frequency: float) -> float:
     """The spring rate [N/m] that gives ``seat`` (with its person) the ride frequency ``frequency`` [Hz]."""
+    # the answer depends on neither the seat's own rate nor its name: one bisection per seat and frequency in a
+    # process (a design study asked for the same 78 points on every design, 80 eigenvalue problems each)
+    return _spring_for(seat.with_(ks=1.0, name=""), float(frequency))
+
+
+@functools.lru_cache(maxsize=256)
+def _spring_for(seat: SeatParams, frequency: float) -> float:
     lo, hi = 1.0, 1e7
     for _ in range(80):  # bisection on the lowest mode: it grows with the rate
         mid = math.sqrt(lo * hi)

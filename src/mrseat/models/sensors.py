@@ -224,19 +224,15 @@ class SensorChain:
     def noise_rows(self, n: int) -> np.ndarray:
         """The next ``n`` samples' noise rows [n, 5], drawn from the run's stream in the blocks :meth:`read`
         draws them in (so the compiled chain reads what the reference would); the stream moves past them."""
-        rows = []
-        have = 0
-        if self._buf is not None and self._k < self.BLOCK:
-            rest = np.array(self._buf[self._k:])
-            rows.append(rest)
-            have = len(rest)
-        while have < n:
-            blk = self.rng.standard_normal((self.BLOCK, 5))
-            rows.append(blk)
-            have += self.BLOCK
+        rest = np.array(self._buf[self._k:]) if self._buf is not None and self._k < self.BLOCK else np.zeros((0, 5))
+        # whole blocks after the rest, drawn in one call into one array: the stream is the same normals in the
+        # same order as block by block, without concatenating copies of them
+        blocks = -(-max(n - len(rest), 0) // self.BLOCK)
+        out = np.empty((len(rest) + blocks * self.BLOCK, 5))
+        out[:len(rest)] = rest
+        self.rng.standard_normal(out=out[len(rest):])
         self._buf, self._k = None, self.BLOCK
-        out = np.concatenate(rows) if rows else np.zeros((0, 5))
-        return np.ascontiguousarray(out[:max(n, 1)] if len(out) else np.zeros((1, 5)))
+        return out[:max(n, 1)] if len(out) else np.zeros((1, 5))
 
     def _quantise(self, x: float) -> float:
         q = self.p.deflection_lsb
