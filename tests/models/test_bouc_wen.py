@@ -6,6 +6,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from mrseat import presets
 from mrseat.models.bouc_wen import BoucWenParams, hysteresis_step, peak_force_sine, simulate_force
+from mrseat.scenario import Scenario
 
 
 @pytest.fixture(scope="module")
@@ -70,6 +71,20 @@ def test_preset_round_trip(tmp_path, p):
     f = tmp_path / "d.json"
     f.write_text(json.dumps(p.to_dict()))
     assert BoucWenParams.preset(str(f)) == p
+
+
+def test_a_scenario_reads_its_damper_file_again_when_it_changes(tmp_path, p):
+    # the scenario parses a damper file once per content (a study asks for it several times a run): a file
+    # rewritten with the same size and within the file system's time-stamp step is not served stale
+    f = tmp_path / "d.json"
+    d = p.to_dict()
+    d["parameters"]["gamma"]["value"] = 1.5
+    f.write_text(json.dumps(d))
+    sc = Scenario.from_preset("tractor", damper=str(f))
+    assert sc.damper_params().gamma == 1.5
+    d["parameters"]["gamma"]["value"] = 2.5
+    f.write_text(json.dumps(d))  # the same length
+    assert sc.damper_params().gamma == 2.5
 
 
 def test_bad_presets(tmp_path):
