@@ -349,7 +349,7 @@ class Scenario:
         """The damper preset with the scenario's driver lag (0 when the lag is made ideal); with
         ``viscous_damper``, a linear viscous damper of that coefficient instead (the preset's current range and
         driver kept: at any current it gives c v)."""
-        p = _damper_preset(self.damper)
+        p = _preset("damper", self.damper)
         if self.viscous_damper is not None:
             c = float(self.viscous_damper)
             p = p.with_(c0_poly=(c / 1000.0, 0.0, 0.0), alpha_poly=(0.0, 0.0, 0.0), k0=0.0, x0=0.0,
@@ -361,7 +361,7 @@ class Scenario:
     def seat_params(self) -> SeatParams:
         """The seat preset with the person on it at the operator's mass [kg] (refused outside the seat's weight
         adjustment), its spring rate if one is given, with or without its end stops."""
-        s = _seat_preset(self.seat)
+        s = _preset("seat", self.seat)
         if self.person == "seat":
             if not s.person:
                 raise ScenarioError(f"seat {self.seat!r} carries no person: give one (person = \"seated\")")
@@ -369,7 +369,7 @@ class Scenario:
                 s = s.with_operator_mass(self.mass)
         else:
             s.check_operator(self.mass)
-            pp = _person_preset(self.person)
+            pp = _preset("person", self.person)
             s = s.with_person(*pp.parts(self.mass), self.mass, pp.name)
         if self.spring_rate is not None:
             s = s.with_(ks=float(self.spring_rate))
@@ -451,26 +451,20 @@ class Scenario:
         return lim or None
 
 
-def _damper_preset(name: str) -> BoucWenParams:
-    # a study asks for each run's damper several times (the memo's key, the context, the metrics): the file is
-    # read each time, parsed and checked once per content (the bytes are the cache's key: a file rewritten on
-    # disk is never served stale)
-    return _damper_preset_of(str(name), presets.source("damper", name)[1])
+def _preset(kind: str, name: str):
+    """The damper, seat or person preset ``name`` (``kind``): a study asks for each run's several times (the
+    memo's key, the context, the metrics), so the file is read each time but parsed and checked once per
+    content (the bytes are the cache's key: a file rewritten on disk is never served stale)."""
+    return _parsed_preset(kind, str(name), presets.source(kind, name)[1])
 
 
-@functools.lru_cache(maxsize=32)
-def _damper_preset_of(name: str, raw: bytes) -> BoucWenParams:
-    return BoucWenParams.preset(name)
+_PRESET_TYPES = {"damper": BoucWenParams, "seat": SeatParams, "person": PersonParams}
 
 
-@functools.lru_cache(maxsize=32)
-def _seat_preset(name: str) -> SeatParams:
-    return SeatParams.preset(name)
-
-
-@functools.lru_cache(maxsize=32)
-def _person_preset(name: str) -> PersonParams:
-    return PersonParams.preset(name)
+@functools.lru_cache(maxsize=64)
+def _parsed_preset(kind: str, name: str, raw: bytes):
+    """The preset ``name`` of ``kind`` parsed, once per content ``raw`` (its file's bytes: the key)."""
+    return _PRESET_TYPES[kind].preset(name)
 
 
 @functools.lru_cache(maxsize=16)

@@ -6,6 +6,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from mrseat import presets
 from mrseat.models.bouc_wen import BoucWenParams, hysteresis_step, peak_force_sine, simulate_force
+from mrseat.models.seat import SeatParams
 from mrseat.scenario import Scenario
 
 
@@ -73,18 +74,22 @@ def test_preset_round_trip(tmp_path, p):
     assert BoucWenParams.preset(str(f)) == p
 
 
-def test_a_scenario_reads_its_damper_file_again_when_it_changes(tmp_path, p):
-    # the scenario parses a damper file once per content (a study asks for it several times a run): a file
+def test_a_scenario_reads_its_damper_and_seat_files_again_when_they_change(tmp_path, p):
+    # the scenario parses a preset file once per content (a study asks for it several times a run): a file
     # rewritten with the same size and within the file system's time-stamp step is not served stale
-    f = tmp_path / "d.json"
-    d = p.to_dict()
+    f, g = tmp_path / "d.json", tmp_path / "s.json"
+    d, s = p.to_dict(), SeatParams.preset("mr").to_dict()
     d["parameters"]["gamma"]["value"] = 1.5
+    s["suspension"]["friction"]["value"] = 11.0
     f.write_text(json.dumps(d))
-    sc = Scenario.from_preset("tractor", damper=str(f))
-    assert sc.damper_params().gamma == 1.5
+    g.write_text(json.dumps(s))
+    sc = Scenario.from_preset("tractor", damper=str(f), seat=str(g))
+    assert sc.damper_params().gamma == 1.5 and sc.seat_params().friction == 11.0
     d["parameters"]["gamma"]["value"] = 2.5
+    s["suspension"]["friction"]["value"] = 13.0
     f.write_text(json.dumps(d))  # the same length
-    assert sc.damper_params().gamma == 2.5
+    g.write_text(json.dumps(s))
+    assert sc.damper_params().gamma == 2.5 and sc.seat_params().friction == 13.0
 
 
 def test_bad_presets(tmp_path):
