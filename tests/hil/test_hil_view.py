@@ -120,7 +120,8 @@ def test_the_live_view_shows_a_real_time_run_in_a_headless_browser(tmp_path):
                 time.sleep(0.02)
             changes = sum(1 for a, b in zip(seen, seen[1:]) if b != a)
             assert seen and all(b >= a for a, b in zip(seen, seen[1:])), seen[:5]
-            assert changes >= 3, f"{changes} updates in 10 s (periods {seen[0]} to {seen[-1]})"
+            state = "still running" if run.poll() is None else f"ended with {run.poll()}: {run.stderr.read()[-400:]}"
+            assert changes >= 3, f"{changes} updates in 10 s (periods {seen[0]} to {seen[-1]}; the run {state})"
             # nothing fetched from outside the machine: every script the page loads is the server's
             srcs = [s.get_attribute("src") for s in drv.find_elements(By.TAG_NAME, "script")]
             assert all(not s or s.startswith(f"http://127.0.0.1:{port}/") for s in srcs), srcs
